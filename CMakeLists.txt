@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(tsfsl VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TSFSL_BUILD_TESTS "Build the tests" ON)
+option(TSFSL_BUILD_BENCH "Build the benchmarks (needs VTK 9 for the peer readers)" OFF)
+option(TSFSL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for our own targets only (third-party headers are included as system headers).
+add_library(tsfsl_warnings INTERFACE)
+target_compile_options(tsfsl_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+if(TSFSL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(FastFloat REQUIRED)
+
+# Dependencies point one way: tools -> converters -> libmesh; formats depends on nothing.
+add_subdirectory(libmesh)
+add_subdirectory(converters)
+add_subdirectory(tools)
+
+if(TSFSL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TSFSL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+# converters: one importer/exporter per file format, all producing or consuming tsfsl::PolyMesh.
+add_library(tsfsl_converters
+  src/ImportError.cpp
+  src/FileBuffer.cpp
+  src/FoamTokenizer.cpp
+  src/OpenFoamReader.cpp
+  src/OpenFoamWriter.cpp
+)
+add_library(tsfsl::converters ALIAS tsfsl_converters)
+target_include_directories(tsfsl_converters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tsfsl_converters
+  PUBLIC tsfsl::mesh
+  PRIVATE ZLIB::ZLIB FastFloat::fast_float fmt::fmt tsfsl_warnings)

@@ -1,0 +1,38 @@
+// MeshReader: one entry point for every importer, with format detection by content and name.
+#pragma once
+
+#include "tsfsl/io/OpenFoamReader.hpp"
+#include "tsfsl/mesh/PolyMesh.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace tsfsl {
+
+enum class MeshFormat : std::uint8_t { OpenFoam };
+
+std::string_view formatName(MeshFormat format);           // "openfoam"
+std::optional<MeshFormat> parseFormatName(std::string_view name);
+
+struct MeshReadOptions {
+    std::optional<MeshFormat> format; // forced format; detected from the path when empty
+    std::string time;                 // OpenFOAM: time directory for fields ("" latest, "none")
+    std::vector<std::string> fields;  // fields to read (empty = all)
+};
+
+struct MeshSource {
+    std::filesystem::path path;
+    MeshFormat format = MeshFormat::OpenFoam;
+    std::string detail; // e.g. "ascii, label=32, scalar=64, fields from 0.5"
+};
+
+// Detects the format of `path`; throws ImportError naming the path when nothing matches.
+MeshFormat detectFormat(const std::filesystem::path& path);
+
+// Reads any supported mesh. Throws ImportError on bad input.
+PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& options = {},
+                  MeshSource* source = nullptr);
+
+} // namespace tsfsl

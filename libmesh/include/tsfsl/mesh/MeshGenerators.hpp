@@ -1,0 +1,25 @@
+// Generated meshes for tests, benchmarks and the demo. Each generator returns a mesh in OpenFOAM
+// order (internal faces in upper-triangular order, boundary faces grouped by patch), faces
+// oriented out of their owner.
+#pragma once
+
+#include "tsfsl/mesh/PolyMesh.hpp"
+
+#include <cstdint>
+
+namespace tsfsl {
+
+struct HexBoxOptions {
+    int nx = 4, ny = 4, nz = 4;
+    Vec3 lo{0, 0, 0}, hi{1, 1, 1};
+    // Random displacement of interior points, as a fraction of the cell size (0 = regular grid).
+    // Boundary points move only within their boundary plane, so the domain stays the box.
+    double jitter = 0;
+    std::uint64_t seed = 1;
+};
+
+// A structured hexahedral box with six patches xMin, xMax, yMin, yMax, zMin, zMax (type "patch"),
+// a cell-centred scalar field "cellId" and a point-centred vector field "position".
+PolyMesh makeHexBox(const HexBoxOptions& options);
+
+} // namespace tsfsl

@@ -1,0 +1,111 @@
+// PolyMesh: the face-based mesh model every importer feeds and every later stage reads.
+//
+// The layout follows OpenFOAM's polyMesh (and Fluent's face lists): a cell exists only as the set
+// of faces that name it as owner or neighbour. Faces are stored as CSR (offsets + vertex indices).
+//
+// Conventions (the invariants importers must establish, `checkMesh()` reports violations):
+//  * faces [0, nInternalFaces) are internal (owner and neighbour), faces [nInternalFaces, nFaces)
+//    are boundary faces (neighbour == kNoCell), grouped by patch in patch order;
+//  * the right-hand-rule normal of a face points out of its owner (into its neighbour);
+//  * patches are contiguous face ranges covering exactly the boundary faces.
+//
+// Index width: points, faces and cells are addressed by `Label` (signed 32 bit), as OpenFOAM's
+// default `label=32` build does; a mesh with 2^31 or more points, faces or cells is refused with a
+// clear message (see `kMaxLabel`). CSR offsets into the flat vertex list are 64 bit, so the total
+// number of face-vertex references is not limited by the label width.
+#pragma once
+
+#include "tsfsl/mesh/Vec3.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace tsfsl {
+
+using Label = std::int32_t;
+using Offset = std::int64_t;
+
+inline constexpr Label kNoCell = -1;
+inline constexpr std::int64_t kMaxLabel = std::numeric_limits<Label>::max();
+
+// A named boundary patch: the face range [start, start + size).
+struct Patch {
+    std::string name;
+    std::string type; // OpenFOAM patch type: wall, patch, empty, symmetryPlane, ...
+    Label start = 0;
+    Label size = 0;
+};
+
+enum class FieldCentring : std::uint8_t { Cell, Point };
+
+// A named field, scalar (components == 1) or 3-vector (components == 3), values interleaved.
+struct Field {
+    std::string name;
+    FieldCentring centring = FieldCentring::Cell;
+    int components = 1;
+    std::vector<double> values; // size = components * (nCells or nPoints)
+
+    [[nodiscard]] std::size_t count() const {
+        return components > 0 ? values.size() / static_cast<std::size_t>(components) : 0;
+    }
+};
+
+struct PolyMesh {
+    std::vector<Vec3> points;
+    std::vector<Offset> faceOffsets{0}; // size nFaces + 1, faceOffsets[0] == 0
+    std::vector<Label> faceVertices;    // size faceOffsets.back()
+    std::vector<Label> owner;           // size nFaces
+    std::vector<Label> neighbour;       // size nFaces, kNoCell for boundary faces
+    Label nInternalFaces = 0;
+    Label nCells = 0;
+    std::vector<Patch> patches;
+    std::vector<Field> fields;
+
+    [[nodiscard]] Label nPoints() const { return static_cast<Label>(points.size()); }
+    [[nodiscard]] Label nFaces() const { return static_cast<Label>(owner.size()); }
+    [[nodiscard]] Label nBoundaryFaces() const { return nFaces() - nInternalFaces; }
+
+    [[nodiscard]] std::span<const Label> face(Label f) const {
+        const auto b = static_cast<std::size_t>(faceOffsets[static_cast<std::size_t>(f)]);
+        const auto e = static_cast<std::size_t>(faceOffsets[static_cast<std::size_t>(f) + 1]);
+        return {faceVertices.data() + b, e - b};
+    }
+    [[nodiscard]] Label faceSize(Label f) const {
+        return static_cast<Label>(faceOffsets[static_cast<std::size_t>(f) + 1] -
+                                  faceOffsets[static_cast<std::size_t>(f)]);
+    }
+    [[nodiscard]] bool isInternal(Label f) const { return neighbour[static_cast<std::size_t>(f)] != kNoCell; }
+
+    [[nodiscard]] const Field* findField(std::string_view name) const {
+        for (const Field& fl : fields)
+            if (fl.name == name) return &fl;
+        return nullptr;
+    }
+};
+
+// Cell -> faces adjacency (CSR), derived from owner/neighbour. Faces of a cell are listed in
+// increasing face order; `ownedBy(c, i)` tells whether the cell owns its i-th face.
+struct CellFaces {
+    std::vector<Offset> offsets; // size nCells + 1
+    std::vector<Label> faces;
+
+    [[nodiscard]] std::span<const Label> of(Label c) const {
+        const auto b = static_cast<std::size_t>(offsets[static_cast<std::size_t>(c)]);
+        const auto e = static_cast<std::size_t>(offsets[static_cast<std::size_t>(c) + 1]);
+        return {faces.data() + b, e - b};
+    }
+    [[nodiscard]] Label count(Label c) const {
+        return static_cast<Label>(offsets[static_cast<std::size_t>(c) + 1] -
+                                  offsets[static_cast<std::size_t>(c)]);
+    }
+};
+
+// Builds the cell -> faces adjacency. Owner/neighbour labels outside [0, nCells) are skipped
+// (checkMesh() reports them), so this never reads or writes out of bounds.
+CellFaces buildCellFaces(const PolyMesh& mesh);
+
+} // namespace tsfsl

@@ -1,0 +1,134 @@
+// End-to-end tests of the tsfsl-stats command line on a case OpenFOAM generated at test time.
+// Usage: test_stats_cli TSFSL_STATS_EXE CASE_DIR   (registered by tests/CMakeLists.txt)
+#include "tsfsl/io/OpenFoamReader.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+std::string gExe;
+std::filesystem::path gCase;
+
+struct RunResult {
+    int exitCode = -1;
+    std::string out, err;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+RunResult run(const std::string& args) {
+    const auto errFile = std::filesystem::temp_directory_path() /
+                         ("tsfsl-stats-err-" + std::to_string(::getpid()));
+    const std::string cmd = "'" + gExe + "' " + args + " 2>'" + errFile.string() + "'";
+    RunResult r;
+    FILE* pipe = ::popen(cmd.c_str(), "r");
+    if (!pipe) return r;
+    std::array<char, 4096> buf{};
+    std::size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = ::pclose(pipe);
+    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.err = slurp(errFile);
+    std::filesystem::remove(errFile);
+    return r;
+}
+
+TEST(StatsCli, JsonAgreesWithTheImporter) {
+    const RunResult r = run("'" + gCase.string() + "' --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
+    EXPECT_EQ(j["counts"]["cells"].get<long>(), mesh.nCells);
+    EXPECT_EQ(j["counts"]["faces"].get<long>(), mesh.nFaces());
+    EXPECT_EQ(j["counts"]["internalFaces"].get<long>(), mesh.nInternalFaces);
+    EXPECT_EQ(j["counts"]["boundaryFaces"].get<long>(), mesh.nBoundaryFaces());
+    EXPECT_EQ(j["counts"]["points"].get<long>(), mesh.nPoints());
+    ASSERT_EQ(j["patches"].size(), mesh.patches.size());
+    for (std::size_t i = 0; i < mesh.patches.size(); ++i) {
+        EXPECT_EQ(j["patches"][i]["name"], mesh.patches[i].name);
+        EXPECT_EQ(j["patches"][i]["nFaces"].get<long>(), mesh.patches[i].size);
+    }
+    long typed = 0;
+    for (const auto& [name, n] : j["cellTypes"].items()) typed += n.get<long>();
+    EXPECT_EQ(typed, mesh.nCells) << "every cell has exactly one type";
+    long poly = 0;
+    for (const auto& [faces, n] : j["polyhedraByFaceCount"].items()) poly += n.get<long>();
+    EXPECT_EQ(poly, j["cellTypes"]["polyhedra"].get<long>());
+    EXPECT_LE(j["facesPerCell"]["min"].get<double>(), j["facesPerCell"]["mean"].get<double>());
+    EXPECT_LE(j["facesPerCell"]["mean"].get<double>(), j["facesPerCell"]["max"].get<double>());
+    EXPECT_GT(j["totalVolume"].get<double>(), 0);
+    const std::array<const char*, 12> checkNames = {
+        "indexRange",   "smallFaces",  "repeatedVertices",        "duplicateFaces",
+        "unusedPoints", "fewFaceCells", "openCells",              "inconsistentOrientation",
+        "negativeVolumes", "facePyramids", "warpedFaces",         "concaveCells"};
+    ASSERT_EQ(j["checks"].size(), checkNames.size());
+    for (std::size_t i = 0; i < checkNames.size(); ++i) EXPECT_EQ(j["checks"][i]["name"], checkNames[i]);
+    EXPECT_FALSE(j["fatal"].get<bool>());
+    EXPECT_GE(j["timeSeconds"]["read"].get<double>(), 0);
+}
+
+TEST(StatsCli, TableNamesEveryFigure) {
+    const RunResult r = run("'" + gCase.string() + "'");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
+    for (const char* word : {"cells", "internal faces", "boundary faces", "points", "hexahedra",
+                             "polyhedra", "faces per cell", "vertices per face", "total volume",
+                             "bounding box", "Mesh checks", "facePyramids", "read"})
+        EXPECT_NE(r.out.find(word), std::string::npos) << word;
+    EXPECT_NE(r.out.find(" " + std::to_string(mesh.nCells) + "\n"), std::string::npos);
+    for (const tsfsl::Patch& p : mesh.patches) EXPECT_NE(r.out.find(p.name), std::string::npos);
+}
+
+TEST(StatsCli, MissingInputExitsWith2AndNamesIt) {
+    const RunResult r = run("/nonexistent/tsfsl-case");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("/nonexistent/tsfsl-case"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+}
+
+TEST(StatsCli, BadArgumentsExitWith2) {
+    EXPECT_EQ(run("").exitCode, 2);
+    EXPECT_EQ(run("'" + gCase.string() + "' --format nonsense").exitCode, 2);
+}
+
+TEST(StatsCli, TruncatedFileExitsWith2WithFileAndLine) {
+    const auto dir = std::filesystem::temp_directory_path() / ("tsfsl-cli-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "constant");
+    std::filesystem::copy(gCase / "constant" / "polyMesh", dir / "constant" / "polyMesh",
+                          std::filesystem::copy_options::recursive);
+    const auto faces = dir / "constant" / "polyMesh" / "faces";
+    const std::string text = slurp(faces);
+    std::ofstream(faces, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2);
+    const RunResult r = run("'" + dir.string() + "'");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find(faces.string() + ":"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    ::testing::InitGoogleTest(&argc, argv);
+    if (argc > 2) gExe = argv[1], gCase = argv[2];
+    if (gExe.empty()) {
+        std::fprintf(stderr, "usage: test_stats_cli TSFSL_STATS_EXE CASE_DIR\n");
+        return 2;
+    }
+    return RUN_ALL_TESTS();
+}

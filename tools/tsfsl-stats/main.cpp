@@ -1,0 +1,87 @@
+// tsfsl-stats INPUT [--json]: import a mesh and report what it is made of and what is wrong with it.
+//
+// Exit codes: 0 report written; 1 the mesh has fatal check findings (report still written);
+// 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
+#include "StatsReport.hpp"
+
+#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/io/MeshReader.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
+#include "tsfsl/mesh/MeshCheck.hpp"
+#include "tsfsl/mesh/MeshStats.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    using namespace tsfsl;
+    CLI::App app{"Import a CFD mesh and report its statistics and mesh-check findings."};
+    std::string input;
+    bool json = false;
+    std::string format;
+    MeshReadOptions readOptions;
+    app.add_option("INPUT", input,
+                   "mesh to read: an OpenFOAM case directory or its constant/polyMesh")
+        ->required();
+    app.add_flag("--json", json, "print the report as JSON (keys: docs/stats-json.md)");
+    app.add_option("--format", format, "force the input format instead of detecting it")
+        ->check(CLI::IsMember({"openfoam"}));
+    app.add_option("--time", readOptions.time,
+                   "OpenFOAM time directory to read fields from (default: latest; 'none')");
+    app.add_option("--field", readOptions.fields, "read only these fields (repeatable)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+    if (!format.empty()) readOptions.format = parseFormatName(format);
+
+    try {
+        StatsReport report;
+        auto t0 = std::chrono::steady_clock::now();
+        const PolyMesh mesh = readMesh(input, readOptions, &report.source);
+        report.readSeconds = secondsSince(t0);
+
+        t0 = std::chrono::steady_clock::now();
+        report.checks = checkMesh(mesh);
+        report.checkSeconds = secondsSince(t0);
+
+        // Statistics need labels in range; a mesh failing the index checks gets the checks only.
+        const CheckFinding* range = report.checks.find("indexRange");
+        if (range && range->count == 0) {
+            t0 = std::chrono::steady_clock::now();
+            const CellFaces cellFaces = buildCellFaces(mesh);
+            const std::vector<FaceGeometry> faceGeom = computeFaceGeometry(mesh);
+            const std::vector<CellGeometry> cellGeom =
+                computeCellGeometry(mesh, cellFaces, faceGeom);
+            report.stats = computeMeshStats(mesh, cellFaces, cellGeom);
+            report.statsSeconds = secondsSince(t0);
+        }
+        report.patches = mesh.patches;
+        for (const Field& f : mesh.fields)
+            report.fields.push_back({f.name, f.centring, f.components});
+
+        const std::string text = json ? formatStatsJson(report) : formatStatsTable(report);
+        std::fwrite(text.data(), 1, text.size(), stdout);
+        return report.checks.fatal() ? 1 : 0;
+    } catch (const ImportError& e) {
+        fmt::print(stderr, "tsfsl-stats: error: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "tsfsl-stats: error: {}\n", e.what());
+        return 2;
+    }
+}

@@ -55,19 +55,19 @@ int main(int argc, char** argv) {
         const PolyMesh mesh = readMesh(input, readOptions, &report.source);
         report.readSeconds = secondsSince(t0);
 
+        // The checks compute the mesh geometry; the statistics reuse it.
         t0 = std::chrono::steady_clock::now();
-        report.checks = checkMesh(mesh);
+        MeshGeometry geometry;
+        report.checks = checkMesh(mesh, {}, &geometry);
         report.checkSeconds = secondsSince(t0);
 
         // Statistics need labels in range; a mesh failing the index checks gets the checks only.
         const CheckFinding* range = report.checks.find("indexRange");
         if (range && range->count == 0) {
             t0 = std::chrono::steady_clock::now();
-            const CellFaces cellFaces = buildCellFaces(mesh);
-            const std::vector<FaceGeometry> faceGeom = computeFaceGeometry(mesh);
-            const std::vector<CellGeometry> cellGeom =
-                computeCellGeometry(mesh, cellFaces, faceGeom);
-            report.stats = computeMeshStats(mesh, cellFaces, cellGeom);
+            if (geometry.cells.size() != static_cast<std::size_t>(mesh.nCells))
+                geometry = computeMeshGeometry(mesh); // geometric checks were skipped
+            report.stats = computeMeshStats(mesh, geometry.cellFaces, geometry.cells);
             report.statsSeconds = secondsSince(t0);
         }
         report.patches = mesh.patches;

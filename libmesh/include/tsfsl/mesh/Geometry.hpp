@@ -3,9 +3,13 @@
 //
 //  * Face centre and area vector: triangles about the face's average point (vertex mean);
 //    area = sum of the triangle area vectors, centre = area-magnitude weighted triangle centroids
-//    (OpenFOAM primitiveMeshFaceCentresAndAreas). Triangles are taken as they are.
+//    (OpenFOAM primitiveMeshFaceCentresAndAreas). Triangles are taken as they are. A face whose
+//    fan areas sum below 1e-150 (OpenFOAM's ROOTVSMALL) gets the vertex mean and a zero area.
 //  * Cell centre and volume: pyramids from each face to the mean of the cell's face centres
 //    (OpenFOAM primitiveMeshCellCentresAndVols); a cell with |volume| <= 1e-300 keeps the estimate.
+//    Sums run over a cell's owned faces, then its neighbour faces, each in face order, as
+//    OpenFOAM's loops do: results are bit-identical to OpenFOAM v1912 (checked with postProcess
+//    -func writeCellVolumes / writeCellCentres) and independent of the thread count.
 #pragma once
 
 #include "tsfsl/mesh/PolyMesh.hpp"
@@ -44,6 +48,10 @@ FaceGeometry faceGeometry(std::span<const Vec3> points, std::span<const Label> f
 // All faces (parallel). Requires valid vertex indices (see checkMesh's index check).
 std::vector<FaceGeometry> computeFaceGeometry(const PolyMesh& mesh);
 
+// Centre and volume of one cell from its faces' geometry (a cell without faces: all zero).
+CellGeometry cellGeometry(const PolyMesh& mesh, const CellFaces& cellFaces,
+                          std::span<const FaceGeometry> faceGeom, Label cell);
+
 // All cells (parallel), from the face geometry. Requires valid owner/neighbour labels.
 std::vector<CellGeometry> computeCellGeometry(const PolyMesh& mesh, const CellFaces& cellFaces,
                                               std::span<const FaceGeometry> faceGeom);
@@ -51,6 +59,9 @@ std::vector<CellGeometry> computeCellGeometry(const PolyMesh& mesh, const CellFa
 // Face flatness as checkMesh defines it: |area vector| / sum of the fan-triangle areas; 1 for a
 // planar convex face, smaller the more the face is warped. 1 for a degenerate (zero-area) face.
 double faceFlatness(std::span<const Vec3> points, std::span<const Label> face);
+// The same from the face's already computed geometry (faceGeometry of the same face).
+double faceFlatness(std::span<const Vec3> points, std::span<const Label> face,
+                    const FaceGeometry& geom);
 
 // Largest distance of a face vertex from the plane through the face centre normal to its area
 // vector, divided by sqrt(|area|): a scale-free non-planarity (0 for a planar face).
@@ -61,7 +72,20 @@ double faceNonPlanarity(std::span<const Vec3> points, std::span<const Label> fac
 // Non-planar faces are tested per fan triangle, so a warped face that dents the cell counts.
 bool isCellConvex(const PolyMesh& mesh, const CellFaces& cellFaces, Label cell,
                   double relTol = 1e-6);
+// The same, reusing already computed face geometry (computeFaceGeometry of the same mesh).
+bool isCellConvex(const PolyMesh& mesh, const CellFaces& cellFaces,
+                  std::span<const FaceGeometry> faceGeom, Label cell, double relTol = 1e-6);
 
 BoundingBox boundingBox(std::span<const Vec3> points);
+
+// Everything above, for a whole mesh, computed once and shared by the checks and the statistics.
+struct MeshGeometry {
+    CellFaces cellFaces;
+    std::vector<FaceGeometry> faces;
+    std::vector<CellGeometry> cells;
+};
+
+// Requires labels in range (checkMesh's index checks clean).
+MeshGeometry computeMeshGeometry(const PolyMesh& mesh);
 
 } // namespace tsfsl

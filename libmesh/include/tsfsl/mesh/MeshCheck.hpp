@@ -12,15 +12,40 @@
 //   unusedPoints      point  warning  points no face uses
 //   fewFaceCells      cell   fatal    cells with fewer than 4 faces
 //   openCells         cell   warning  |sum of outward area vectors| > openCellTol * sum |area|
-//   inconsistentOrientation  face  warning  faces whose edges run the same way as a neighbouring
-//                                     face's of the same cell (oriented out of the cell)
+//   inconsistentOrientation  face  warning  faces whose edges run the same way as another face's of
+//                                     the same cell, both oriented out of it
 //   negativeVolumes   cell   warning  cells with volume <= 0
-//   facePyramids      face   warning  faces whose pyramid to the owner (or neighbour) centre has
-//                                     the wrong sign (checkMesh's "incorrectly oriented faces")
+//   facePyramids      face   warning  pyramids from a face to its owner or neighbour centre with
+//                                     the wrong sign beyond 1e-15 (checkMesh's "incorrectly
+//                                     oriented faces", counted as checkMesh counts them: per
+//                                     pyramid, so an internal face can count twice)
 //   warpedFaces       face   warning  faces with flatness < 0.8 (checkMesh -allGeometry)
-//   concaveCells      cell   warning  cells failing isCellConvex (allowed; later stages cope)
+//   concaveCells      cell   warning  cells where the centre of one face lies on or in front of
+//                                     the plane of another (checkMesh -allGeometry's "concave
+//                                     cells (using face planes)"; allowed, later stages cope)
+//
+// Details:
+//  * indexRange also flags an internal face at or after nInternalFaces, and faces whose CSR
+//    range is unusable (missing from owner/neighbour/faceOffsets, offsets decreasing or past the
+//    end). Faults of the mesh as a whole (list lengths that disagree, faceOffsets[0] != 0,
+//    faceOffsets.back() != faceVertices.size(), nInternalFaces outside [0, nFaces], nCells < 0)
+//    name no face: each adds 1 to the count, without an id, and is spelled out in `description`.
+//  * After any fatal finding the six geometric checks (openCells onwards) are not run and are
+//    marked `skipped`; the other checks always run, ignoring what they cannot read (except for
+//    more points or faces than 32-bit labels address: then nothing after indexRange runs).
+//  * Non-finite coordinates make openCells, negativeVolumes and facePyramids fire (a NaN
+//    never passes as closed, positive or rightly signed).
+//  * inconsistentOrientation counts every face that has a directed edge (face oriented out of
+//    the cell) that another face of the same cell also has: a flipped quad in a hex mesh gives
+//    itself plus its 4 edge neighbours in each of its two cells.
+//  * facePyramids: the pyramid is wrong when dot(area, outward) < -1e-12 |area| |outward|, with
+//    outward = face centre - owner centre (neighbour centre - face centre): a scale-free sign
+//    test that, like checkMesh's -1e-15 volume threshold, lets flat pyramids pass.
+//  * concaveCells follows isCellConvex, fan triangles included, so cells with warped faces
+//    (say a jittered hex mesh) count as concave even where checkMesh's face-centre test passes.
 #pragma once
 
+#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <cstdint>
@@ -62,7 +87,9 @@ struct MeshCheckReport {
 };
 
 // Runs all checks. Never reads out of bounds: geometric checks are skipped (and marked so) when
-// the index checks found labels out of range.
-MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options = {});
+// the index checks found labels out of range. When the geometric checks ran and `geometry` is
+// given, the geometry they computed is moved there, so that callers need not compute it again.
+MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options = {},
+                          MeshGeometry* geometry = nullptr);
 
 } // namespace tsfsl

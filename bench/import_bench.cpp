@@ -6,16 +6,15 @@
 #include "tsfsl/io/OpenFoamReader.hpp"
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
 #include <fmt/core.h>
+#include <fstream>
 #include <sys/resource.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkNew.h>
 #include <vtkOpenFOAMReader.h>
 #include <vtkUnstructuredGrid.h>
-
-#include <chrono>
-#include <filesystem>
-#include <fstream>
 
 namespace {
 
@@ -69,7 +68,8 @@ int main(int argc, char** argv) {
     } else {
         std::tie(cells, points) = readWithVtk(path);
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print("{{\"reader\": \"{}\", \"seconds\": {:.4f}, \"cells\": {}, \"points\": {}, "
                "\"peakRssKiB\": {}}}\n",
                reader, seconds, cells, points, peakRssKiB());

@@ -5,6 +5,7 @@ add_library(tsfsl_converters
   src/FoamTokenizer.cpp
   src/OpenFoamReader.cpp
   src/OpenFoamWriter.cpp
+  src/MeshReader.cpp
 )
 add_library(tsfsl::converters ALIAS tsfsl_converters)
 target_include_directories(tsfsl_converters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -36,15 +36,15 @@ if(TSFSL_OPENFOAM_TESTS)
   target_link_libraries(test_openfoam_conformance PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings)
 
   set(case_root ${CMAKE_CURRENT_BINARY_DIR}/openfoam-cases)
-  # name | make-sample-case.sh arguments
+  # name|make-sample-case.sh arguments, separated by |
   set(conformance_cases
-    "hex-ascii|hex;--size;10"
-    "hex-binary|hex;--size;10;--binary"
-    "hex-gz|hex;--size;6;--gz"
-    "tet-ascii|tet;--size;10"
-    "poly-ascii|poly;--size;12"
-    "poly-binary|poly;--size;12;--binary"
-    "poly-gz|poly;--size;8;--gz")
+    "hex-ascii|hex|--size|10"
+    "hex-binary|hex|--size|10|--binary"
+    "hex-gz|hex|--size|6|--gz"
+    "tet-ascii|tet|--size|10"
+    "poly-ascii|poly|--size|12"
+    "poly-binary|poly|--size|12|--binary"
+    "poly-gz|poly|--size|8|--gz")
   foreach(entry IN LISTS conformance_cases)
     string(REPLACE "|" ";" parts "${entry}")
     list(POP_FRONT parts name)

@@ -131,7 +131,7 @@ TEST(CellShape, GeneralPolyhedron) {
 
 TEST(CellShape, HexWithSplitFaceIsPolyhedron) {
     // Face x=1 split into two quads through new points 8 (1,.5,0) and 9 (1,.5,1); the faces
-    // z=0 and z=1 take the new points as well, so the cell is still closed (checkMesh clean).
+    // z=0 and z=1 take the new points as well, so the cell is still closed.
     std::vector<Vec3> pts = kCubePoints;
     pts.push_back({1, 0.5, 0});
     pts.push_back({1, 0.5, 1});
@@ -143,7 +143,11 @@ TEST(CellShape, HexWithSplitFaceIsPolyhedron) {
                                         {0, 2, 3, 8, 1},
                                         {4, 5, 9, 7, 6}});
     EXPECT_EQ(shapeOf(m), CellShape::Polyhedron);
-    expectClean(m);
+    // The two halves of the split face are coplanar, which checkMesh -allGeometry's face-plane
+    // test (and so concaveCells) counts as "concave or planar"; every other check is clean.
+    const MeshCheckReport r = checkMesh(m);
+    for (const CheckFinding& f : r.findings)
+        EXPECT_EQ(f.count, f.name == "concaveCells" ? 1 : 0) << f.name;
 }
 
 TEST(CellShape, CubeWithVertexMissingFromAFace) {

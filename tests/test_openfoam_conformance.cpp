@@ -9,11 +9,10 @@
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/mesh/MeshStats.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -48,12 +47,17 @@ CheckMeshLog parseCheckMeshLog(const std::filesystem::path& file) {
     std::string line;
     std::smatch m;
     while (std::getline(in, line)) {
-        if (line.starts_with("Mesh stats")) section = Section::Stats;
-        else if (line.starts_with("Overall number of cells")) section = Section::Types;
-        else if (line.find("Breakdown of polyhedra") != std::string::npos) section = Section::Breakdown;
-        else if (line.find("Patch ") != std::string::npos && line.find("Faces") != std::string::npos)
+        if (line.starts_with("Mesh stats"))
+            section = Section::Stats;
+        else if (line.starts_with("Overall number of cells"))
+            section = Section::Types;
+        else if (line.find("Breakdown of polyhedra") != std::string::npos)
+            section = Section::Breakdown;
+        else if (line.find("Patch ") != std::string::npos &&
+                 line.find("Faces") != std::string::npos)
             section = Section::Patches;
-        else if (line.empty() || line.starts_with("Checking")) section = Section::None;
+        else if (line.empty() || line.starts_with("Checking"))
+            section = Section::None;
         else if ((section == Section::Stats || section == Section::Types) &&
                  std::regex_match(line, m, keyValue))
             (section == Section::Stats ? log.meshStats : log.cellTypes)[m[1]] = std::stoll(m[2]);
@@ -96,7 +100,8 @@ TEST_F(OpenFoamConformance, CountsEqualCheckMesh) {
     EXPECT_EQ(stats_.faces, log_.meshStats.at("faces"));
     EXPECT_EQ(stats_.internalFaces, log_.meshStats.at("internal faces"));
     EXPECT_EQ(stats_.cells, log_.meshStats.at("cells"));
-    EXPECT_EQ(static_cast<std::int64_t>(mesh_.patches.size()), log_.meshStats.at("boundary patches"));
+    EXPECT_EQ(static_cast<std::int64_t>(mesh_.patches.size()),
+              log_.meshStats.at("boundary patches"));
 }
 
 TEST_F(OpenFoamConformance, PatchFaceCountsEqualCheckMesh) {
@@ -138,9 +143,9 @@ TEST_F(OpenFoamConformance, FacePyramidFindingsEqualCheckMesh) {
     const tsfsl::CheckFinding* pyr = report.find("facePyramids");
     ASSERT_NE(pyr, nullptr);
     EXPECT_EQ(pyr->count, log_.incorrectlyOrientedFaces);
-    for (const char* clean : {"indexRange", "smallFaces", "repeatedVertices", "duplicateFaces",
-                              "unusedPoints", "fewFaceCells", "openCells",
-                              "inconsistentOrientation", "negativeVolumes"}) {
+    for (const char* clean :
+         {"indexRange", "smallFaces", "repeatedVertices", "duplicateFaces", "unusedPoints",
+          "fewFaceCells", "openCells", "inconsistentOrientation", "negativeVolumes"}) {
         const tsfsl::CheckFinding* f = report.find(clean);
         ASSERT_NE(f, nullptr) << clean;
         EXPECT_EQ(f->count, 0) << clean << ": checkMesh found this mesh clean";

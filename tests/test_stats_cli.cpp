@@ -2,16 +2,15 @@
 // Usage: test_stats_cli TSFSL_STATS_EXE CASE_DIR   (registered by tests/CMakeLists.txt)
 #include "tsfsl/io/OpenFoamReader.hpp"
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 
 namespace {
 
@@ -31,15 +30,16 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 RunResult run(const std::string& args) {
-    const auto errFile = std::filesystem::temp_directory_path() /
-                         ("tsfsl-stats-err-" + std::to_string(::getpid()));
+    const auto errFile =
+        std::filesystem::temp_directory_path() / ("tsfsl-stats-err-" + std::to_string(::getpid()));
     const std::string cmd = "'" + gExe + "' " + args + " 2>'" + errFile.string() + "'";
     RunResult r;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return r;
     std::array<char, 4096> buf{};
     std::size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
+        r.out.append(buf.data(), n);
     const int status = ::pclose(pipe);
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.err = slurp(errFile);
@@ -63,20 +63,23 @@ TEST(StatsCli, JsonAgreesWithTheImporter) {
         EXPECT_EQ(j["patches"][i]["nFaces"].get<long>(), mesh.patches[i].size);
     }
     long typed = 0;
-    for (const auto& [name, n] : j["cellTypes"].items()) typed += n.get<long>();
+    for (const auto& [name, n] : j["cellTypes"].items())
+        typed += n.get<long>();
     EXPECT_EQ(typed, mesh.nCells) << "every cell has exactly one type";
     long poly = 0;
-    for (const auto& [faces, n] : j["polyhedraByFaceCount"].items()) poly += n.get<long>();
+    for (const auto& [faces, n] : j["polyhedraByFaceCount"].items())
+        poly += n.get<long>();
     EXPECT_EQ(poly, j["cellTypes"]["polyhedra"].get<long>());
     EXPECT_LE(j["facesPerCell"]["min"].get<double>(), j["facesPerCell"]["mean"].get<double>());
     EXPECT_LE(j["facesPerCell"]["mean"].get<double>(), j["facesPerCell"]["max"].get<double>());
     EXPECT_GT(j["totalVolume"].get<double>(), 0);
     const std::array<const char*, 12> checkNames = {
-        "indexRange",   "smallFaces",  "repeatedVertices",        "duplicateFaces",
-        "unusedPoints", "fewFaceCells", "openCells",              "inconsistentOrientation",
-        "negativeVolumes", "facePyramids", "warpedFaces",         "concaveCells"};
+        "indexRange",      "smallFaces",   "repeatedVertices", "duplicateFaces",
+        "unusedPoints",    "fewFaceCells", "openCells",        "inconsistentOrientation",
+        "negativeVolumes", "facePyramids", "warpedFaces",      "concaveCells"};
     ASSERT_EQ(j["checks"].size(), checkNames.size());
-    for (std::size_t i = 0; i < checkNames.size(); ++i) EXPECT_EQ(j["checks"][i]["name"], checkNames[i]);
+    for (std::size_t i = 0; i < checkNames.size(); ++i)
+        EXPECT_EQ(j["checks"][i]["name"], checkNames[i]);
     EXPECT_FALSE(j["fatal"].get<bool>());
     EXPECT_GE(j["timeSeconds"]["read"].get<double>(), 0);
 }
@@ -90,7 +93,8 @@ TEST(StatsCli, TableNamesEveryFigure) {
                              "bounding box", "Mesh checks", "facePyramids", "read"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     EXPECT_NE(r.out.find(" " + std::to_string(mesh.nCells) + "\n"), std::string::npos);
-    for (const tsfsl::Patch& p : mesh.patches) EXPECT_NE(r.out.find(p.name), std::string::npos);
+    for (const tsfsl::Patch& p : mesh.patches)
+        EXPECT_NE(r.out.find(p.name), std::string::npos);
 }
 
 TEST(StatsCli, MissingInputExitsWith2AndNamesIt) {
@@ -106,7 +110,8 @@ TEST(StatsCli, BadArgumentsExitWith2) {
 }
 
 TEST(StatsCli, TruncatedFileExitsWith2WithFileAndLine) {
-    const auto dir = std::filesystem::temp_directory_path() / ("tsfsl-cli-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("tsfsl-cli-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir / "constant");
     std::filesystem::copy(gCase / "constant" / "polyMesh", dir / "constant" / "polyMesh",

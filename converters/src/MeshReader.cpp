@@ -8,7 +8,8 @@ namespace tsfsl {
 
 std::string_view formatName(MeshFormat format) {
     switch (format) {
-    case MeshFormat::OpenFoam: return "openfoam";
+    case MeshFormat::OpenFoam:
+        return "openfoam";
     }
     return "unknown";
 }

@@ -26,6 +26,12 @@ inline const Vec3& pointAt(std::span<const Vec3> points, Label v) {
 
 } // namespace
 
+void prefetchFacePoints(const PolyMesh& mesh, Label f, Label end) {
+    if (f >= end) return;
+    for (const Label v : mesh.face(f))
+        __builtin_prefetch(mesh.points.data() + v);
+}
+
 FaceGeometry faceGeometry(std::span<const Vec3> points, std::span<const Label> face) {
     const std::size_t n = face.size();
     if (n == 0) return {};
@@ -65,8 +71,10 @@ std::vector<FaceGeometry> computeFaceGeometry(const PolyMesh& mesh) {
     const std::span<const Vec3> points(mesh.points);
     tbb::parallel_for(
         tbb::blocked_range<Label>(0, mesh.nFaces(), 4096), [&](const tbb::blocked_range<Label>& r) {
-            for (Label f = r.begin(); f != r.end(); ++f)
+            for (Label f = r.begin(); f != r.end(); ++f) {
+                prefetchFacePoints(mesh, f + kPrefetchDistance, r.end());
                 geom[static_cast<std::size_t>(f)] = faceGeometry(points, mesh.face(f));
+            }
         });
     return geom;
 }

@@ -486,16 +486,19 @@ void runGeometricChecks(const PolyMesh& mesh, const MeshCheckOptions& options,
         });
         finish(findings[kFacePyramids], wrong, maxIds);
         findings[kFacePyramids].count = 0;
-        for (const std::uint8_t w : wrong) findings[kFacePyramids].count += w;
+        for (const std::uint8_t w : wrong)
+            findings[kFacePyramids].count += w;
     }
 
     {
         std::vector<std::uint8_t> warped(nFaces, 0);
         tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nFaces(), 4096), [&](const auto& r) {
-            for (Label f = r.begin(); f != r.end(); ++f)
+            for (Label f = r.begin(); f != r.end(); ++f) {
+                prefetchFacePoints(mesh, f + kPrefetchDistance, r.end());
                 warped[static_cast<size_t>(f)] =
                     faceFlatness(points, mesh.face(f), faceGeom[static_cast<size_t>(f)]) <
                     kWarpedFlatness;
+            }
         });
         finish(findings[kWarpedFaces], warped, maxIds);
     }

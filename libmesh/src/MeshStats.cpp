@@ -1,9 +1,8 @@
 #include "tsfsl/mesh/MeshStats.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <limits>
+#include <tbb/parallel_for.h>
 #include <vector>
 
 namespace tsfsl {
@@ -46,7 +45,8 @@ MeshStats computeMeshStats(const PolyMesh& mesh, const CellFaces& cellFaces,
             s.maxVerticesPerFace = std::max(s.maxVerticesPerFace, mesh.faceSize(f));
         }
     }
-    for (const CellGeometry& g : cellGeom) s.totalVolume += g.volume;
+    for (const CellGeometry& g : cellGeom)
+        s.totalVolume += g.volume;
     return s;
 }
 

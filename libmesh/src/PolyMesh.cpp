@@ -14,7 +14,8 @@ CellFaces buildCellFaces(const PolyMesh& mesh) {
         if (inRange(o)) ++cf.offsets[static_cast<std::size_t>(o) + 1];
         if (n != kNoCell && n != o && inRange(n)) ++cf.offsets[static_cast<std::size_t>(n) + 1];
     }
-    for (std::size_t c = 0; c < nCells; ++c) cf.offsets[c + 1] += cf.offsets[c];
+    for (std::size_t c = 0; c < nCells; ++c)
+        cf.offsets[c + 1] += cf.offsets[c];
 
     cf.faces.resize(static_cast<std::size_t>(cf.offsets.back()));
     std::vector<Offset> fill(cf.offsets.begin(), cf.offsets.end() - 1);

@@ -1,27 +1,30 @@
 #include "StatsReport.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-
-#include <algorithm>
 
 namespace tsfsl {
 namespace {
 
-constexpr const char* kShapeKeys[kCellShapeCount] = {"hexahedra", "prisms",     "wedges",
-                                                      "pyramids",  "tetWedges",  "tetrahedra",
-                                                      "polyhedra"};
+constexpr const char* kShapeKeys[kCellShapeCount] = {
+    "hexahedra", "prisms", "wedges", "pyramids", "tetWedges", "tetrahedra", "polyhedra"};
 
-std::string vecText(const Vec3& v) { return fmt::format("({:.6g} {:.6g} {:.6g})", v.x, v.y, v.z); }
+std::string vecText(const Vec3& v) {
+    return fmt::format("({:.6g} {:.6g} {:.6g})", v.x, v.y, v.z);
+}
 
 std::string idList(const CheckFinding& f) {
     std::string s;
-    for (std::size_t i = 0; i < f.firstIds.size(); ++i) s += (i ? " " : "") + std::to_string(f.firstIds[i]);
+    for (std::size_t i = 0; i < f.firstIds.size(); ++i)
+        s += (i ? " " : "") + std::to_string(f.firstIds[i]);
     if (f.count > static_cast<std::int64_t>(f.firstIds.size())) s += " ...";
     return s;
 }
 
-const char* centringName(FieldCentring c) { return c == FieldCentring::Cell ? "cell" : "point"; }
+const char* centringName(FieldCentring c) {
+    return c == FieldCentring::Cell ? "cell" : "point";
+}
 
 } // namespace
 
@@ -30,7 +33,9 @@ std::string formatStatsTable(const StatsReport& r) {
     auto line = [&](std::string_view label, const std::string& value) {
         out += fmt::format("  {:<26} {}\n", label, value);
     };
-    auto count = [&](std::string_view label, std::int64_t n) { line(label, fmt::format("{:>12}", n)); };
+    auto count = [&](std::string_view label, std::int64_t n) {
+        line(label, fmt::format("{:>12}", n));
+    };
 
     out += fmt::format("{} ({}, {})\n\n", r.source.path.string(), formatName(r.source.format),
                        r.source.detail);
@@ -45,18 +50,21 @@ std::string formatStatsTable(const StatsReport& r) {
         count("patches", static_cast<std::int64_t>(r.patches.size()));
         out += "\nCell types (as checkMesh)\n";
         for (int i = 0; i < kCellShapeCount; ++i)
-            count(cellShapeName(static_cast<CellShape>(i)), s.cellShapes[static_cast<std::size_t>(i)]);
+            count(cellShapeName(static_cast<CellShape>(i)),
+                  s.cellShapes[static_cast<std::size_t>(i)]);
         if (!s.polyhedraByFaceCount.empty()) {
             std::string b;
-            for (const auto& [faces, n] : s.polyhedraByFaceCount) b += fmt::format(" {}:{}", faces, n);
+            for (const auto& [faces, n] : s.polyhedraByFaceCount)
+                b += fmt::format(" {}:{}", faces, n);
             line("  polyhedra by faces", b.substr(1));
         }
         out += "\nShape\n";
         line("faces per cell", fmt::format("min {}  mean {:.2f}  max {}", s.minFacesPerCell,
                                            s.meanFacesPerCell, s.maxFacesPerCell));
-        line("vertices per face", fmt::format("min {}  max {}", s.minVerticesPerFace,
-                                              s.maxVerticesPerFace));
-        line("total volume", fmt::format("{:.10g} (length unit of the file, cubed)", s.totalVolume));
+        line("vertices per face",
+             fmt::format("min {}  max {}", s.minVerticesPerFace, s.maxVerticesPerFace));
+        line("total volume",
+             fmt::format("{:.10g} (length unit of the file, cubed)", s.totalVolume));
         line("bounding box", vecText(s.bounds.lo) + " to " + vecText(s.bounds.hi));
         line("  size", vecText(s.bounds.size()));
     } else {
@@ -65,11 +73,13 @@ std::string formatStatsTable(const StatsReport& r) {
 
     if (!r.patches.empty()) {
         std::size_t w = 4;
-        for (const Patch& p : r.patches) w = std::max(w, p.name.size());
-        out += fmt::format("\nPatches\n  {:<{}}  {:<14} {:>10} {:>10}\n", "name", w, "type", "start",
-                           "faces");
         for (const Patch& p : r.patches)
-            out += fmt::format("  {:<{}}  {:<14} {:>10} {:>10}\n", p.name, w, p.type, p.start, p.size);
+            w = std::max(w, p.name.size());
+        out += fmt::format("\nPatches\n  {:<{}}  {:<14} {:>10} {:>10}\n", "name", w, "type",
+                           "start", "faces");
+        for (const Patch& p : r.patches)
+            out +=
+                fmt::format("  {:<{}}  {:<14} {:>10} {:>10}\n", p.name, w, p.type, p.start, p.size);
     }
     if (!r.fields.empty()) {
         out += "\nFields\n";
@@ -114,11 +124,11 @@ std::string formatStatsJson(const StatsReport& r) {
             shapes[kShapeKeys[i]] = s.cellShapes[static_cast<std::size_t>(i)];
         j["cellTypes"] = shapes;
         ordered_json byFaces = ordered_json::object();
-        for (const auto& [faces, n] : s.polyhedraByFaceCount) byFaces[std::to_string(faces)] = n;
+        for (const auto& [faces, n] : s.polyhedraByFaceCount)
+            byFaces[std::to_string(faces)] = n;
         j["polyhedraByFaceCount"] = byFaces;
-        j["facesPerCell"] = {{"min", s.minFacesPerCell},
-                             {"mean", s.meanFacesPerCell},
-                             {"max", s.maxFacesPerCell}};
+        j["facesPerCell"] = {
+            {"min", s.minFacesPerCell}, {"mean", s.meanFacesPerCell}, {"max", s.maxFacesPerCell}};
         j["verticesPerFace"] = {{"min", s.minVerticesPerFace}, {"max", s.maxVerticesPerFace}};
         j["totalVolume"] = s.totalVolume;
         j["boundingBox"] = {{"min", {s.bounds.lo.x, s.bounds.lo.y, s.bounds.lo.z}},
@@ -126,8 +136,8 @@ std::string formatStatsJson(const StatsReport& r) {
     }
     ordered_json patches = ordered_json::array();
     for (const Patch& p : r.patches)
-        patches.push_back({{"name", p.name}, {"type", p.type}, {"startFace", p.start},
-                           {"nFaces", p.size}});
+        patches.push_back(
+            {{"name", p.name}, {"type", p.type}, {"startFace", p.start}, {"nFaces", p.size}});
     j["patches"] = patches;
     ordered_json fields = ordered_json::array();
     for (const FieldInfo& f : r.fields)
@@ -146,8 +156,8 @@ std::string formatStatsJson(const StatsReport& r) {
                           {"firstIds", f.firstIds}});
     j["checks"] = checks;
     j["fatal"] = r.checks.fatal();
-    j["timeSeconds"] = {{"read", r.readSeconds}, {"checks", r.checkSeconds},
-                        {"statistics", r.statsSeconds}};
+    j["timeSeconds"] = {
+        {"read", r.readSeconds}, {"checks", r.checkSeconds}, {"statistics", r.statsSeconds}};
     return j.dump(2) + "\n";
 }
 

@@ -1,9 +1,9 @@
-// tsfsl-stats INPUT [--json]: import a mesh and report what it is made of and what is wrong with it.
+// tsfsl-stats INPUT [--json]: import a mesh and report what it is made of and what is wrong with
+// it.
 //
 // Exit codes: 0 report written; 1 the mesh has fatal check findings (report still written);
 // 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
 #include "StatsReport.hpp"
-
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
@@ -11,11 +11,10 @@
 #include "tsfsl/mesh/MeshStats.hpp"
 
 #include <CLI/CLI.hpp>
-#include <fmt/core.h>
-
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <fmt/core.h>
 
 namespace {
 

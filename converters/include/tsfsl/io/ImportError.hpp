@@ -18,10 +18,12 @@ public:
 
     ImportError(std::filesystem::path file, Where where, std::int64_t position, std::string what);
 
-    static ImportError atLine(const std::filesystem::path& file, std::int64_t line, std::string what) {
+    static ImportError atLine(const std::filesystem::path& file, std::int64_t line,
+                              std::string what) {
         return {file, Where::Line, line, std::move(what)};
     }
-    static ImportError atByte(const std::filesystem::path& file, std::int64_t offset, std::string what) {
+    static ImportError atByte(const std::filesystem::path& file, std::int64_t offset,
+                              std::string what) {
         return {file, Where::Byte, offset, std::move(what)};
     }
     static ImportError inFile(const std::filesystem::path& file, std::string what) {

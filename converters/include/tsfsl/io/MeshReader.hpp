@@ -13,7 +13,7 @@ namespace tsfsl {
 
 enum class MeshFormat : std::uint8_t { OpenFoam };
 
-std::string_view formatName(MeshFormat format);           // "openfoam"
+std::string_view formatName(MeshFormat format); // "openfoam"
 std::optional<MeshFormat> parseFormatName(std::string_view name);
 
 struct MeshReadOptions {

@@ -2,6 +2,14 @@
 // directory), ASCII or binary with 32- or 64-bit labels and 32- or 64-bit scalars, optionally
 // gzip-compressed, as OpenFOAM's own writers lay the files out. The mesh is written in the order
 // it has (it must already follow PolyMesh's conventions). Each file is written atomically.
+//
+// Also written: system/{controlDict,fvSchemes,fvSolution} (just enough for OpenFOAM utilities to
+// run on the case) and, if `time` is set, each cell-centred scalar or vector field as a
+// volScalarField / volVectorField with a `calculated` boundaryField (point fields are skipped).
+// Patch types other than patch, wall, empty, symmetry, symmetryPlane and wedge are written as
+// `type patch; physicalType <type>;`, since OpenFOAM refuses types it does not know.
+// Throws std::invalid_argument for a mesh or options it cannot write (inconsistent sizes, names
+// that are not OpenFOAM words) and std::system_error for I/O failures.
 #pragma once
 
 #include "tsfsl/mesh/PolyMesh.hpp"
@@ -13,12 +21,14 @@ namespace tsfsl {
 
 struct OpenFoamWriteOptions {
     bool binary = false;
-    int labelBits = 32;  // 32 or 64
-    int scalarBits = 64; // 32 or 64
-    bool compress = false; // write NAME.gz files
+    int labelBits = 32;       // 32 or 64
+    int scalarBits = 64;      // 32 or 64
+    bool compress = false;    // write NAME.gz files
     bool compactFaces = true; // binary faces as faceCompactList (as OpenFOAM does); else faceList
-    std::string time = "0";   // time directory for the fields ("" = write no fields)
-    int precision = 17;       // ASCII significant digits
+    bool compactAsciiFaces = false; // ASCII faces as faceCompactList too (OpenFOAM: faceList)
+    std::string time = "0";         // time directory for the fields ("" = write no fields)
+    int precision = 17; // ASCII significant digits (17 round-trips doubles; <= 0: shortest
+                        // round-trip form; 32-bit scalars use at most 9)
 };
 
 void writeOpenFoam(const PolyMesh& mesh, const std::filesystem::path& caseDir,

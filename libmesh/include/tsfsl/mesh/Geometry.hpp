@@ -42,6 +42,13 @@ struct BoundingBox {
     [[nodiscard]] double diagonal() const { return norm(size()); }
 };
 
+// Solver-written meshes number points so that a face's points lie far apart in memory
+// (polyDualMesh: anywhere in the array), so loops over faces are bound by memory latency.
+// Prefetching the points of the face kPrefetchDistance ahead halves their time.
+inline constexpr Label kPrefetchDistance = 8;
+// Prefetches the points of face `f` if f < end (a hint: no effect on results).
+void prefetchFacePoints(const PolyMesh& mesh, Label f, Label end);
+
 // Face centre and area vector of one face (vertex indices must be valid for `points`).
 FaceGeometry faceGeometry(std::span<const Vec3> points, std::span<const Label> face);
 

@@ -61,13 +61,13 @@ struct CheckFinding {
     std::string description; // for people, e.g. "open cells (sum of outward area vectors != 0)"
     std::string entity;      // "face", "cell" or "point": what the ids refer to
     CheckSeverity severity = CheckSeverity::Warning;
-    std::int64_t count = 0;              // offending entities
-    std::vector<std::int64_t> firstIds;  // at most MeshCheckOptions::maxReportedIds, ascending
-    bool skipped = false;                // not run because an earlier fatal finding forbids it
+    std::int64_t count = 0;             // offending entities
+    std::vector<std::int64_t> firstIds; // at most MeshCheckOptions::maxReportedIds, ascending
+    bool skipped = false;               // not run because an earlier fatal finding forbids it
 };
 
 struct MeshCheckOptions {
-    double openCellTol = 1e-6;  // |sum of outward area vectors| / sum of |area| (checkMesh: 1e-6)
+    double openCellTol = 1e-6; // |sum of outward area vectors| / sum of |area| (checkMesh: 1e-6)
     std::size_t maxReportedIds = 10;
 };
 

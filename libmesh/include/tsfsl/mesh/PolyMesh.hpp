@@ -78,7 +78,9 @@ struct PolyMesh {
         return static_cast<Label>(faceOffsets[static_cast<std::size_t>(f) + 1] -
                                   faceOffsets[static_cast<std::size_t>(f)]);
     }
-    [[nodiscard]] bool isInternal(Label f) const { return neighbour[static_cast<std::size_t>(f)] != kNoCell; }
+    [[nodiscard]] bool isInternal(Label f) const {
+        return neighbour[static_cast<std::size_t>(f)] != kNoCell;
+    }
 
     [[nodiscard]] const Field* findField(std::string_view name) const {
         for (const Field& fl : fields)

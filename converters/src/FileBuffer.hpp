@@ -1,0 +1,61 @@
+// FileBuffer: the whole content of one input file in memory, read in one go.
+//
+// Plain files are memory-mapped read-only (no copy); `NAME.gz` is stream-inflated with zlib into a
+// heap buffer that grows as needed, bounded by the machine's physical memory so a corrupt or
+// hostile archive fails with an ImportError instead of exhausting memory.
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string_view>
+
+namespace tsfsl::detail {
+
+class FileBuffer {
+public:
+    FileBuffer() = default;
+    FileBuffer(const FileBuffer&) = delete;
+    FileBuffer& operator=(const FileBuffer&) = delete;
+    FileBuffer(FileBuffer&& o) noexcept;
+    FileBuffer& operator=(FileBuffer&& o) noexcept;
+    ~FileBuffer();
+
+    // Reads `path` if it exists, else `path.gz`, else returns nullopt. `maxBytes` limits how much
+    // is read (for sniffing a header); the default reads everything. Throws ImportError when the
+    // file exists but cannot be read or decompressed.
+    static std::optional<FileBuffer> open(const std::filesystem::path& path,
+                                          std::size_t maxBytes = kAll);
+    // Like open(), but a missing file is an ImportError naming `path`.
+    static FileBuffer require(const std::filesystem::path& path);
+
+    // The file actually read (`path` or `path.gz`).
+    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+    [[nodiscard]] bool compressed() const { return compressed_; }
+    [[nodiscard]] const char* data() const { return data_; }
+    [[nodiscard]] std::size_t size() const { return size_; }
+    [[nodiscard]] std::string_view view() const { return {data_, size_}; }
+    // True when `maxBytes` cut the content short.
+    [[nodiscard]] bool truncated() const { return truncated_; }
+
+    // Tells the kernel the bytes before `offset` will not be read again, so their pages can leave
+    // this process's resident set while the rest is parsed (mapped files only; no-op otherwise).
+    void release(std::size_t offset);
+
+    static constexpr std::size_t kAll = static_cast<std::size_t>(-1);
+
+private:
+    void reset() noexcept;
+
+    std::filesystem::path path_;
+    const char* data_ = nullptr;
+    std::size_t size_ = 0;
+    void* mapped_ = nullptr; // mmap base, when mapped
+    std::size_t mappedLen_ = 0;
+    char* heap_ = nullptr;     // malloc'd buffer, when read or inflated
+    std::size_t released_ = 0; // bytes already handed back by release()
+    bool compressed_ = false;
+    bool truncated_ = false;
+};
+
+} // namespace tsfsl::detail

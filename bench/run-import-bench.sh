@@ -11,8 +11,9 @@ runs=5
 if [ "${1:-}" = -n ]; then runs=$2; shift 2; fi
 [ $# -gt 0 ] || { echo "usage: $0 [-n RUNS] CASE..." >&2; exit 2; }
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bench=$root/build/bench/bench/tsfsl-bench-import
-stats=$root/build/bench/tools/tsfsl-stats/tsfsl-stats
+build=${BUILD:-$root/build/bench}   # the bench preset's build tree
+bench=$build/bench/tsfsl-bench-import
+stats=$build/tools/tsfsl-stats/tsfsl-stats
 [ -x "$bench" ] && [ -x "$stats" ] || { echo "build the bench preset first (see $0)" >&2; exit 2; }
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }

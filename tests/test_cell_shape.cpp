@@ -13,6 +13,9 @@ using namespace tsfsl;
 
 namespace {
 
+// The libmesh tests run every check, -allGeometry ones included.
+const tsfsl::MeshCheckOptions kAllChecks{.allChecks = true};
+
 using FaceList = std::vector<std::vector<Label>>;
 
 PolyMesh singleCell(std::vector<Vec3> points, const FaceList& faces) {
@@ -80,7 +83,7 @@ PolyMesh tetCell() {
 // Every check clean; the tet wedge may be warped (and so concave): its two quads share two
 // edges, so they cannot both be planar.
 void expectClean(const PolyMesh& m, bool warpAllowed = false) {
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     for (const CheckFinding& f : r.findings) {
         EXPECT_FALSE(f.skipped) << f.name;
         if (warpAllowed && (f.name == "concaveCells" || f.name == "warpedFaces")) continue;
@@ -145,7 +148,7 @@ TEST(CellShape, HexWithSplitFaceIsPolyhedron) {
     EXPECT_EQ(shapeOf(m), CellShape::Polyhedron);
     // The two halves of the split face are coplanar, which checkMesh -allGeometry's face-plane
     // test (and so concaveCells) counts as "concave or planar"; every other check is clean.
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     for (const CheckFinding& f : r.findings)
         EXPECT_EQ(f.count, f.name == "concaveCells" ? 1 : 0) << f.name;
 }
@@ -157,7 +160,7 @@ TEST(CellShape, CubeWithVertexMissingFromAFace) {
     faces[5] = {4, 5, 6};
     const PolyMesh m = singleCell(kCubePoints, faces);
     EXPECT_EQ(shapeOf(m), CellShape::Polyhedron);
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(r.find("openCells")->count, 1);
 }
 

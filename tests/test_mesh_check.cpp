@@ -19,6 +19,9 @@ using namespace tsfsl;
 
 namespace {
 
+// The libmesh tests run every check, -allGeometry ones included.
+const tsfsl::MeshCheckOptions kAllChecks{.allChecks = true};
+
 using Ids = std::vector<std::int64_t>;
 using Faces = std::vector<std::vector<Label>>;
 
@@ -137,7 +140,7 @@ bool indicesValid(const PolyMesh& m) {
 } // namespace
 
 TEST(MeshCheck, CleanBoxReportsEveryCheckInOrder) {
-    const MeshCheckReport r = checkMesh(box(3, 4, 5));
+    const MeshCheckReport r = checkMesh(box(3, 4, 5), kAllChecks);
     ASSERT_EQ(r.findings.size(), kOrder.size());
     for (std::size_t i = 0; i < kOrder.size(); ++i) {
         const CheckFinding& f = r.findings[i];
@@ -162,7 +165,7 @@ class JitteredBoxCheck : public ::testing::TestWithParam<std::tuple<int, int, in
 
 TEST_P(JitteredBoxCheck, IsClean) {
     const auto [nx, ny, nz, seed] = GetParam();
-    const MeshCheckReport r = checkMesh(box(nx, ny, nz, 0.25, seed));
+    const MeshCheckReport r = checkMesh(box(nx, ny, nz, 0.25, seed), kAllChecks);
     // Mildly jittered hexahedra pass every check, concaveCells (face-centre test, as checkMesh)
     // included, although their warped faces make them non-convex by isCellConvex's vertex test.
     for (const CheckFinding& f : r.findings) {
@@ -181,7 +184,7 @@ TEST(MeshCheck, OutOfRangeVertex) {
     PolyMesh m = box(3, 3, 3);
     const Label f = 17;
     m.faceVertices[static_cast<std::size_t>(m.faceOffsets[f]) + 2] = m.nPoints();
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"indexRange"});
     EXPECT_EQ(idsOf(r, "indexRange"), Ids{f});
     EXPECT_TRUE(r.fatal());
@@ -189,7 +192,7 @@ TEST(MeshCheck, OutOfRangeVertex) {
 
     PolyMesh neg = box(3, 3, 3);
     neg.faceVertices[static_cast<std::size_t>(neg.faceOffsets[40])] = -7;
-    const MeshCheckReport rn = checkMesh(neg);
+    const MeshCheckReport rn = checkMesh(neg, kAllChecks);
     EXPECT_EQ(firing(rn), std::set<std::string>{"indexRange"});
     EXPECT_EQ(idsOf(rn, "indexRange"), Ids{40});
 }
@@ -200,7 +203,7 @@ TEST(MeshCheck, BadOwnerAndNeighbourLabels) {
     {
         PolyMesh m = good;
         m.owner[static_cast<std::size_t>(boundary)] = -1;
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         EXPECT_EQ(firing(r), std::set<std::string>{"indexRange"});
         EXPECT_EQ(idsOf(r, "indexRange"), Ids{boundary});
         expectGeometrySkipped(r, true);
@@ -208,7 +211,7 @@ TEST(MeshCheck, BadOwnerAndNeighbourLabels) {
     {
         PolyMesh m = good;
         m.neighbour[30] = m.nCells;
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         EXPECT_EQ(firing(r), std::set<std::string>{"indexRange"});
         EXPECT_EQ(idsOf(r, "indexRange"), Ids{30});
     }
@@ -216,7 +219,7 @@ TEST(MeshCheck, BadOwnerAndNeighbourLabels) {
         // owner == neighbour: the face counts once for its cell; that cell still has 5 faces.
         PolyMesh m = good;
         m.neighbour[12] = m.owner[12];
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         EXPECT_EQ(firing(r), std::set<std::string>{"indexRange"});
         EXPECT_EQ(idsOf(r, "indexRange"), Ids{12});
     }
@@ -225,7 +228,7 @@ TEST(MeshCheck, BadOwnerAndNeighbourLabels) {
         PolyMesh m = good;
         m.neighbour[3] = kNoCell;
         m.neighbour[static_cast<std::size_t>(boundary)] = 0;
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         EXPECT_EQ(firing(r), std::set<std::string>{"indexRange"});
         EXPECT_EQ(idsOf(r, "indexRange"), (Ids{3, boundary}));
     }
@@ -236,7 +239,7 @@ TEST(MeshCheck, FaceWithTwoVertices) {
     const Label f = 20;
     const std::span<const Label> fv = m.face(f);
     setFace(m, f, {fv[0], fv[1]});
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"smallFaces"});
     EXPECT_EQ(idsOf(r, "smallFaces"), Ids{f});
     EXPECT_TRUE(r.fatal());
@@ -249,7 +252,7 @@ TEST(MeshCheck, RepeatedVertex) {
     const Label f = 9;
     const std::vector<Label> fv(m.face(f).begin(), m.face(f).end());
     setFace(m, f, {fv[0], fv[1], fv[1], fv[2], fv[3]});
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"repeatedVertices"});
     EXPECT_EQ(idsOf(r, "repeatedVertices"), Ids{f});
     EXPECT_FALSE(r.fatal());
@@ -266,7 +269,7 @@ TEST(MeshCheck, DuplicateFaceFromABaffle) {
     removeFace(m, f);
     appendBoundaryFace(m, fv, own);
     appendBoundaryFace(m, {fv[0], fv[3], fv[2], fv[1]}, nei);
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"duplicateFaces"});
     EXPECT_EQ(idsOf(r, "duplicateFaces"), Ids{m.nFaces() - 1});
 }
@@ -296,7 +299,7 @@ TEST(MeshCheck, DuplicateFacesOnACrowdedVertex) {
     setFaces(m, faces);
     m.patches.back().size += 42;
     m.nCells += 1;
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(r.find("duplicateFaces")->count, 3);
     EXPECT_EQ(idsOf(r, "duplicateFaces"), (Ids{first, first + 1, first + 2}));
 }
@@ -304,7 +307,7 @@ TEST(MeshCheck, DuplicateFacesOnACrowdedVertex) {
 TEST(MeshCheck, UnusedPoint) {
     PolyMesh m = box(3, 3, 3);
     m.points.push_back({5, 5, 5});
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"unusedPoints"});
     EXPECT_EQ(idsOf(r, "unusedPoints"), Ids{m.nPoints() - 1});
 }
@@ -318,7 +321,7 @@ TEST(MeshCheck, CellWithThreeFaces) {
     appendBoundaryFace(m, {b, b + 2, b + 1}, cell);
     appendBoundaryFace(m, {b, b + 1, b + 3}, cell);
     appendBoundaryFace(m, {b, b + 3, b + 2}, cell);
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"fewFaceCells"});
     EXPECT_EQ(idsOf(r, "fewFaceCells"), Ids{cell});
     EXPECT_TRUE(r.fatal());
@@ -334,7 +337,7 @@ TEST(MeshCheck, FlippedInternalFace) {
     ASSERT_GE(f, 0);
     const std::vector<Label> fv(m.face(f).begin(), m.face(f).end());
     setFace(m, f, {fv[3], fv[2], fv[1], fv[0]});
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), (std::set<std::string>{"openCells", "inconsistentOrientation",
                                                 "facePyramids", "concaveCells"}));
     EXPECT_EQ(idsOf(r, "facePyramids"), Ids{f});
@@ -354,7 +357,7 @@ TEST(MeshCheck, InvertedCell) {
     PolyMesh m = box(3, 1, 1);
     for (Vec3& p : m.points)
         if (std::abs(p.x - 2.0 / 3.0) < 1e-12) p.x = 1.0 / 6.0;
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r),
               (std::set<std::string>{"negativeVolumes", "facePyramids", "concaveCells"}));
     EXPECT_EQ(idsOf(r, "negativeVolumes"), Ids{1});
@@ -373,7 +376,7 @@ TEST(MeshCheck, OpenCellByRemovingAFace) {
     const Label f = m.patches[2].start + 4; // a yMin face
     const Label own = m.owner[static_cast<std::size_t>(f)];
     removeFace(m, f);
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(firing(r), std::set<std::string>{"openCells"});
     EXPECT_EQ(idsOf(r, "openCells"), Ids{own});
 }
@@ -384,7 +387,7 @@ TEST(MeshCheck, WarpedFace) {
     PolyMesh m = box(1, 1, 1);
     m.points[0].z = -1.5;
     m.points[3].z = -1.5;
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(idsOf(r, "warpedFaces"), Ids{4});
     EXPECT_NEAR(faceFlatness(m.points, m.face(4)), 0.5547001962252291, 1e-12);
     for (const char* name :
@@ -396,7 +399,7 @@ TEST(MeshCheck, NonFiniteCoordinatesAreNotClean) {
     // The centre point of a 2x2x2 box (x fastest: 1 + 3 (1 + 3)) is a vertex of all 8 cells.
     PolyMesh m = box(2, 2, 2);
     m.points[13].y = std::nan("");
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(r.find("negativeVolumes")->count, 8);
     EXPECT_EQ(r.find("openCells")->count, 8);
     EXPECT_GT(r.find("facePyramids")->count, 0);
@@ -408,7 +411,7 @@ TEST(MeshCheck, ReportedIdsAreCappedAndAscending) {
     const Label first = m.nPoints();
     for (int i = 0; i < 25; ++i)
         m.points.push_back({10.0 + i, 0, 0});
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     EXPECT_EQ(r.find("unusedPoints")->count, 25);
     Ids expected;
     for (Label i = 0; i < 10; ++i)
@@ -423,7 +426,7 @@ TEST(MeshCheck, OpenCellToleranceIsAnOption) {
     // Moving a point moves every face on it: a cell is closed by topology, whatever the warp.
     PolyMesh m = box(1, 1, 1);
     m.points[7] = {1.2, 0.9, 1.3};
-    EXPECT_EQ(checkMesh(m).find("openCells")->count, 0);
+    EXPECT_EQ(checkMesh(m, kAllChecks).find("openCells")->count, 0);
     // Vertex 7 dropped from one of its faces: the missing triangle leaves |sum| = 1/2 against
     // sum |area| = 5.5, open by default but not at a tolerance of 0.5.
     const PolyMesh cube = box(1, 1, 1);
@@ -436,7 +439,7 @@ TEST(MeshCheck, OpenCellToleranceIsAnOption) {
         setFace(open, f, fv);
         break;
     }
-    EXPECT_EQ(checkMesh(open).find("openCells")->count, 1);
+    EXPECT_EQ(checkMesh(open, kAllChecks).find("openCells")->count, 1);
     MeshCheckOptions loose;
     loose.openCellTol = 0.5;
     EXPECT_EQ(checkMesh(open, loose).find("openCells")->count, 0);
@@ -474,7 +477,7 @@ TEST(MeshCheckHostile, HandMadeBreakages) {
     add("owner huge", [](PolyMesh& m) { m.owner[1] = std::numeric_limits<Label>::max(); });
 
     for (const auto& [what, m] : cases) {
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         ASSERT_EQ(r.findings.size(), kOrder.size()) << what;
         for (std::size_t i = 0; i < kOrder.size(); ++i)
             EXPECT_EQ(r.findings[i].name, kOrder[i]);
@@ -491,12 +494,12 @@ TEST(MeshCheckHostile, HandMadeBreakages) {
     // A huge nCells is counted without a per-cell allocation: all but the 8 real cells are empty.
     const auto hugeCase = std::find_if(cases.begin(), cases.end(),
                                        [](const auto& c) { return c.first == "nCells huge"; });
-    const MeshCheckReport huge = checkMesh(hugeCase->second);
+    const MeshCheckReport huge = checkMesh(hugeCase->second, kAllChecks);
     EXPECT_EQ(huge.find("indexRange")->count, 0);
     EXPECT_EQ(huge.find("fewFaceCells")->count, std::numeric_limits<Label>::max() - 8);
     EXPECT_EQ(idsOf(huge, "fewFaceCells"), (Ids{8, 9, 10, 11, 12, 13, 14, 15, 16, 17}));
     // The empty mesh is valid and clean.
-    const MeshCheckReport empty = checkMesh(PolyMesh{});
+    const MeshCheckReport empty = checkMesh(PolyMesh{}, kAllChecks);
     EXPECT_TRUE(firing(empty).empty());
     expectGeometrySkipped(empty, false);
 }
@@ -613,7 +616,7 @@ TEST(MeshCheckHostile, RandomCorruptionNeverCrashes) {
                 break;
             }
         }
-        const MeshCheckReport r = checkMesh(m);
+        const MeshCheckReport r = checkMesh(m, kAllChecks);
         ASSERT_EQ(r.findings.size(), kOrder.size());
         EXPECT_EQ(r.find("indexRange")->count == 0, indicesValid(m)) << "iteration " << iter;
         const bool fatal = r.fatal();
@@ -624,3 +627,23 @@ TEST(MeshCheckHostile, RandomCorruptionNeverCrashes) {
         }
     }
 }
+
+namespace {
+
+TEST(MeshCheckOptions, AllGeometryChecksOnlyOnRequest) {
+    // A flipped internal face makes its cells concave; by default the two -allGeometry checks
+    // are skipped (and say so), with allChecks they run.
+    tsfsl::PolyMesh m = tsfsl::makeHexBox({.nx = 3, .ny = 3, .nz = 3});
+    const auto fv = m.faceVertices.begin() + m.faceOffsets[0];
+    std::reverse(fv, m.faceVertices.begin() + m.faceOffsets[1]);
+    const tsfsl::MeshCheckReport quick = tsfsl::checkMesh(m);
+    EXPECT_TRUE(quick.find("warpedFaces")->skipped);
+    EXPECT_TRUE(quick.find("concaveCells")->skipped);
+    EXPECT_EQ(quick.find("concaveCells")->count, 0);
+    EXPECT_GT(quick.find("inconsistentOrientation")->count, 0);
+    const tsfsl::MeshCheckReport all = tsfsl::checkMesh(m, kAllChecks);
+    EXPECT_FALSE(all.find("concaveCells")->skipped);
+    EXPECT_GT(all.find("concaveCells")->count, 0);
+}
+
+} // namespace

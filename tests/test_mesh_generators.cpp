@@ -14,6 +14,9 @@ using namespace tsfsl;
 
 namespace {
 
+// The libmesh tests run every check, -allGeometry ones included.
+const tsfsl::MeshCheckOptions kAllChecks{.allChecks = true};
+
 HexBoxOptions opts(int nx, int ny, int nz, double jitter = 0, std::uint64_t seed = 1) {
     HexBoxOptions o;
     o.nx = nx, o.ny = ny, o.nz = nz, o.jitter = jitter, o.seed = seed;
@@ -205,7 +208,7 @@ TEST_P(HexBoxProperty, ValidHexMesh) {
     EXPECT_EQ(shapes[static_cast<std::size_t>(CellShape::Hexahedron)], m.nCells);
     for (Label c = 0; c < m.nCells; ++c)
         EXPECT_EQ(cf.count(c), 6);
-    const MeshCheckReport r = checkMesh(m);
+    const MeshCheckReport r = checkMesh(m, kAllChecks);
     for (const CheckFinding& f : r.findings) {
         // Interior faces of a jittered box are warped, which makes cells non-convex by the
         // fan-triangle definition; a regular box has no concave cells at all.

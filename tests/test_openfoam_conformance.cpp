@@ -14,7 +14,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -33,20 +33,38 @@ struct CheckMeshLog {
     std::int64_t incorrectlyOrientedFaces = 0; // "***Error in face pyramids: N faces ..."
 };
 
+// "    key words:   123" -> ("key words", 123); nullopt for any other line.
+std::optional<std::pair<std::string, std::int64_t>> keyCount(const std::string& line) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos || line.empty() || line[0] != ' ') return std::nullopt;
+    const std::string key =
+        line.substr(line.find_first_not_of(' '), colon - line.find_first_not_of(' '));
+    if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyz ") != std::string::npos)
+        return std::nullopt;
+    std::istringstream rest(line.substr(colon + 1));
+    std::int64_t n;
+    std::string extra;
+    if (!(rest >> n) || (rest >> extra)) return std::nullopt;
+    return std::make_pair(key, n);
+}
+
+// The number after `marker` in `line`, if the marker is there.
+std::optional<double> numberAfter(const std::string& line, std::string_view marker) {
+    const auto at = line.find(marker);
+    if (at == std::string::npos) return std::nullopt;
+    std::istringstream in(line.substr(at + marker.size()));
+    double v;
+    return in >> v ? std::optional<double>(v) : std::nullopt;
+}
+
 CheckMeshLog parseCheckMeshLog(const std::filesystem::path& file) {
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot read " + file.string());
     CheckMeshLog log;
     enum class Section { None, Stats, Types, Breakdown, Patches } section = Section::None;
-    const std::regex keyValue(R"(^\s+([a-z ]+):\s+(\d+)\s*$)");
-    const std::regex twoNumbers(R"(^\s+(\d+)\s+(\d+)\s*$)");
-    const std::regex patchRow(R"(^\s+(\S+)\s+(\d+)\s+(\d+)\s+\S.*$)");
-    const std::regex volume(R"(Total volume = ([-+0-9.eE]+)\.\s)");
-    const std::regex bbox(R"(Overall domain bounding box \(([^)]*)\) \(([^)]*)\))");
-    const std::regex pyramids(R"(\*\*\*Error in face pyramids: (\d+) faces)");
     std::string line;
-    std::smatch m;
     while (std::getline(in, line)) {
+        std::istringstream words(line);
         if (line.starts_with("Mesh stats"))
             section = Section::Stats;
         else if (line.starts_with("Overall number of cells"))
@@ -58,19 +76,28 @@ CheckMeshLog parseCheckMeshLog(const std::filesystem::path& file) {
             section = Section::Patches;
         else if (line.empty() || line.starts_with("Checking"))
             section = Section::None;
-        else if ((section == Section::Stats || section == Section::Types) &&
-                 std::regex_match(line, m, keyValue))
-            (section == Section::Stats ? log.meshStats : log.cellTypes)[m[1]] = std::stoll(m[2]);
-        else if (section == Section::Breakdown && std::regex_match(line, m, twoNumbers))
-            log.polyhedraByFaces[std::stoi(m[1])] = std::stoll(m[2]);
-        else if (section == Section::Patches && std::regex_match(line, m, patchRow))
-            log.patchFaces[m[1]] = std::stoll(m[2]);
-        if (std::regex_search(line, m, volume)) log.totalVolume = std::stod(m[1]);
-        if (std::regex_search(line, m, pyramids)) log.incorrectlyOrientedFaces = std::stoll(m[1]);
-        if (std::regex_search(line, m, bbox)) {
-            std::istringstream lo(m[1]), hi(m[2]);
-            lo >> log.bbLo.x >> log.bbLo.y >> log.bbLo.z;
-            hi >> log.bbHi.x >> log.bbHi.y >> log.bbHi.z;
+        else if (section == Section::Stats || section == Section::Types) {
+            if (const auto kv = keyCount(line))
+                (section == Section::Stats ? log.meshStats : log.cellTypes)[kv->first] = kv->second;
+        } else if (section == Section::Breakdown) {
+            int faces;
+            std::int64_t n;
+            if (words >> faces >> n) log.polyhedraByFaces[faces] = n;
+        } else if (section == Section::Patches) {
+            std::string name;
+            std::int64_t faces, points;
+            if (words >> name >> faces >> points) log.patchFaces[name] = faces;
+        }
+        // "Total volume = 3.0000000000000018.  Cell volumes OK." (the '.' ends the sentence)
+        if (const auto v = numberAfter(line, "Total volume = ")) log.totalVolume = *v;
+        if (const auto n = numberAfter(line, "***Error in face pyramids: "))
+            log.incorrectlyOrientedFaces = static_cast<std::int64_t>(*n);
+        if (const auto at = line.find("Overall domain bounding box ("); at != std::string::npos) {
+            std::string box = line.substr(at + 28);
+            for (char& ch : box)
+                if (ch == '(' || ch == ')') ch = ' ';
+            std::istringstream b(box);
+            b >> log.bbLo.x >> log.bbLo.y >> log.bbLo.z >> log.bbHi.x >> log.bbHi.y >> log.bbHi.z;
         }
     }
     return log;

@@ -9,6 +9,7 @@
 #include "FileBuffer.hpp"
 #include "FoamTokenizer.hpp"
 #include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/mesh/HugePages.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,7 +22,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <sys/mman.h>
 #include <system_error>
 #include <utility>
 #include <vector>
@@ -39,19 +39,6 @@ constexpr std::size_t kReleaseEvery = 1 << 16; // items between FileBuffer::rele
 
 std::string str(std::int64_t v) {
     return std::to_string(v);
-}
-
-// Reserves room for `n` items and asks for transparent huge pages for it before anything touches
-// the memory: the big mesh arrays then take ~500x fewer page faults (each a trap into the kernel,
-// and a costly one on virtual machines) and TLB misses. Only advice: ignored where unsupported.
-template <class T> void reserveLarge(std::vector<T>& v, std::size_t n) {
-    v.reserve(n);
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-    const std::size_t bytes = v.capacity() * sizeof(T);
-    if (bytes < 4 * kHuge) return;
-    const auto b = reinterpret_cast<std::uintptr_t>(v.data());
-    const std::uintptr_t lo = (b + kHuge - 1) & ~(kHuge - 1), hi = (b + bytes) & ~(kHuge - 1);
-    if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 }
 
 // One input file: its bytes, a tokenizer over them and its parsed header.
@@ -460,12 +447,12 @@ void readFaceList(Source& s, const ListStart& ls, std::int64_t nPoints, Faces& f
     const FoamHeader& h = s.hdr;
     const auto n = static_cast<std::size_t>(ls.count);
     const std::string noun = "faces";
-    reserveLarge(f.offsets, n + 1);
+    reserveHugePages(f.offsets, n + 1);
     f.offsets.push_back(0);
     // Binary: each face is its size as text plus at least "()" around its raw labels.
-    reserveLarge(f.vertices,
-                 h.binary ? (tok.remaining() - std::min(tok.remaining(), n * 4)) / h.labelBytes()
-                          : estimateFaceVertices(tok.remaining(), ls.count, nPoints));
+    reserveHugePages(
+        f.vertices, h.binary ? (tok.remaining() - std::min(tok.remaining(), n * 4)) / h.labelBytes()
+                             : estimateFaceVertices(tok.remaining(), ls.count, nPoints));
     if (ls.uniform) tok.failExpected("'(' opening the list of " + str(ls.count) + " faces");
     openList(tok, ls, noun);
     const std::size_t lb = h.labelBytes();
@@ -576,7 +563,7 @@ void readFaceList(Source& s, const ListStart& ls, std::int64_t nPoints, Faces& f
 void readFaceCompactList(Source& s, const ListStart& ls, std::int64_t nPoints, Faces& f) {
     FoamTokenizer& tok = s.tok;
     const auto n = static_cast<std::size_t>(ls.count);
-    reserveLarge(f.offsets, std::max<std::size_t>(n, 1));
+    reserveHugePages(f.offsets, std::max<std::size_t>(n, 1));
     f.offsets.assign(std::max<std::size_t>(n, 1), 0);
     std::int64_t prev = 0;
     bool first = true;
@@ -602,7 +589,7 @@ void readFaceCompactList(Source& s, const ListStart& ls, std::int64_t nPoints, F
         tok.fail(flat.countPos, "the face offsets end at " + str(total) +
                                     " but the face vertex list has " + str(flat.count) +
                                     " labels (expected equal sizes)");
-    reserveLarge(f.vertices, static_cast<std::size_t>(flat.count));
+    reserveHugePages(f.vertices, static_cast<std::size_t>(flat.count));
     f.vertices.resize(static_cast<std::size_t>(flat.count));
     readLabels(
         s, flat, "face vertex labels", "face vertex label", nPoints, f.vertices.data(),
@@ -829,14 +816,14 @@ Field readField(const FieldFile& ff, Label nCells) {
                     if (s.hdr.scalarBits == 32) v = roundToFloat(v);
                 }
                 tok.expectChar(')', "')' closing the uniform vector value (3 components)");
-                reserveLarge(field.values, 3 * n);
+                reserveHugePages(field.values, 3 * n);
                 field.values.resize(3 * n);
                 for (std::size_t i = 0; i < n; ++i)
                     std::copy(c, c + 3, field.values.begin() + static_cast<std::ptrdiff_t>(3 * i));
             } else {
                 double v = tok.readScalar("the uniform scalar value");
                 if (s.hdr.scalarBits == 32) v = roundToFloat(v);
-                reserveLarge(field.values, n);
+                reserveHugePages(field.values, n);
                 field.values.assign(n, v);
             }
         } else if (kind == "nonuniform") {
@@ -856,7 +843,7 @@ Field readField(const FieldFile& ff, Label nCells) {
                 tok.fail(ls.countPos, "internalField has " + str(ls.count) +
                                           " values but the mesh has " + str(nCells) +
                                           " cells (expected one value per cell)");
-            reserveLarge(field.values, static_cast<std::size_t>(field.components) * n);
+            reserveHugePages(field.values, static_cast<std::size_t>(field.components) * n);
             field.values.resize(static_cast<std::size_t>(field.components) * n);
             if (vector) {
                 double* out = field.values.data();
@@ -1038,7 +1025,7 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
         points->buf.size() + faces->buf.size() + owner->buf.size() + neighbour->buf.size();
     std::vector<std::function<void()>> tasks{
         [&] {
-            reserveLarge(mesh.points, static_cast<std::size_t>(nPoints));
+            reserveHugePages(mesh.points, static_cast<std::size_t>(nPoints));
             std::vector<Vec3>& pts = mesh.points;
             readVectors(*points, pointsLs, "points", "point", maxUniformPoints,
                         [&pts](std::size_t, double x, double y, double z) {
@@ -1055,7 +1042,7 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
             faces.reset();
         },
         [&] {
-            reserveLarge(mesh.owner, static_cast<std::size_t>(nFaces));
+            reserveHugePages(mesh.owner, static_cast<std::size_t>(nFaces));
             mesh.owner.resize(static_cast<std::size_t>(nFaces));
             std::int64_t mx = -1;
             readLabels(
@@ -1073,7 +1060,7 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
             maxOwner = mx;
         },
         [&] {
-            reserveLarge(mesh.neighbour, static_cast<std::size_t>(nFaces));
+            reserveHugePages(mesh.neighbour, static_cast<std::size_t>(nFaces));
             mesh.neighbour.assign(static_cast<std::size_t>(nFaces), kNoCell);
             std::int64_t mx = -1;
             readLabels(

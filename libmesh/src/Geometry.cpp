@@ -1,5 +1,7 @@
 #include "tsfsl/mesh/Geometry.hpp"
 
+#include "tsfsl/mesh/HugePages.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -67,7 +69,9 @@ FaceGeometry faceGeometry(std::span<const Vec3> points, std::span<const Label> f
 }
 
 std::vector<FaceGeometry> computeFaceGeometry(const PolyMesh& mesh) {
-    std::vector<FaceGeometry> geom(static_cast<std::size_t>(mesh.nFaces()));
+    std::vector<FaceGeometry> geom;
+    reserveHugePages(geom, static_cast<std::size_t>(mesh.nFaces()));
+    geom.resize(static_cast<std::size_t>(mesh.nFaces()));
     const std::span<const Vec3> points(mesh.points);
     tbb::parallel_for(
         tbb::blocked_range<Label>(0, mesh.nFaces(), 4096), [&](const tbb::blocked_range<Label>& r) {
@@ -116,7 +120,9 @@ CellGeometry cellGeometry(const PolyMesh& mesh, const CellFaces& cellFaces,
 
 std::vector<CellGeometry> computeCellGeometry(const PolyMesh& mesh, const CellFaces& cellFaces,
                                               std::span<const FaceGeometry> faceGeom) {
-    std::vector<CellGeometry> geom(static_cast<std::size_t>(mesh.nCells));
+    std::vector<CellGeometry> geom;
+    reserveHugePages(geom, static_cast<std::size_t>(mesh.nCells));
+    geom.resize(static_cast<std::size_t>(mesh.nCells));
     tbb::parallel_for(
         tbb::blocked_range<Label>(0, mesh.nCells, 1024), [&](const tbb::blocked_range<Label>& r) {
             for (Label c = r.begin(); c != r.end(); ++c)

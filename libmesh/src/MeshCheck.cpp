@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -72,6 +73,13 @@ constexpr double kWarpedFlatness = 0.8;
 // checkMesh's tolerances: SMALL for face pyramid volumes, planarCosAngle for concave cells.
 constexpr double kPyramidVolumeTol = 1e-15;
 constexpr double kPlanarCosAngle = 1e-6;
+
+// Runs `run` and adds its wall time to `finding.seconds`.
+template <typename Run> void timed(CheckFinding& finding, Run&& run) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    finding.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // Counts the set flags and records the first ids (ascending, since the scan is in id order).
 template <typename IsSet> void finish(CheckFinding& finding, size_t n, IsSet isSet, size_t maxIds) {
@@ -228,93 +236,74 @@ void checkRepeatedVertices(const Context& ctx, CheckFinding& finding) {
     finish(finding, bad, ctx.options.maxReportedIds);
 }
 
-// Faces with equal vertex sets share their smallest vertex, so bucketing by it (a counting sort,
-// linear) leaves tiny groups to compare. Nothing per face is kept besides the bucket lists: on
-// big meshes memory traffic, not arithmetic, is what this check costs.
+// Faces with equal vertex sets have equal order-independent hashes (a sum of mixed vertex
+// labels, each distinct vertex once). One pass over the faces (sequential memory) hashes them;
+// a counting sort on the hash's low bits groups them into buckets of about four; only faces with
+// equal full hashes are then compared exactly. Unlike grouping by a shared vertex, nothing but
+// the 8-byte hashes is read out of order.
 void checkDuplicateFaces(const Context& ctx, CheckFinding& finding) {
     const size_t nF = ctx.nFacesAll;
-    const size_t nPoints = ctx.mesh.points.size();
-    const auto minVertex = [&](size_t f) -> Label {
-        if (!(ctx.state[f] & kLabelsValid)) return -1;
-        const std::span<const Label> fv = ctx.faceAt(f);
-        return fv.empty() ? -1 : *std::min_element(fv.begin(), fv.end());
-    };
-
-    // After the fill, bucket p is [p == 0 ? 0 : end[p - 1], end[p]), faces in increasing id.
-    // Label-sized entries suffice: the caller has checked that face counts fit a label.
-    std::vector<Label> end(nPoints + 1, 0);
-    for (size_t f = 0; f < nF; ++f)
-        if (const Label v = minVertex(f); v >= 0) ++end[static_cast<size_t>(v) + 1];
-    for (size_t p = 0; p < nPoints; ++p)
-        end[p + 1] += end[p];
-    std::vector<Label> bucketed(static_cast<size_t>(end[nPoints]));
-    for (size_t f = 0; f < nF; ++f)
-        if (const Label v = minVertex(f); v >= 0)
-            bucketed[static_cast<size_t>(end[static_cast<size_t>(v)]++)] = static_cast<Label>(f);
-
-    std::vector<std::uint8_t> bad(nF, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, nPoints, 1024), [&](const auto& r) {
-        // Scratch reused across the range's buckets: each face's sorted vertex set and hash.
-        std::vector<Label> sets;
-        std::vector<size_t> setStart;
-        std::vector<std::uint64_t> hashes;
-        std::vector<size_t> order;
-        for (size_t p = r.begin(); p != r.end(); ++p) {
-            const auto b = static_cast<size_t>(p == 0 ? 0 : end[p - 1]);
-            const auto e = static_cast<size_t>(end[p]);
-            const size_t m = e - b;
-            if (m < 2) continue;
-            const Label* faces = bucketed.data() + b;
-            sets.clear(), setStart.assign(1, 0), hashes.clear();
-            for (size_t i = 0; i < m; ++i) {
-                const std::span<const Label> fv = ctx.faceAt(static_cast<size_t>(faces[i]));
-                const size_t at = sets.size();
-                sets.resize(at + fv.size());
-                const size_t n = sortedUnique(fv, sets.data() + at);
-                sets.resize(at + n);
-                setStart.push_back(sets.size());
-                std::uint64_t h = mix64(n);
-                for (size_t k = at; k < at + n; ++k)
-                    h = mix64(h ^ static_cast<std::uint32_t>(sets[k]));
-                hashes.push_back(h);
-            }
-            const auto same = [&](size_t i, size_t j) {
-                return hashes[i] == hashes[j] &&
-                       std::equal(sets.begin() + static_cast<std::ptrdiff_t>(setStart[i]),
-                                  sets.begin() + static_cast<std::ptrdiff_t>(setStart[i + 1]),
-                                  sets.begin() + static_cast<std::ptrdiff_t>(setStart[j]),
-                                  sets.begin() + static_cast<std::ptrdiff_t>(setStart[j + 1]));
-            };
-            if (m <= 32) {
-                for (size_t i = 1; i < m; ++i)
-                    for (size_t j = 0; j < i; ++j)
-                        if (same(i, j)) {
-                            bad[static_cast<size_t>(faces[i])] = 1;
-                            break;
-                        }
+    std::vector<std::uint64_t> hash(nF);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nF, 4096), [&](const auto& r) {
+        for (size_t f = r.begin(); f != r.end(); ++f) {
+            if (!(ctx.state[f] & kLabelsValid)) {
+                hash[f] = 0; // not compared: the index check has reported it
                 continue;
             }
-            // A crowded vertex (hostile input, or a huge polygon fan): sort by (hash, id) so that
-            // only faces with equal hashes meet.
-            order.resize(m);
-            for (size_t i = 0; i < m; ++i)
-                order[i] = i;
-            std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-                return hashes[x] != hashes[y] ? hashes[x] < hashes[y] : x < y;
-            });
-            for (size_t i = 0; i < m;) {
-                size_t j = i + 1;
-                while (j < m && hashes[order[j]] == hashes[order[i]])
-                    ++j;
-                for (size_t k = i + 1; k < j; ++k)
-                    for (size_t l = i; l < k; ++l)
-                        if (same(order[k], order[l])) {
-                            bad[static_cast<size_t>(faces[order[k]])] = 1;
-                            break;
-                        }
-                i = j;
+            const std::span<const Label> fv = ctx.faceAt(f);
+            std::uint64_t sum = 0, distinct = 0;
+            if (fv.size() <= 16) {
+                for (size_t i = 0; i < fv.size(); ++i) {
+                    bool seen = false;
+                    for (size_t j = 0; j < i && !seen; ++j)
+                        seen = fv[j] == fv[i];
+                    if (!seen) sum += mix64(static_cast<std::uint32_t>(fv[i])), ++distinct;
+                }
+            } else {
+                SmallBuffer<Label, 64> buf(fv.size());
+                distinct = sortedUnique(fv, buf.data());
+                for (size_t i = 0; i < distinct; ++i)
+                    sum += mix64(static_cast<std::uint32_t>(buf.data()[i]));
             }
+            const std::uint64_t h = mix64(sum ^ mix64(distinct));
+            hash[f] = h == 0 ? 1 : h;
         }
+    });
+
+    // Counting sort of the faces by bucket = low bits of the hash, faces ascending per bucket.
+    size_t nBuckets = 1;
+    while (nBuckets * 4 < nF)
+        nBuckets *= 2;
+    const std::uint64_t mask = nBuckets - 1;
+    std::vector<std::uint32_t> end(nBuckets + 1, 0);
+    for (size_t f = 0; f < nF; ++f)
+        if (hash[f] != 0) ++end[(hash[f] & mask) + 1];
+    for (size_t b = 0; b < nBuckets; ++b)
+        end[b + 1] += end[b];
+    std::vector<std::uint32_t> bucketed(end[nBuckets]);
+    {
+        std::vector<std::uint32_t> fill(end.begin(), end.end() - 1);
+        for (size_t f = 0; f < nF; ++f)
+            if (hash[f] != 0) bucketed[fill[hash[f] & mask]++] = static_cast<std::uint32_t>(f);
+    }
+
+    const auto sameSet = [&](size_t f, size_t g) {
+        const std::span<const Label> a = ctx.faceAt(f), b = ctx.faceAt(g);
+        SmallBuffer<Label, 64> x(a.size()), y(b.size());
+        const size_t nx = sortedUnique(a, x.data()), ny = sortedUnique(b, y.data());
+        return nx == ny && std::equal(x.data(), x.data() + nx, y.data());
+    };
+    std::vector<std::uint8_t> bad(nF, 0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nBuckets, 4096), [&](const auto& r) {
+        for (size_t b = r.begin(); b != r.end(); ++b)
+            for (std::uint32_t i = end[b] + 1; i < end[b + 1]; ++i)
+                for (std::uint32_t j = end[b]; j < i; ++j) {
+                    const size_t f = bucketed[i], g = bucketed[j];
+                    if (hash[f] == hash[g] && sameSet(f, g)) {
+                        bad[f] = 1; // the later face is the duplicate
+                        break;
+                    }
+                }
     });
     finish(finding, bad, ctx.options.maxReportedIds);
 }
@@ -400,15 +389,37 @@ void checkOrientation(const PolyMesh& mesh, const CellFaces& cellFaces, size_t m
             }
         }
     };
+    // The screen runs face by face (sequential memory): a face's signed sum for its stored
+    // orientation, added to its owner's total and subtracted from its neighbour's (reversing a
+    // face reverses every edge). Gathering per cell instead would miss the cache on every face.
+    const auto nFaces = static_cast<size_t>(mesh.nFaces());
+    std::vector<std::uint64_t> faceSum(nFaces);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nFaces, 4096), [&](const auto& r) {
+        for (size_t f = r.begin(); f != r.end(); ++f) {
+            const std::span<const Label> fv = mesh.face(static_cast<Label>(f));
+            std::uint64_t sum = 0; // wraps: arithmetic modulo 2^64
+            for (size_t k = 0; k < fv.size(); ++k) {
+                const Label a = fv[k], b = fv[k + 1 == fv.size() ? 0 : k + 1];
+                if (a == b) continue;
+                const auto lo = static_cast<std::uint32_t>(std::min(a, b));
+                const auto hi = static_cast<std::uint32_t>(std::max(a, b));
+                const std::uint64_t h = mix64((std::uint64_t{lo} << 32) | hi);
+                sum += a < b ? h : 0 - h;
+            }
+            faceSum[f] = sum;
+        }
+    });
+    std::vector<std::uint64_t> cellSum(static_cast<size_t>(mesh.nCells), 0);
+    for (size_t f = 0; f < nFaces; ++f) {
+        cellSum[static_cast<size_t>(mesh.owner[f])] += faceSum[f];
+        if (mesh.neighbour[f] != kNoCell)
+            cellSum[static_cast<size_t>(mesh.neighbour[f])] -= faceSum[f];
+    }
+
     tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nCells, 1024), [&](const auto& r) {
         std::vector<CellEdge> edges;
         for (Label c = r.begin(); c != r.end(); ++c) {
-            std::uint64_t sum = 0; // wraps: arithmetic modulo 2^64
-            forEachEdge(c, [&](const CellEdge& e) {
-                const std::uint64_t h = mix64(e.key);
-                sum += e.dir > 0 ? h : 0 - h;
-            });
-            if (sum == 0) continue;
+            if (cellSum[static_cast<size_t>(c)] == 0) continue;
 
             edges.clear();
             forEachEdge(c, [&](const CellEdge& e) { edges.push_back(e); });
@@ -443,31 +454,60 @@ void runGeometricChecks(const PolyMesh& mesh, const MeshCheckOptions& options,
     const std::vector<CellGeometry>& cellGeom = geometry.cells;
     const size_t maxIds = options.maxReportedIds;
 
-    {
-        std::vector<std::uint8_t> open(nCells, 0);
+    timed(findings[kOpenCells], [&] {
+        // One pass over each cell's faces serves both per-cell tests: gathering a cell's face
+        // geometry misses the cache, testing it once gathered does not.
+        //  * open: |sum of outward area vectors| > openCellTol * sum of |area| (checkMesh);
+        //  * concave (checkMesh -allGeometry's face-plane test): the centre of one face lies on
+        //    or in front of the plane of another, i.e. dot(d, nHat) > -planarCosAngle * |d|,
+        //    evaluated without square roots as below.
+        const bool concaveTest = options.allChecks;
+        std::vector<std::uint8_t> open(nCells, 0), concave(nCells, 0);
         tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nCells, 1024), [&](const auto& r) {
             for (Label c = r.begin(); c != r.end(); ++c) {
+                const std::span<const Label> faces = cellFaces.of(c);
                 Vec3 sum;
                 double sumMag = 0;
-                for (const Label f : cellFaces.of(c)) {
+                for (const Label f : faces) {
                     const Vec3& a = faceGeom[static_cast<size_t>(f)].area;
                     sum += mesh.owner[static_cast<size_t>(f)] == c ? a : -a;
                     sumMag += norm(a);
                 }
                 // Negated so that a NaN (non-finite coordinates) counts as open.
                 open[static_cast<size_t>(c)] = !(norm(sum) <= options.openCellTol * sumMag);
+                if (!concaveTest) continue;
+
+                bool isConcave = false;
+                for (size_t i = 0; i < faces.size() && !isConcave; ++i) {
+                    const FaceGeometry& fi = faceGeom[static_cast<size_t>(faces[i])];
+                    const Vec3 n =
+                        mesh.owner[static_cast<size_t>(faces[i])] == c ? fi.area : -fi.area;
+                    const double tol2 = kPlanarCosAngle * kPlanarCosAngle * dot(n, n);
+                    for (size_t j = 0; j < faces.size(); ++j) {
+                        if (j == i) continue;
+                        const Vec3 d = faceGeom[static_cast<size_t>(faces[j])].centre - fi.centre;
+                        const double dn = dot(d, n);
+                        if (dn >= 0 || dn * dn < tol2 * dot(d, d)) {
+                            isConcave = true;
+                            break;
+                        }
+                    }
+                }
+                concave[static_cast<size_t>(c)] = isConcave;
             }
         });
         finish(findings[kOpenCells], open, maxIds);
-    }
+        if (concaveTest) finish(findings[kConcaveCells], concave, maxIds);
+    });
 
-    checkOrientation(mesh, cellFaces, maxIds, findings[kInconsistentOrientation]);
+    timed(findings[kInconsistentOrientation],
+          [&] { checkOrientation(mesh, cellFaces, maxIds, findings[kInconsistentOrientation]); });
 
     finish(
         findings[kNegativeVolumes], nCells, [&](size_t c) { return !(cellGeom[c].volume > 0); },
         maxIds);
 
-    {
+    timed(findings[kFacePyramids], [&] {
         // checkMesh's rule: the pyramid from the face to the owner centre must have volume
         // below +1e-15, the one to the neighbour centre above -1e-15 (absolute, as OpenFOAM's
         // SMALL), and every wrong pyramid counts, so that our count equals checkMesh's.
@@ -488,49 +528,22 @@ void runGeometricChecks(const PolyMesh& mesh, const MeshCheckOptions& options,
         findings[kFacePyramids].count = 0;
         for (const std::uint8_t w : wrong)
             findings[kFacePyramids].count += w;
-    }
+    });
 
-    {
-        std::vector<std::uint8_t> warped(nFaces, 0);
-        tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nFaces(), 4096), [&](const auto& r) {
-            for (Label f = r.begin(); f != r.end(); ++f) {
-                prefetchFacePoints(mesh, f + kPrefetchDistance, r.end());
-                warped[static_cast<size_t>(f)] =
-                    faceFlatness(points, mesh.face(f), faceGeom[static_cast<size_t>(f)]) <
-                    kWarpedFlatness;
-            }
-        });
-        finish(findings[kWarpedFaces], warped, maxIds);
-    }
-
-    {
-        // checkMesh -allGeometry's test: a cell is concave when the centre of one of its faces
-        // lies on or in front of the plane (centre, outward normal) of another of its faces.
-        // isCellConvex is the stricter vertex test a ray caster needs; this one is comparable.
-        std::vector<std::uint8_t> concave(nCells, 0);
-        tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nCells, 512), [&](const auto& r) {
-            for (Label c = r.begin(); c != r.end(); ++c) {
-                const std::span<const Label> faces = cellFaces.of(c);
-                bool isConcave = false;
-                for (size_t i = 0; i < faces.size() && !isConcave; ++i) {
-                    const FaceGeometry& fi = faceGeom[static_cast<size_t>(faces[i])];
-                    const double magA = norm(fi.area);
-                    Vec3 nHat = fi.area / std::max(magA, 1e-300);
-                    if (mesh.owner[static_cast<size_t>(faces[i])] != c) nHat = -nHat;
-                    for (size_t j = 0; j < faces.size(); ++j) {
-                        if (j == i) continue;
-                        const Vec3 d = faceGeom[static_cast<size_t>(faces[j])].centre - fi.centre;
-                        if (dot(d, nHat) > -kPlanarCosAngle * std::max(norm(d), 1e-300)) {
-                            isConcave = true;
-                            break;
-                        }
+    if (options.allChecks)
+        timed(findings[kWarpedFaces], [&] {
+            std::vector<std::uint8_t> warped(nFaces, 0);
+            tbb::parallel_for(
+                tbb::blocked_range<Label>(0, mesh.nFaces(), 4096), [&](const auto& r) {
+                    for (Label f = r.begin(); f != r.end(); ++f) {
+                        prefetchFacePoints(mesh, f + kPrefetchDistance, r.end());
+                        warped[static_cast<size_t>(f)] =
+                            faceFlatness(points, mesh.face(f), faceGeom[static_cast<size_t>(f)]) <
+                            kWarpedFlatness;
                     }
-                }
-                concave[static_cast<size_t>(c)] = isConcave;
-            }
+                });
+            finish(findings[kWarpedFaces], warped, maxIds);
         });
-        finish(findings[kConcaveCells], concave, maxIds);
-    }
 }
 
 } // namespace
@@ -561,12 +574,13 @@ MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options,
         return report;
     }
 
-    checkIndexRange(ctx, findings[kIndexRange]);
-    checkSmallFaces(ctx, findings[kSmallFaces]);
-    checkRepeatedVertices(ctx, findings[kRepeatedVertices]);
-    checkDuplicateFaces(ctx, findings[kDuplicateFaces]);
-    checkUnusedPoints(ctx, findings[kUnusedPoints]);
-    checkFewFaceCells(ctx, findings[kFewFaceCells]);
+    timed(findings[kIndexRange], [&] { checkIndexRange(ctx, findings[kIndexRange]); });
+    timed(findings[kSmallFaces], [&] { checkSmallFaces(ctx, findings[kSmallFaces]); });
+    timed(findings[kRepeatedVertices],
+          [&] { checkRepeatedVertices(ctx, findings[kRepeatedVertices]); });
+    timed(findings[kDuplicateFaces], [&] { checkDuplicateFaces(ctx, findings[kDuplicateFaces]); });
+    timed(findings[kUnusedPoints], [&] { checkUnusedPoints(ctx, findings[kUnusedPoints]); });
+    timed(findings[kFewFaceCells], [&] { checkFewFaceCells(ctx, findings[kFewFaceCells]); });
 
     // Geometry needs every label in range, faces that span an area and cells that can close.
     if (findings[kIndexRange].count > 0 || findings[kSmallFaces].count > 0 ||
@@ -574,8 +588,12 @@ MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options,
         skipFrom(kOpenCells);
         return report;
     }
+    const auto t0 = std::chrono::steady_clock::now();
     MeshGeometry computed = computeMeshGeometry(mesh);
+    report.geometrySeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     runGeometricChecks(mesh, options, computed, findings);
+    if (!options.allChecks) findings[kWarpedFaces].skipped = findings[kConcaveCells].skipped = true;
     if (geometry) *geometry = std::move(computed);
     return report;
 }

@@ -1,5 +1,7 @@
 #include "tsfsl/mesh/PolyMesh.hpp"
 
+#include "tsfsl/mesh/HugePages.hpp"
+
 namespace tsfsl {
 
 CellFaces buildCellFaces(const PolyMesh& mesh) {
@@ -17,6 +19,7 @@ CellFaces buildCellFaces(const PolyMesh& mesh) {
     for (std::size_t c = 0; c < nCells; ++c)
         cf.offsets[c + 1] += cf.offsets[c];
 
+    reserveHugePages(cf.faces, static_cast<std::size_t>(cf.offsets.back()));
     cf.faces.resize(static_cast<std::size_t>(cf.offsets.back()));
     std::vector<Offset> fill(cf.offsets.begin(), cf.offsets.end() - 1);
     for (Label f = 0; f < mesh.nFaces(); ++f) {

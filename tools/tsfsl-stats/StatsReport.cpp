@@ -17,7 +17,7 @@ std::string vecText(const Vec3& v) {
 std::string idList(const CheckFinding& f) {
     std::string s;
     for (std::size_t i = 0; i < f.firstIds.size(); ++i)
-        s += (i ? " " : "") + std::to_string(f.firstIds[i]);
+        s.append(i ? " " : "").append(std::to_string(f.firstIds[i]));
     if (f.count > static_cast<std::int64_t>(f.firstIds.size())) s += " ...";
     return s;
 }
@@ -88,19 +88,21 @@ std::string formatStatsTable(const StatsReport& r) {
                                f.components == 1 ? "scalar" : "vector");
     }
 
-    out += fmt::format("\nMesh checks\n  {:<24} {:<7} {:<8} {:>10}  {}\n", "check", "of",
-                       "severity", "count", "first ids");
+    out += fmt::format("\nMesh checks\n  {:<24} {:<7} {:<8} {:>10} {:>9}  {}\n", "check", "of",
+                       "severity", "count", "time s", "first ids");
     for (const CheckFinding& f : r.checks.findings) {
         const char* sev = f.severity == CheckSeverity::Fatal ? "fatal" : "warning";
-        out += fmt::format("  {:<24} {:<7} {:<8} {:>10}  {}\n", f.name, f.entity, sev,
-                           f.skipped ? std::string("skipped") : std::to_string(f.count), idList(f));
+        out += fmt::format("  {:<24} {:<7} {:<8} {:>10} {:>9.3f}  {}\n", f.name, f.entity, sev,
+                           f.skipped ? std::string("skipped") : std::to_string(f.count), f.seconds,
+                           idList(f));
     }
     out += r.checks.fatal() ? "  => FATAL: later stages cannot work on this mesh\n"
                             : "  => no fatal findings\n";
 
     out += "\nTime\n";
     line("read", fmt::format("{:10.3f} s", r.readSeconds));
-    line("checks", fmt::format("{:10.3f} s", r.checkSeconds));
+    line("checks",
+         fmt::format("{:10.3f} s (geometry {:.3f} s)", r.checkSeconds, r.checks.geometrySeconds));
     line("statistics", fmt::format("{:10.3f} s", r.statsSeconds));
     return out;
 }
@@ -153,7 +155,8 @@ std::string formatStatsJson(const StatsReport& r) {
                           {"severity", f.severity == CheckSeverity::Fatal ? "fatal" : "warning"},
                           {"skipped", f.skipped},
                           {"count", f.count},
-                          {"firstIds", f.firstIds}});
+                          {"firstIds", f.firstIds},
+                          {"seconds", f.seconds}});
     j["checks"] = checks;
     j["fatal"] = r.checks.fatal();
     j["timeSeconds"] = {

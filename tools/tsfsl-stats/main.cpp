@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
     app.add_option("--time", readOptions.time,
                    "OpenFOAM time directory to read fields from (default: latest; 'none')");
     app.add_option("--field", readOptions.fields, "read only these fields (repeatable)");
+    MeshCheckOptions checkOptions;
+    app.add_flag("--all-checks", checkOptions.allChecks,
+                 "also check warped faces and concave cells (as checkMesh -allGeometry)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -57,7 +60,7 @@ int main(int argc, char** argv) {
         // The checks compute the mesh geometry; the statistics reuse it.
         t0 = std::chrono::steady_clock::now();
         MeshGeometry geometry;
-        report.checks = checkMesh(mesh, {}, &geometry);
+        report.checks = checkMesh(mesh, checkOptions, &geometry);
         report.checkSeconds = secondsSince(t0);
 
         // Statistics need labels in range; a mesh failing the index checks gets the checks only.

@@ -19,10 +19,12 @@
 //                                     the wrong sign beyond 1e-15 (checkMesh's "incorrectly
 //                                     oriented faces", counted as checkMesh counts them: per
 //                                     pyramid, so an internal face can count twice)
-//   warpedFaces       face   warning  faces with flatness < 0.8 (checkMesh -allGeometry)
+//   warpedFaces       face   warning  faces with flatness < 0.8 (checkMesh -allGeometry; only
+//                                     with MeshCheckOptions::allChecks)
 //   concaveCells      cell   warning  cells where the centre of one face lies on or in front of
 //                                     the plane of another (checkMesh -allGeometry's "concave
-//                                     cells (using face planes)"; allowed, later stages cope)
+//                                     cells (using face planes)"; allowed, later stages cope;
+//                                     only with MeshCheckOptions::allChecks)
 //
 // Details:
 //  * indexRange also flags an internal face at or after nInternalFaces, and faces whose CSR
@@ -64,15 +66,20 @@ struct CheckFinding {
     std::int64_t count = 0;             // offending entities
     std::vector<std::int64_t> firstIds; // at most MeshCheckOptions::maxReportedIds, ascending
     bool skipped = false;               // not run because an earlier fatal finding forbids it
+    double seconds = 0; // wall time (checks that share one pass: the pass, on the first)
 };
 
 struct MeshCheckOptions {
     double openCellTol = 1e-6; // |sum of outward area vectors| / sum of |area| (checkMesh: 1e-6)
     std::size_t maxReportedIds = 10;
+    // Also run warpedFaces and concaveCells, the checks checkMesh runs only with -allGeometry
+    // (costly on large meshes; reported as skipped otherwise).
+    bool allChecks = false;
 };
 
 struct MeshCheckReport {
     std::vector<CheckFinding> findings; // every check, in a fixed order, also those with count 0
+    double geometrySeconds = 0;         // computing face and cell geometry for the checks
 
     [[nodiscard]] bool fatal() const {
         for (const CheckFinding& f : findings)

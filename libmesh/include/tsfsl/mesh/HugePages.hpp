@@ -1,0 +1,25 @@
+// reserveHugePages: room for a big array, backed by transparent huge pages where the system has
+// them. The mesh arrays of a large case run to hundreds of MB; taking them in 2 MiB pages cuts
+// the page faults ~500-fold (each a trap into the kernel, and a costly one on virtual machines)
+// and the TLB misses of the random accesses that face and cell loops make. Only advice: ignored
+// where unsupported, and the results never depend on it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <sys/mman.h>
+#include <vector>
+
+namespace tsfsl {
+
+template <class T> void reserveHugePages(std::vector<T>& v, std::size_t n) {
+    v.reserve(n);
+    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+    const std::size_t bytes = v.capacity() * sizeof(T);
+    if (bytes < 4 * kHuge) return;
+    const auto b = reinterpret_cast<std::uintptr_t>(v.data());
+    const std::uintptr_t lo = (b + kHuge - 1) & ~(kHuge - 1), hi = (b + bytes) & ~(kHuge - 1);
+    if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
+
+} // namespace tsfsl

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # setup.sh [--bench]: install every Debian package the build, the tests and the demo need.
 # Idempotent; prints nothing when everything is already installed. --bench adds what the
-# benchmarks need (VTK 9 for the peer readers, Google Benchmark, GNU time).
+# benchmarks need (VTK 9 for the peer readers).
 set -euo pipefail
 
 packages=(
@@ -15,7 +15,7 @@ packages=(
     openfoam tetgen
 )
 if [ "${1:-}" = --bench ]; then
-    packages+=(libbenchmark-dev libvtk9-dev time)
+    packages+=(libvtk9-dev)
 fi
 
 missing=()

@@ -1,3 +1,4 @@
+#include "TestSupport.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
@@ -18,19 +19,7 @@ const tsfsl::MeshCheckOptions kAllChecks{.allChecks = true};
 
 using FaceList = std::vector<std::vector<Label>>;
 
-PolyMesh singleCell(std::vector<Vec3> points, const FaceList& faces) {
-    PolyMesh m;
-    m.points = std::move(points);
-    for (const auto& f : faces) {
-        m.faceVertices.insert(m.faceVertices.end(), f.begin(), f.end());
-        m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
-        m.owner.push_back(0);
-        m.neighbour.push_back(kNoCell);
-    }
-    m.nCells = 1;
-    m.patches.push_back({"walls", "wall", 0, m.nFaces()});
-    return m;
-}
+using test::singleCell;
 
 CellShape shapeOf(const PolyMesh& m, Label cell = 0) {
     return classifyCell(m, buildCellFaces(m), cell);

@@ -1,3 +1,4 @@
+#include "TestSupport.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
 
@@ -17,20 +18,7 @@ void expectVecNear(const Vec3& a, const Vec3& b, double tol) {
     EXPECT_NEAR(a.z, b.z, tol);
 }
 
-// A one-cell mesh whose faces are all boundary faces owned by cell 0, taken as given.
-PolyMesh singleCell(std::vector<Vec3> points, const std::vector<std::vector<Label>>& faces) {
-    PolyMesh m;
-    m.points = std::move(points);
-    for (const auto& f : faces) {
-        m.faceVertices.insert(m.faceVertices.end(), f.begin(), f.end());
-        m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
-        m.owner.push_back(0);
-        m.neighbour.push_back(kNoCell);
-    }
-    m.nCells = 1;
-    m.patches.push_back({"walls", "wall", 0, m.nFaces()});
-    return m;
-}
+using test::singleCell;
 
 // The prism swept by a counter-clockwise xy polygon along `shift`: faces oriented outward.
 PolyMesh extrude(const std::vector<std::pair<double, double>>& ccw, Vec3 shift) {

@@ -2,6 +2,7 @@
 // the line (ASCII) or byte offset (binary) and what was expected, never as a crash, a hang or a
 // huge allocation. Inputs are valid cases written by writeOpenFoam into a directory under the
 // working directory, then damaged.
+#include "TestSupport.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
 #include "tsfsl/io/OpenFoamWriter.hpp"
@@ -47,33 +48,8 @@ void operator delete(void* p, std::size_t) noexcept {
 
 namespace {
 
-class ScratchDir {
-public:
-    ScratchDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = std::string(info->test_suite_name()) + "." + info->name();
-        for (char& c : name)
-            if (c == '/') c = '_';
-        path_ = fs::current_path() / ("tmp-ofbad-" + name + "-" + std::to_string(::getpid()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    [[nodiscard]] const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
-
-void addFace(PolyMesh& m, std::vector<Label> verts, Label own, Label nei) {
-    m.faceVertices.insert(m.faceVertices.end(), verts.begin(), verts.end());
-    m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
-    m.owner.push_back(own);
-    m.neighbour.push_back(nei);
-}
+using test::addFace;
+using test::ScratchDir;
 
 // A 2x2x1 hexahedral box: 18 points, 20 faces (4 internal), 4 cells, six patches, fields T, U.
 PolyMesh smallBox() {
@@ -218,7 +194,7 @@ protected:
     static std::string line(int n) { return ":" + std::to_string(n) + ": "; }
     static std::string byte(std::size_t n) { return ": byte " + std::to_string(n) + ": "; }
 
-    ScratchDir dir_;
+    ScratchDir dir_{"tmp-ofbad"};
 };
 
 // --- missing and truncated files --------------------------------------------------------------

@@ -2,6 +2,7 @@
 // polyhedral mesh with faces of more than 10 vertices, time directory selection, and hand-written
 // files in the less common forms OpenFOAM accepts (comments, multi-line faces, odd whitespace,
 // `N{value}` lists). Inputs are generated into a directory under the working directory.
+#include "TestSupport.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
 #include "tsfsl/io/OpenFoamWriter.hpp"
@@ -24,35 +25,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A scratch directory under the working directory (the build tree when run by ctest), removed at
-// the end of the test.
-class ScratchDir {
-public:
-    ScratchDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = std::string(info->test_suite_name()) + "." + info->name();
-        for (char& c : name)
-            if (c == '/') c = '_';
-        path_ = fs::current_path() / ("tmp-ofreader-" + name + "-" + std::to_string(::getpid()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    [[nodiscard]] const fs::path& path() const { return path_; }
-
-private:
-    fs::path path_;
-};
-
-void addFace(PolyMesh& m, std::vector<Label> verts, Label own, Label nei) {
-    m.faceVertices.insert(m.faceVertices.end(), verts.begin(), verts.end());
-    m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
-    m.owner.push_back(own);
-    m.neighbour.push_back(nei);
-}
+using test::addFace;
+using test::ScratchDir;
 
 void addFields(PolyMesh& m) {
     Field t{"T", FieldCentring::Cell, 1, {}};
@@ -254,7 +228,7 @@ protected:
     }
 
     void check(const PolyMesh& mesh) {
-        ScratchDir dir;
+        ScratchDir dir("tmp-ofreader");
         const OpenFoamWriteOptions o = options();
         writeOpenFoam(mesh, dir.path(), o);
         const fs::path poly = dir.path() / "constant" / "polyMesh";
@@ -310,7 +284,7 @@ INSTANTIATE_TEST_SUITE_P(AllFormats, RoundTrip,
 // --- layout details the reader must cope with -------------------------------------------------
 
 TEST(OpenFoamWriter, AsciiFacesOfMoreThanTenVerticesSpanSeveralLines) {
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(polyStack(), dir.path());
     std::ifstream in(dir.path() / "constant" / "polyMesh" / "faces");
     std::stringstream ss;
@@ -330,7 +304,7 @@ TEST(OpenFoamReader, BinaryEmptyListsAndNoInternalFaces) {
     // A single cell: the neighbour list is empty, written in binary as just its size.
     PolyMesh m = hexBox(1, 1, 1);
     ASSERT_EQ(m.nInternalFaces, 0);
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(m, dir.path(), {.binary = true});
     const PolyMesh read = readOpenFoam(dir.path());
     expectSameTopology(m, read);
@@ -348,7 +322,7 @@ std::string readAll(const fs::path& path) {
 TEST(OpenFoamReader, BinaryDictionariesWithListEntries) {
     // In binary files a `List<T> N(...)` entry that is skipped holds raw bytes (here ')' and ';'
     // among them) for contiguous T, but text for others such as List<word>.
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(hexBox(1, 1, 2), dir.path(), {.binary = true});
     const fs::path poly = dir.path() / "constant" / "polyMesh";
     std::string boundary = readAll(poly / "boundary");
@@ -379,7 +353,7 @@ TEST(OpenFoamReader, BinaryDictionariesWithListEntries) {
 }
 
 TEST(OpenFoamWriter, RefusesNamesOpenFoamCannotRead) {
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     PolyMesh m = hexBox(1, 1, 1);
     // OpenFOAM's tokenizer reads these as a number or punctuation followed by something else.
     for (const char* bad : {"1stWall", "12", "-x", "a;b", "a b", "x{y", "(z"}) {
@@ -415,7 +389,7 @@ protected:
     }
     double firstT(const PolyMesh& m) const { return m.findField("T")->values.at(0); }
 
-    ScratchDir dir_;
+    ScratchDir dir_{"tmp-ofreader"};
     PolyMesh mesh_;
 };
 
@@ -463,7 +437,7 @@ TEST_F(TimeDirs, MissingTimeOrFieldIsAnError) {
 }
 
 TEST(OpenFoamReader, NoTimeDirectoryMeansNoFields) {
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(hexBox(1, 1, 2), dir.path(), {.time = ""});
     OpenFoamCaseInfo info;
     const PolyMesh m = readOpenFoam(dir.path(), {}, &info);
@@ -473,7 +447,7 @@ TEST(OpenFoamReader, NoTimeDirectoryMeansNoFields) {
 }
 
 TEST(OpenFoamReader, PolyMeshOutsideACaseReadsNoFields) {
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(hexBox(1, 1, 2), dir.path() / "case");
     fs::rename(dir.path() / "case" / "constant" / "polyMesh", dir.path() / "loose");
     EXPECT_TRUE(isOpenFoamPath(dir.path() / "loose"));
@@ -484,7 +458,7 @@ TEST(OpenFoamReader, PolyMeshOutsideACaseReadsNoFields) {
 }
 
 TEST(OpenFoamReader, DetectsCaseAndPolyMeshPaths) {
-    ScratchDir dir;
+    ScratchDir dir("tmp-ofreader");
     writeOpenFoam(hexBox(1, 1, 1), dir.path(), {.compress = true});
     EXPECT_TRUE(isOpenFoamPath(dir.path()));
     EXPECT_TRUE(isOpenFoamPath(dir.path() / "constant" / "polyMesh"));
@@ -580,7 +554,7 @@ protected:
                   header("surfaceScalarField", "phi") + dims + "internalField uniform 0;\n");
     }
 
-    ScratchDir dir_;
+    ScratchDir dir_{"tmp-ofreader"};
     std::vector<Vec3> expectedPoints_;
 };
 

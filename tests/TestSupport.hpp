@@ -1,0 +1,60 @@
+// Small helpers shared by the tests: building meshes face by face, and scratch directories.
+#pragma once
+
+#include "tsfsl/mesh/PolyMesh.hpp"
+
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+#include <vector>
+
+namespace tsfsl::test {
+
+// Appends one face to a mesh under construction.
+inline void addFace(PolyMesh& m, const std::vector<Label>& verts, Label own, Label nei) {
+    m.faceVertices.insert(m.faceVertices.end(), verts.begin(), verts.end());
+    m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
+    m.owner.push_back(own);
+    m.neighbour.push_back(nei);
+}
+
+// A one-cell mesh whose faces are all boundary faces owned by cell 0, taken as given.
+inline PolyMesh singleCell(std::vector<Vec3> points, const std::vector<std::vector<Label>>& faces) {
+    PolyMesh m;
+    m.points = std::move(points);
+    for (const auto& f : faces)
+        addFace(m, f, 0, kNoCell);
+    m.nCells = 1;
+    m.patches.push_back({"walls", "wall", 0, m.nFaces()});
+    return m;
+}
+
+// A scratch directory under the working directory (the build tree when run by ctest), named
+// after the running test and removed at its end.
+class ScratchDir {
+public:
+    explicit ScratchDir(const std::string& prefix) {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        std::string name = std::string(info->test_suite_name()) + "." + info->name();
+        for (char& c : name)
+            if (c == '/') c = '_';
+        path_ = std::filesystem::current_path() /
+                (prefix + "-" + name + "-" + std::to_string(::getpid()));
+        std::filesystem::remove_all(path_);
+        std::filesystem::create_directories(path_);
+    }
+    ~ScratchDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    ScratchDir(const ScratchDir&) = delete;
+    ScratchDir& operator=(const ScratchDir&) = delete;
+    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+} // namespace tsfsl::test

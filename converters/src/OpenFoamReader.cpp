@@ -183,6 +183,21 @@ void openList(FoamTokenizer& tok, const ListStart& ls, std::string_view noun) {
         tok.failExpected("'(' opening the list of " + str(ls.count) + " " + std::string(noun));
 }
 
+// A uniform list `N{value}` (OpenFOAM's form for N equal items): its length is checked against
+// what the mesh allows before anything is filled, since it costs the file no bytes.
+void openUniformList(FoamTokenizer& tok, const ListStart& ls, std::string_view noun,
+                     std::int64_t maxUniform) {
+    if (ls.count > maxUniform)
+        tok.fail(ls.countPos, "uniform list of " + str(ls.count) + " " + std::string(noun) +
+                                  " is longer than the mesh allows (at most " + str(maxUniform) +
+                                  ")");
+    tok.expectChar('{', "'{'");
+}
+
+void closeUniformList(FoamTokenizer& tok, std::string_view noun) {
+    tok.expectChar('}', "'}' closing the uniform list of " + std::string(noun));
+}
+
 // Reads the `count` labels of a list whose size was just read into out[0, count). `valid(v)`
 // accepts a value; `describe(i, v)` words the problem with one it rejects.
 template <class T, class Valid, class Describe>
@@ -200,11 +215,7 @@ void readLabels(Source& s, const ListStart& ls, std::string_view noun, std::stri
     };
     const auto n = static_cast<std::size_t>(ls.count);
     if (ls.uniform) {
-        if (ls.count > maxUniform)
-            tok.fail(ls.countPos, "uniform list of " + str(ls.count) + " " + std::string(noun) +
-                                      " is longer than the mesh allows (at most " +
-                                      str(maxUniform) + ")");
-        tok.expectChar('{', "'{'");
+        openUniformList(tok, ls, noun, maxUniform);
         tok.skipSpace();
         const std::size_t at = tok.pos();
         std::int64_t v = 0;
@@ -212,7 +223,7 @@ void readLabels(Source& s, const ListStart& ls, std::string_view noun, std::stri
             tok.failExpected("the value of the uniform list of " + std::string(noun));
         check(v, 0, at);
         std::fill(out, out + n, static_cast<T>(v));
-        tok.expectChar('}', "'}' closing the uniform list of " + std::string(noun));
+        closeUniformList(tok, noun);
         return;
     }
     if (!h.binary) {
@@ -307,15 +318,11 @@ void readVectors(Source& s, const ListStart& ls, std::string_view noun, std::str
         return std::array<double, 3>{x, y, z};
     };
     if (ls.uniform) {
-        if (ls.count > maxUniform)
-            tok.fail(ls.countPos, "uniform list of " + str(ls.count) + " " + std::string(noun) +
-                                      " is longer than the mesh allows (at most " +
-                                      str(maxUniform) + ")");
-        tok.expectChar('{', "'{'");
+        openUniformList(tok, ls, noun, maxUniform);
         const auto v = one(0);
         for (std::size_t i = 0; i < n; ++i)
             store(i, v[0], v[1], v[2]);
-        tok.expectChar('}', "'}' closing the uniform list of " + std::string(noun));
+        closeUniformList(tok, noun);
         return;
     }
     if (!h.binary) {
@@ -366,17 +373,13 @@ void readScalars(Source& s, const ListStart& ls, std::string_view noun, std::str
     const bool single = h.scalarBits == 32;
     const auto n = static_cast<std::size_t>(ls.count);
     if (ls.uniform) {
-        if (ls.count > maxUniform)
-            tok.fail(ls.countPos, "uniform list of " + str(ls.count) + " " + std::string(noun) +
-                                      " is longer than the mesh allows (at most " +
-                                      str(maxUniform) + ")");
-        tok.expectChar('{', "'{'");
+        openUniformList(tok, ls, noun, maxUniform);
         double v = 0;
         if (!tok.tryScalar(v))
             tok.failExpected("the value of the uniform list of " + std::string(noun));
         if (single) v = roundToFloat(v);
         std::fill(out, out + n, v);
-        tok.expectChar('}', "'}' closing the uniform list of " + std::string(noun));
+        closeUniformList(tok, noun);
         return;
     }
     if (!h.binary) {

@@ -4,7 +4,6 @@
 // Exit codes: 0 report written; 1 the mesh has fatal check findings (report still written);
 // 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
 #include "StatsReport.hpp"
-#include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
@@ -79,10 +78,7 @@ int main(int argc, char** argv) {
         const std::string text = json ? formatStatsJson(report) : formatStatsTable(report);
         std::fwrite(text.data(), 1, text.size(), stdout);
         return report.checks.fatal() ? 1 : 0;
-    } catch (const ImportError& e) {
-        fmt::print(stderr, "tsfsl-stats: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
+    } catch (const std::exception& e) { // ImportError (bad input) and anything unexpected
         fmt::print(stderr, "tsfsl-stats: error: {}\n", e.what());
         return 2;
     }

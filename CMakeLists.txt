@@ -29,6 +29,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(FastFloat REQUIRED)
+# CGAL: the constrained triangulation of faces that are not star-shaped about their centroid.
+find_package(CGAL REQUIRED)
 # VTK 9: the VTK importer and the VTU writer go through VTK's own readers and writers; only the
 # modules they need are linked. The benchmarks add VTK's OpenFOAM and Fluent readers (IOGeometry)
 # as peers. (One find_package for all: VTK's config cannot be loaded twice with other modules.)
@@ -38,7 +40,8 @@ if(TSFSL_BUILD_BENCH)
 endif()
 find_package(VTK 9 REQUIRED COMPONENTS ${tsfsl_vtk_modules})
 
-# Dependencies point one way: tools -> converters -> libmesh; formats depends on nothing.
+# Dependencies point one way: tools -> converters -> libmesh -> formats; formats depends on nothing.
+add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
 add_subdirectory(tools)

@@ -9,12 +9,14 @@ add_library(tsfsl_converters
   src/VtkReader.cpp
   src/VtuWriter.cpp
   src/MeshReader.cpp
+  src/TsfslExporter.cpp
 )
 add_library(tsfsl::converters ALIAS tsfsl_converters)
+target_compile_definitions(tsfsl_converters PRIVATE TSFSL_VERSION="${PROJECT_VERSION}")
 target_include_directories(tsfsl_converters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tsfsl_converters
   PUBLIC tsfsl::mesh
-  PRIVATE ZLIB::ZLIB FastFloat::fast_float fmt::fmt TBB::tbb tsfsl_warnings
+  PRIVATE ZLIB::ZLIB FastFloat::fast_float fmt::fmt TBB::tbb nlohmann_json::nlohmann_json tsfsl_warnings
           VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
 vtk_module_autoinit(TARGETS tsfsl_converters
                     MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)

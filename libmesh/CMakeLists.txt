@@ -8,7 +8,12 @@ add_library(tsfsl_mesh
   src/MeshGenerators.cpp
   src/FaceOrdering.cpp
   src/CellFaceMatching.cpp
+  src/FaceTriangulation.cpp
+  src/FaceSequences.cpp
+  src/KdBricking.cpp
+  src/MeshLocality.cpp
+  src/TsfslBuilder.cpp
 )
 add_library(tsfsl::mesh ALIAS tsfsl_mesh)
 target_include_directories(tsfsl_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tsfsl_mesh PUBLIC TBB::tbb PRIVATE tsfsl_warnings)
+target_link_libraries(tsfsl_mesh PUBLIC TBB::tbb tsfsl::format PRIVATE CGAL::CGAL tsfsl_warnings)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # demo.sh: set up, build (Release) and run the main job on a generated sample mesh: an L-shaped
 # prism filled with general polyhedra by TetGen + OpenFOAM's polyDualMesh, exported by OpenFOAM
-# to Fluent, imported from both and reported, and converted to a .vtu for ParaView.
+# to Fluent, imported from both and reported, converted to a .vtu for ParaView, and converted to
+# the bricked TSFSL representation (.tsfsl), whose report tsfsl-stats then prints from the file.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
@@ -14,3 +15,7 @@ sample=build/release/demo/lprism-poly
 "$bin/tsfsl-stats/tsfsl-stats" "$sample" || [ $? -eq 1 ]   # 1: checkMesh-style findings
 "$bin/tsfsl-stats/tsfsl-stats" "$sample/fluentInterface/lprism-poly.msh" || [ $? -eq 1 ]
 "$bin/tsfsl-convert/tsfsl-convert" "$sample" -o "$sample/lprism-poly.vtu"
+"$bin/tsfsl-convert/tsfsl-convert" "$sample" -o "$sample/lprism-poly.tsfsl" --max-brick-cells 2000 \
+    --report "$sample/lprism-poly.tsfsl.json"
+"$bin/tsfsl-stats/tsfsl-stats" "$sample/lprism-poly.tsfsl"
+echo "demo: wrote $sample/lprism-poly.tsfsl (creation report: $sample/lprism-poly.tsfsl.json)"

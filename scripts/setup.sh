@@ -8,9 +8,9 @@ packages=(
     g++ cmake ninja-build
     # libraries
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
-    libvtk9-dev
+    libvtk9-dev libcgal-dev
     # tests
-    libgtest-dev
+    libgtest-dev libxxhash-dev
     # OpenFOAM and TetGen: the demo mesh and the conformance tests are generated with them
     # (openfoam-examples: the tutorial Fluent mesh elbow.msh)
     openfoam openfoam-examples tetgen

@@ -18,6 +18,17 @@ tsfsl_add_test(test_mesh_generators test_mesh_generators.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_face_ordering test_face_ordering.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_cell_face_matching test_cell_face_matching.cpp LIBS tsfsl::mesh)
 
+# formats (xxhash: the reference the hand-written, dependency-free XXH64 is checked against)
+find_library(TSFSL_XXHASH_LIB xxhash REQUIRED)
+tsfsl_add_test(test_format test_format.cpp LIBS tsfsl::format ${TSFSL_XXHASH_LIB})
+tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::format)
+
+# TSFSL core
+tsfsl_add_test(test_face_triangulation test_face_triangulation.cpp LIBS tsfsl::mesh)
+tsfsl_add_test(test_face_sequences test_face_sequences.cpp LIBS tsfsl::mesh)
+tsfsl_add_test(test_kd_bricking test_kd_bricking.cpp LIBS tsfsl::mesh)
+tsfsl_add_test(test_tsfsl_builder test_tsfsl_builder.cpp LIBS tsfsl::mesh)
+
 # converters
 tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_openfoam_bad_input test_openfoam_bad_input.cpp LIBS tsfsl::converters)
@@ -121,6 +132,16 @@ if(TSFSL_OPENFOAM_TESTS)
         set_tests_properties(import.${mode}.${name}.${input} PROPERTIES FIXTURES_REQUIRED import_${name} TIMEOUT 300)
       endforeach()
     endforeach()
+  endforeach()
+  # the TSFSL core on each generated case (TsfslCheck.hpp: sequences, links, orientation,
+  # triangles, closure, round trip), whole and bricked
+  add_executable(test_tsfsl_openfoam test_tsfsl_openfoam.cpp)
+  target_link_libraries(test_tsfsl_openfoam PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings)
+  foreach(entry IN LISTS import_cases)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 name)
+    add_test(NAME tsfsl.openfoam.${name} COMMAND test_tsfsl_openfoam ${import_root}/${name})
+    set_tests_properties(tsfsl.openfoam.${name} PROPERTIES FIXTURES_REQUIRED import_${name} TIMEOUT 600)
   endforeach()
   # the comparisons themselves: blind to renumbering, sensitive to planted faults
   foreach(name poly refined)

@@ -197,6 +197,56 @@ TEST(ConvertCli, BadInputExitsWith2AndUnwritableOutputWith3) {
     EXPECT_EQ(runExe(gConvert, "").exitCode, 2);
 }
 
+TEST(ConvertCli, OpenFoamToTsfslAndStatsReadsIt) {
+    tsfsl::test::ScratchDir dir("tmp-cli");
+    const auto out = dir.path() / "mesh.tsfsl";
+    const auto report = dir.path() / "report.json";
+    RunResult r = runExe(gConvert, quoted(gCase) + " -o " + quoted(out) +
+                                       " --max-brick-cells 200 --report " + quoted(report));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("bricks"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("bytes/tet"), std::string::npos) << r.out;
+    const tsfsl::PolyMesh mesh = tsfsl::readMesh(gCase);
+    const auto rep = nlohmann::json::parse(slurp(report));
+    EXPECT_EQ(rep["cells"].get<long>(), mesh.nCells);
+    EXPECT_EQ(rep["faces"].get<long>(), mesh.nFaces());
+    EXPECT_GT(rep["bricks"].get<long>(), 1);
+    EXPECT_EQ(rep["fileBytes"].get<long>(), static_cast<long>(std::filesystem::file_size(out)));
+
+    // tsfsl-stats reads the file back: the same mesh, the same figures
+    r = run(quoted(out) + " --json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto st = nlohmann::json::parse(r.out);
+    EXPECT_EQ(st["cells"].get<long>(), mesh.nCells);
+    EXPECT_EQ(st["bricks"].get<long>(), rep["bricks"].get<long>());
+    EXPECT_EQ(st["brickCells"].get<long>(), rep["brickCells"].get<long>());
+    EXPECT_EQ(st["equivalentTetrahedra"].get<long>(), rep["equivalentTetrahedra"].get<long>());
+    EXPECT_NEAR(st["bytesPerEquivalentTetrahedron"].get<double>(),
+                rep["bytesPerEquivalentTetrahedron"].get<double>(), 1e-9);
+    r = run(quoted(out));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const char* label : {"cells / points / faces", "equivalent tetrahedra", "bricks / cell overhead",
+                              "TSFSL creation time", "bytes per equivalent tet", "standard representation"})
+        EXPECT_NE(r.out.find(label), std::string::npos) << label << "\n" << r.out;
+
+    // a damaged file is refused with its name and the byte offset
+    std::string bytes = slurp(out);
+    bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x40);
+    const auto bad = dir.path() / "bad.tsfsl";
+    std::ofstream(bad, std::ios::binary) << bytes;
+    r = run(quoted(bad));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find(bad.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("byte"), std::string::npos) << r.err;
+
+    // an unknown field is bad input; an unwritable output a write failure
+    r = runExe(gConvert, quoted(gCase) + " -o " + quoted(dir.path() / "x.tsfsl") + " --field nope");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    r = runExe(gConvert, quoted(gCase) + " -o /nonexistent/dir/x.tsfsl");
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "x.tsfsl"));
+}
+
 } // namespace
 
 int main(int argc, char** argv) {

@@ -1,5 +1,7 @@
 #include "tsfsl/mesh/MeshGenerators.hpp"
 
+#include "tsfsl/mesh/FaceOrdering.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstddef>
@@ -227,6 +229,187 @@ PolyMesh splitFacesIntoFans(const PolyMesh& mesh, std::span<const Label> faces) 
         out.patches.push_back(
             {p.name, p.type, start, newFaceOf[static_cast<std::size_t>(p.start + p.size)] - start});
     }
+    return out;
+}
+
+} // namespace tsfsl
+
+namespace tsfsl {
+namespace {
+
+// Drops points no face uses and renumbers the rest in order (point fields follow).
+void compactPoints(PolyMesh& mesh) {
+    std::vector<Label> newId(mesh.points.size(), -1);
+    for (const Label p : mesh.faceVertices)
+        newId[static_cast<std::size_t>(p)] = 0;
+    Label n = 0;
+    for (Label& id : newId)
+        if (id == 0) id = n++;
+    if (n == mesh.nPoints()) return;
+    std::vector<Vec3> points(static_cast<std::size_t>(n));
+    for (std::size_t p = 0; p < newId.size(); ++p)
+        if (newId[p] >= 0) points[static_cast<std::size_t>(newId[p])] = mesh.points[p];
+    mesh.points = std::move(points);
+    for (Label& p : mesh.faceVertices)
+        p = newId[static_cast<std::size_t>(p)];
+    for (Field& f : mesh.fields) {
+        if (f.centring != FieldCentring::Point) continue;
+        const auto nc = static_cast<std::size_t>(f.components);
+        std::vector<double> v(static_cast<std::size_t>(n) * nc);
+        for (std::size_t p = 0; p < newId.size(); ++p)
+            if (newId[p] >= 0)
+                for (std::size_t k = 0; k < nc; ++k)
+                    v[static_cast<std::size_t>(newId[p]) * nc + k] = f.values[p * nc + k];
+        f.values = std::move(v);
+    }
+}
+
+void appendFace(PolyMesh& m, std::span<const Label> verts, bool reversed, Label own, Label nei) {
+    if (reversed) {
+        m.faceVertices.push_back(verts[0]);
+        for (std::size_t k = verts.size() - 1; k >= 1; --k)
+            m.faceVertices.push_back(verts[k]);
+    } else {
+        m.faceVertices.insert(m.faceVertices.end(), verts.begin(), verts.end());
+    }
+    m.faceOffsets.push_back(static_cast<Offset>(m.faceVertices.size()));
+    m.owner.push_back(own);
+    m.neighbour.push_back(nei);
+}
+
+std::vector<Label> patchOfFaces(const PolyMesh& mesh) {
+    std::vector<Label> patch(static_cast<std::size_t>(mesh.nFaces()), -1);
+    for (std::size_t p = 0; p < mesh.patches.size(); ++p)
+        for (Label f = mesh.patches[p].start; f < mesh.patches[p].start + mesh.patches[p].size; ++f)
+            patch[static_cast<std::size_t>(f)] = static_cast<Label>(p);
+    return patch;
+}
+
+// Puts faces into OpenFOAM order (which also counts the internal faces) and drops unused points.
+void finishMesh(PolyMesh& m, const std::vector<Label>& facePatch) {
+    orderFacesUpperTriangular(m, facePatch);
+    compactPoints(m);
+}
+
+} // namespace
+
+PolyMesh extractCells(const PolyMesh& mesh, std::span<const std::uint8_t> keep,
+                      const std::string& cutPatch) {
+    if (keep.size() != static_cast<std::size_t>(mesh.nCells))
+        throw std::invalid_argument("extractCells: keep has " + std::to_string(keep.size()) +
+                                    " entries for " + std::to_string(mesh.nCells) + " cells");
+    std::vector<Label> newCell(keep.size(), kNoCell);
+    PolyMesh out;
+    for (std::size_t c = 0; c < keep.size(); ++c)
+        if (keep[c]) newCell[c] = out.nCells++;
+    out.points = mesh.points;
+    out.patches = mesh.patches;
+    out.patches.push_back({cutPatch, "patch", 0, 0});
+    const auto cut = static_cast<Label>(out.patches.size() - 1);
+    const std::vector<Label> oldPatch = patchOfFaces(mesh);
+    std::vector<Label> facePatch;
+    for (Label f = 0; f < mesh.nFaces(); ++f) {
+        const auto fu = static_cast<std::size_t>(f);
+        const Label own = newCell[static_cast<std::size_t>(mesh.owner[fu])];
+        const Label nei = mesh.neighbour[fu] == kNoCell ? kNoCell : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
+        if (own == kNoCell && nei == kNoCell) continue;
+        if (own != kNoCell && nei != kNoCell) {
+            appendFace(out, mesh.face(f), false, own, nei);
+            facePatch.push_back(-1);
+        } else if (own != kNoCell) {
+            appendFace(out, mesh.face(f), false, own, kNoCell);
+            facePatch.push_back(mesh.neighbour[fu] == kNoCell ? oldPatch[fu] : cut);
+        } else {
+            appendFace(out, mesh.face(f), true, nei, kNoCell);
+            facePatch.push_back(cut);
+        }
+    }
+    for (const Field& f : mesh.fields) {
+        if (f.centring == FieldCentring::Point) {
+            out.fields.push_back(f);
+            continue;
+        }
+        Field g{f.name, f.centring, f.components, {}};
+        const auto nc = static_cast<std::size_t>(f.components);
+        for (std::size_t c = 0; c < keep.size(); ++c)
+            if (keep[c]) g.values.insert(g.values.end(), f.values.begin() + static_cast<std::ptrdiff_t>(c * nc),
+                                         f.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * nc));
+        out.fields.push_back(std::move(g));
+    }
+    finishMesh(out, facePatch);
+    return out;
+}
+
+PolyMesh mergeMeshes(const PolyMesh& a, const PolyMesh& b, const std::string& bPrefix) {
+    PolyMesh out;
+    out.points = a.points;
+    out.points.insert(out.points.end(), b.points.begin(), b.points.end());
+    out.nCells = a.nCells + b.nCells;
+    out.patches = a.patches;
+    for (const Patch& p : b.patches)
+        out.patches.push_back({bPrefix + p.name, p.type, 0, 0});
+    std::vector<Label> facePatch;
+    const std::vector<Label> pa = patchOfFaces(a), pb = patchOfFaces(b);
+    for (Label f = 0; f < a.nFaces(); ++f) {
+        appendFace(out, a.face(f), false, a.owner[static_cast<std::size_t>(f)], a.neighbour[static_cast<std::size_t>(f)]);
+        facePatch.push_back(pa[static_cast<std::size_t>(f)]);
+    }
+    std::vector<Label> verts;
+    for (Label f = 0; f < b.nFaces(); ++f) {
+        verts.clear();
+        for (const Label p : b.face(f))
+            verts.push_back(p + a.nPoints());
+        const Label nei = b.neighbour[static_cast<std::size_t>(f)];
+        appendFace(out, verts, false, b.owner[static_cast<std::size_t>(f)] + a.nCells, nei == kNoCell ? kNoCell : nei + a.nCells);
+        const Label p = pb[static_cast<std::size_t>(f)];
+        facePatch.push_back(p < 0 ? -1 : p + static_cast<Label>(a.patches.size()));
+    }
+    for (const Field& fa : a.fields) {
+        const Field* fb = b.findField(fa.name);
+        if (!fb || fb->centring != fa.centring || fb->components != fa.components) continue;
+        Field g = fa;
+        g.values.insert(g.values.end(), fb->values.begin(), fb->values.end());
+        out.fields.push_back(std::move(g));
+    }
+    finishMesh(out, facePatch);
+    return out;
+}
+
+PolyMesh agglomerateCells(const PolyMesh& mesh, std::span<const Label> cellMap, Label nNewCells) {
+    if (cellMap.size() != static_cast<std::size_t>(mesh.nCells))
+        throw std::invalid_argument("agglomerateCells: the map has " + std::to_string(cellMap.size()) +
+                                    " entries for " + std::to_string(mesh.nCells) + " cells");
+    std::vector<std::uint8_t> used(static_cast<std::size_t>(nNewCells), 0);
+    for (const Label c : cellMap) {
+        if (c < 0 || c >= nNewCells)
+            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) + " out of range");
+        used[static_cast<std::size_t>(c)] = 1;
+    }
+    for (Label c = 0; c < nNewCells; ++c)
+        if (!used[static_cast<std::size_t>(c)])
+            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) + " gets no old cell");
+    PolyMesh out;
+    out.points = mesh.points;
+    out.nCells = nNewCells;
+    out.patches = mesh.patches;
+    const std::vector<Label> oldPatch = patchOfFaces(mesh);
+    std::vector<Label> facePatch;
+    for (Label f = 0; f < mesh.nFaces(); ++f) {
+        const auto fu = static_cast<std::size_t>(f);
+        const Label own = cellMap[static_cast<std::size_t>(mesh.owner[fu])];
+        if (mesh.neighbour[fu] == kNoCell) {
+            appendFace(out, mesh.face(f), false, own, kNoCell);
+            facePatch.push_back(oldPatch[fu]);
+            continue;
+        }
+        const Label nei = cellMap[static_cast<std::size_t>(mesh.neighbour[fu])];
+        if (own == nei) continue;
+        appendFace(out, mesh.face(f), false, own, nei); // the orderer flips owner > neighbour
+        facePatch.push_back(-1);
+    }
+    for (const Field& f : mesh.fields)
+        if (f.centring == FieldCentring::Point) out.fields.push_back(f);
+    finishMesh(out, facePatch);
     return out;
 }
 

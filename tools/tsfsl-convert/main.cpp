@@ -1,15 +1,17 @@
 // tsfsl-convert INPUT -o OUTPUT: import a mesh in any supported format and write it out again.
 //
-// Outputs, chosen by OUTPUT's name (or --to): `NAME.vtu` a VTK XML unstructured grid of
-// polyhedra with all fields (for a look in ParaView); anything else an OpenFOAM case directory
-// (constant/polyMesh, fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so
-// that OpenFOAM's checkMesh can judge what was read.
+// Outputs, chosen by OUTPUT's name (or --to): `NAME.tsfsl` the bricked TSFSL representation for
+// ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured grid of polyhedra with
+// all fields (for a look in ParaView); anything else an OpenFOAM case directory (constant/polyMesh,
+// fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so that OpenFOAM's
+// checkMesh can judge what was read.
 //
 // Exit codes: 0 written; 2 bad input or bad arguments; 3 the output could not be written.
 #include "InputOptions.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/io/OpenFoamWriter.hpp"
+#include "tsfsl/io/TsfslExporter.hpp"
 #include "tsfsl/io/VtuWriter.hpp"
 
 #include <CLI/CLI.hpp>
@@ -17,21 +19,100 @@
 #include <exception>
 #include <filesystem>
 #include <fmt/core.h>
+#include <fstream>
+#include <unistd.h>
+
+namespace {
+
+// Progress on the terminal only (a log file gets the summary alone).
+void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
+    static std::string lastStage;
+    if (lastStage != stage && !lastStage.empty()) std::fputc('\n', stderr);
+    lastStage = stage;
+    fmt::print(stderr, "\r  {:<20} {:>6}/{:<6}", stage, done, total);
+    std::fflush(stderr);
+}
+
+int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& source,
+                     const std::string& output, tsfsl::TsfslBuildOptions options,
+                     const tsfsl::MeshReadOptions& read, const std::string& reportPath, bool quiet,
+                     double readSeconds) {
+    using namespace tsfsl;
+    options.fields = read.fields; // --field names what is read and what is stored
+    if (!quiet && ::isatty(2)) options.progress = showProgress;
+    TsfslExportResult r;
+    try {
+        r = exportTsfsl(mesh, source, output, options);
+    } catch (const std::invalid_argument& e) { // a field or option the mesh cannot satisfy
+        if (options.progress) std::fputc('\n', stderr);
+        fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        if (options.progress) std::fputc('\n', stderr);
+        fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", output, e.what());
+        return 3;
+    }
+    if (options.progress) std::fputc('\n', stderr);
+    if (!reportPath.empty()) {
+        const std::string tmp = reportPath + ".tmp";
+        std::ofstream(tmp) << tsfslReportJson(r);
+        std::error_code ec;
+        std::filesystem::rename(tmp, reportPath, ec);
+        if (ec) {
+            fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, ec.message());
+            return 3;
+        }
+    }
+    if (quiet) return 0;
+    const TsfslBuildReport& b = r.build;
+    std::string names;
+    for (const std::string& n : r.fieldNames)
+        names += (names.empty() ? "" : " ") + n;
+    fmt::print("{} ({}, {}): {} cells, {} faces, {} points; fields stored: {}\n",
+               source.path.string(), formatName(source.format), source.detail, b.cells, b.faces,
+               b.points, names.empty() ? "none" : names);
+    fmt::print("  read                 {:>10.3f} s\n", readSeconds);
+    fmt::print("  TSFSL creation       {:>10.3f} s   ({:.2f} M faces/s)\n", r.creationSeconds,
+               static_cast<double>(b.faces) / r.creationSeconds * 1e-6);
+    fmt::print("  bricks               {:>10}     cell overhead {:.1f} %, kD depth {}\n", b.bricks,
+               100.0 * b.cellOverhead, b.kdDepth);
+    fmt::print("  sequences            {:>10}     repaired by phase 2: {} cells, longest chain {}\n",
+               b.brickCells, b.repairedCells, b.longestChain);
+    fmt::print("  equivalent tets      {:>10}\n", b.equivalentTetrahedra);
+    fmt::print("  wrote {} ({:.1f} MB, {:.2f} bytes/tet)\n", output, static_cast<double>(r.fileBytes) * 1e-6,
+               b.equivalentTetrahedra > 0 ? static_cast<double>(r.fileBytes) / static_cast<double>(b.equivalentTetrahedra) : 0.0);
+    return 0;
+}
+
+} // namespace
 
 int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
-    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent in; VTU, OpenFOAM "
-                 "out)."};
+    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent in; TSFSL, VTU, "
+                 "OpenFOAM out)."};
     std::string input, output, to;
     MeshReadOptions readOptions;
     OpenFoamWriteOptions foam;
     bool ascii = false, quiet = false;
     tools::addInputOptions(app, input, readOptions);
-    app.add_option("-o,--output", output, "file (.vtu) or OpenFOAM case directory to write")
+    app.add_option("-o,--output", output,
+                   "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
         ->required();
     app.add_option("--to", to, "output format (default: from the output name)")
-        ->check(CLI::IsMember({"vtu", "openfoam"}));
+        ->check(CLI::IsMember({"tsfsl", "vtu", "openfoam"}));
+    TsfslBuildOptions tsfsl;
+    std::string reportPath;
+    app.add_option("--max-brick-cells", tsfsl.maxBrickCells,
+                   "TSFSL: at most this many cells per brick (default 65536)")
+        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
+    app.add_option("--brick-index-bits", tsfsl.indexBits,
+                   "TSFSL: brick-local vertex indices of 16 bits (at most 65,536 vertices per "
+                   "brick, the default) or 32")
+        ->check(CLI::IsMember({16, 32}));
+    app.add_flag("--magnitude", tsfsl.magnitudes,
+                 "TSFSL: store |v| of vector fields as scalars (named |U|)");
+    app.add_option("--report", reportPath, "TSFSL: write the creation report as JSON to this file");
     app.add_flag("--binary", foam.binary, "OpenFOAM output: binary instead of ASCII");
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
@@ -41,7 +122,10 @@ int main(int argc, char** argv) {
         const int rc = app.exit(e);
         return rc == 0 ? 0 : 2;
     }
-    if (to.empty()) to = std::filesystem::path(output).extension() == ".vtu" ? "vtu" : "openfoam";
+    if (to.empty()) {
+        const auto ext = std::filesystem::path(output).extension();
+        to = ext == ".tsfsl" ? "tsfsl" : (ext == ".vtu" ? "vtu" : "openfoam");
+    }
 
     PolyMesh mesh;
     MeshSource source;
@@ -54,6 +138,7 @@ int main(int argc, char** argv) {
     }
     const double readSeconds = secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
+    if (to == "tsfsl") return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, reportPath, quiet, readSeconds);
     try {
         if (to == "vtu") {
             VtuWriteOptions o;

@@ -1,10 +1,11 @@
 // tsfsl-stats INPUT [--json] [--format F] [--all-checks]: import a mesh and report what it is made
-// of and what is wrong with it.
+// of and what is wrong with it; or, for a .tsfsl file, validate it and report its TSFSL figures.
 //
 // Exit codes: 0 report written; 1 the mesh has fatal check findings (report still written);
 // 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
 #include "InputOptions.hpp"
 #include "StatsReport.hpp"
+#include "TsfslFileReport.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
@@ -15,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <fmt/core.h>
 
 int main(int argc, char** argv) {
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (isTsfslFile(input) || std::filesystem::path(input).extension() == ".tsfsl") {
+            const std::string text = tsfslFileReport(input, json);
+            std::fwrite(text.data(), 1, text.size(), stdout);
+            return 0;
+        }
         StatsReport report;
         auto t0 = std::chrono::steady_clock::now();
         const PolyMesh mesh = readMesh(input, readOptions, &report.source);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 
 namespace tsfsl {
 
@@ -34,5 +35,29 @@ PolyMesh makeHexBox(const HexBoxOptions& options);
 // point fields get the average of the face's vertices at each new point. Throws
 // std::invalid_argument for a face id out of range.
 PolyMesh splitFacesIntoFans(const PolyMesh& mesh, std::span<const Label> faces);
+
+} // namespace tsfsl
+
+namespace tsfsl {
+
+// The submesh of the cells with keep[c] != 0 (cells and points renumbered in order, unused points
+// dropped). A face between a kept and a removed cell becomes a boundary face of the new patch
+// `cutPatch` (type patch), oriented out of the kept cell: removing cells from a box gives
+// concave domains. Cell and point fields are carried over. Throws std::invalid_argument if
+// keep.size() != nCells.
+PolyMesh extractCells(const PolyMesh& mesh, std::span<const std::uint8_t> keep,
+                      const std::string& cutPatch = "cut");
+
+// Both meshes in one (b's cells and points after a's): two disconnected solids when their boxes
+// do not touch. Patches of b are appended with their names prefixed by `bPrefix`; fields present in
+// both (same name, centring, components) are kept.
+PolyMesh mergeMeshes(const PolyMesh& a, const PolyMesh& b, const std::string& bPrefix = "b_");
+
+// Merges cells: old cell c becomes cell cellMap[c] in [0, nNewCells); faces between two old
+// cells of the same new cell disappear. Merging an L of hexahedra gives non-convex cells (with
+// several faces shared by the same two cells, as OpenFOAM allows). Cell fields are dropped,
+// point fields kept. Throws std::invalid_argument for a map out of range or a new cell without
+// any old cell.
+PolyMesh agglomerateCells(const PolyMesh& mesh, std::span<const Label> cellMap, Label nNewCells);
 
 } // namespace tsfsl

@@ -1,0 +1,18 @@
+# formats: the .tsfsl reader/writer. The C++ standard library is its only dependency (no libmesh,
+# no third-party library), so a renderer can copy this directory alone.
+add_library(tsfsl_format
+  src/Xxh64.cpp
+  src/Utf8.cpp
+  src/KdCheck.cpp
+  src/BrickValidator.cpp
+  src/TsfslWriter.cpp
+  src/TsfslReader.cpp
+  src/TsfslTraversal.cpp
+  src/KdOrder.cpp
+)
+add_library(tsfsl::format ALIAS tsfsl_format)
+target_include_directories(tsfsl_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(tsfsl_format PUBLIC cxx_std_20)
+if(TARGET tsfsl_warnings)
+  target_link_libraries(tsfsl_format PRIVATE tsfsl_warnings)
+endif()

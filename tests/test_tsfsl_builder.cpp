@@ -1,0 +1,262 @@
+// TsfslBuilder: property tests on many generated meshes (regular, perturbed and tetrahedral
+// grids, fan-split and polygon-faced polyhedra with non-planar and non-star faces, non-convex
+// cells, concave and disconnected domains), each checked brick by brick by checkTsfsl.
+#include "TsfslCheck.hpp"
+#include "tsfsl/mesh/CellFaceMatching.hpp"
+#include "tsfsl/mesh/MeshGenerators.hpp"
+
+#include <map>
+#include <random>
+
+namespace tsfsl {
+namespace {
+
+using test::checkTsfsl;
+using test::expectSameFile;
+
+// ---- meshes ----------------------------------------------------------------------------------
+
+PolyMesh hexBox(int nx, int ny, int nz, double jitter = 0, std::uint64_t seed = 1) {
+    HexBoxOptions o;
+    o.nx = nx, o.ny = ny, o.nz = nz;
+    o.jitter = jitter;
+    o.seed = seed;
+    return makeHexBox(o);
+}
+
+// Kuhn's six tetrahedra per hexahedron of a regular grid (conforming across cells).
+PolyMesh tetBox(int n) {
+    std::vector<Vec3> points;
+    auto id = [n](int i, int j, int k) { return static_cast<Label>(i + (n + 1) * (j + (n + 1) * k)); };
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+                points.push_back({i / double(n), j / double(n), k / double(n)});
+    CellFaceLoops loops;
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                for (const auto& p : perms) {
+                    int c[3] = {i, j, k};
+                    Label v[4];
+                    v[0] = id(c[0], c[1], c[2]);
+                    for (int s = 0; s < 3; ++s) {
+                        ++c[p[s]];
+                        v[s + 1] = id(c[0], c[1], c[2]);
+                    }
+                    const Label faces[4][3] = {{v[0], v[2], v[1]}, {v[0], v[1], v[3]}, {v[0], v[3], v[2]}, {v[1], v[2], v[3]}};
+                    for (const auto& f : faces)
+                        loops.addLoop(f);
+                    loops.endCell(); // orientation is repaired by the matcher
+                }
+    return matchCellFaces(std::move(points), loops);
+}
+
+// Inserts a point into a random subset of edges, displaced by `dent` times the edge length toward
+// a random direction: faces get 5..8 vertices, non-planar, some not star-shaped.
+PolyMesh subdivideEdges(const PolyMesh& mesh, double fraction, double dent, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::map<std::pair<Label, Label>, Label> mid;
+    PolyMesh out = mesh;
+    out.faceVertices.clear();
+    out.faceOffsets.assign(1, 0);
+    for (Label f = 0; f < mesh.nFaces(); ++f) {
+        const auto face = mesh.face(f);
+        for (std::size_t k = 0; k < face.size(); ++k) {
+            const Label a = face[k], b = face[(k + 1) % face.size()];
+            out.faceVertices.push_back(a);
+            const auto key = std::minmax(a, b);
+            auto it = mid.find(key);
+            if (it == mid.end()) {
+                Label m = -1;
+                if (u(rng) < fraction) {
+                    const Vec3 pa = mesh.points[static_cast<std::size_t>(a)], pb = mesh.points[static_cast<std::size_t>(b)];
+                    const Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+                    m = out.nPoints();
+                    out.points.push_back(0.5 * (pa + pb) + dent * norm(pb - pa) * d);
+                }
+                it = mid.emplace(key, m).first;
+            }
+            if (it->second >= 0) out.faceVertices.push_back(it->second);
+        }
+        out.faceOffsets.push_back(static_cast<Offset>(out.faceVertices.size()));
+    }
+    for (Field& fl : out.fields)
+        if (fl.centring == FieldCentring::Point)
+            fl.values.resize(out.points.size() * static_cast<std::size_t>(fl.components), 0.5);
+    return out;
+}
+
+// 2x2x1 blocks of hexahedra: three cells of each block merged into an L (non-convex), the fourth
+// kept on its own.
+PolyMesh lCells(int n) {
+    const PolyMesh box = hexBox(2 * n, 2 * n, n, 0.1, 7);
+    std::vector<Label> map(static_cast<std::size_t>(box.nCells));
+    Label next = 0;
+    std::map<std::array<int, 3>, Label> block;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < 2 * n; ++j)
+            for (int i = 0; i < 2 * n; ++i) {
+                const Label c = i + 2 * n * (j + 2 * n * k);
+                const std::array<int, 3> b{i / 2, j / 2, k};
+                const bool single = i % 2 == 1 && j % 2 == 1;
+                if (single) {
+                    map[static_cast<std::size_t>(c)] = next++;
+                } else {
+                    auto it = block.find(b);
+                    if (it == block.end()) it = block.emplace(b, next++).first;
+                    map[static_cast<std::size_t>(c)] = it->second;
+                }
+            }
+    return agglomerateCells(box, map, next);
+}
+
+// An L-shaped (concave) domain: a box without one quarter column.
+PolyMesh concaveBox(int n) {
+    const PolyMesh box = hexBox(n, n, n, 0.2, 3);
+    std::vector<std::uint8_t> keep(static_cast<std::size_t>(box.nCells), 1);
+    for (int k = 0; k < n; ++k)
+        for (int j = n / 2; j < n; ++j)
+            for (int i = n / 2; i < n; ++i)
+                keep[static_cast<std::size_t>(i + n * (j + n * k))] = 0;
+    return extractCells(box, keep);
+}
+
+// Two boxes apart: a disconnected domain.
+PolyMesh twoSolids(int n) {
+    HexBoxOptions a, b;
+    a.nx = a.ny = a.nz = n;
+    b = a;
+    b.lo = {2, 0, 0};
+    b.hi = {3, 1.5, 0.5};
+    b.jitter = 0.2;
+    return mergeMeshes(makeHexBox(a), makeHexBox(b));
+}
+
+// ---- tests -----------------------------------------------------------------------------------
+
+TEST(TsfslBuilder, HexGridsOneBrick) {
+    for (int n : {1, 2, 5}) {
+        SCOPED_TRACE(n);
+        const TsfslBuildReport r = checkTsfsl(hexBox(n, n + 1, n + 2));
+        EXPECT_EQ(r.bricks, 1);
+        EXPECT_EQ(r.cellOverhead, 0);
+        EXPECT_EQ(r.equivalentTetrahedra, 2 * (2 * r.internalFaces + r.boundaryFaces));
+    }
+}
+
+TEST(TsfslBuilder, HexGridsManyBricksNoOverhead) {
+    // regular grid: the kD planes fall between cell layers, no cell is stored twice
+    for (std::int64_t maxCells : {8, 27, 100}) {
+        SCOPED_TRACE(maxCells);
+        const TsfslBuildReport r = checkTsfsl(hexBox(6, 6, 6), {maxCells});
+        EXPECT_GT(r.bricks, 1);
+        EXPECT_EQ(r.cellOverhead, 0);
+    }
+}
+
+TEST(TsfslBuilder, PerturbedHexNonPlanarFaces) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        SCOPED_TRACE(seed);
+        const TsfslBuildReport r = checkTsfsl(hexBox(6, 5, 4, 0.24, seed), {40, seed % 2 ? 16 : 32});
+        EXPECT_GT(r.bricks, 1);
+        EXPECT_GT(r.cellOverhead, 0); // jittered cells straddle the planes
+    }
+}
+
+TEST(TsfslBuilder, Tetrahedra) {
+    const PolyMesh mesh = tetBox(3);
+    TsfslBuildReport r = checkTsfsl(mesh);
+    EXPECT_EQ(r.bricksByKind[static_cast<std::size_t>(format::GeometryKind::Triangles)], 1);
+    r = checkTsfsl(mesh, {20});
+    EXPECT_EQ(r.bricksByKind[static_cast<std::size_t>(format::GeometryKind::Triangles)], r.bricks);
+}
+
+TEST(TsfslBuilder, FanSplitPolyhedra) {
+    PolyMesh box = hexBox(4, 4, 4, 0.2, 9);
+    std::vector<Label> faces;
+    for (Label f = 0; f < box.nFaces(); f += 3)
+        faces.push_back(f);
+    checkTsfsl(splitFacesIntoFans(box, faces), {16});
+}
+
+TEST(TsfslBuilder, PolygonFacesNonPlanarAndNonStar) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        SCOPED_TRACE(seed);
+        const PolyMesh mesh = subdivideEdges(hexBox(4, 4, 3, 0.15, seed), 0.6, 0.3 * static_cast<double>(seed), seed);
+        const TsfslBuildReport r = checkTsfsl(mesh, {12, 16});
+        EXPECT_GT(r.faceSplits[static_cast<std::size_t>(FaceSplit::Fan)], 0);
+        EXPECT_GT(r.bricksByKind[static_cast<std::size_t>(format::GeometryKind::General)], 0);
+    }
+}
+
+TEST(TsfslBuilder, NonConvexCells) {
+    checkTsfsl(lCells(3));
+    checkTsfsl(lCells(3), {12});
+}
+
+TEST(TsfslBuilder, ConcaveAndDisconnectedDomains) {
+    checkTsfsl(concaveBox(6), {30});
+    const TsfslBuildReport r = checkTsfsl(twoSolids(4), {40});
+    EXPECT_GE(r.bricks, 2);
+}
+
+TEST(TsfslBuilder, SingleCell) {
+    checkTsfsl(hexBox(1, 1, 1));
+}
+
+TEST(TsfslBuilder, FieldsSelectedAndMagnitude) {
+    const PolyMesh mesh = hexBox(3, 3, 3, 0.1);
+    TsfslBuildOptions o;
+    EXPECT_EQ(selectTsfslFields(mesh, o).size(), 1u); // cellId; "position" is a vector
+    o.magnitudes = true;
+    ASSERT_EQ(selectTsfslFields(mesh, o).size(), 2u);
+    EXPECT_EQ(selectTsfslFields(mesh, o)[1].info.name, "|position|");
+    EXPECT_EQ(selectTsfslFields(mesh, o)[1].info.centring, format::Centring::Point);
+    checkTsfsl(mesh, {10, 16, true});
+    o = {};
+    o.fields = {"nope"};
+    EXPECT_THROW(selectTsfslFields(mesh, o), std::invalid_argument);
+    o.fields = {"position"};
+    EXPECT_THROW(selectTsfslFields(mesh, o), std::invalid_argument); // a vector without --magnitude
+}
+
+TEST(TsfslBuilder, SameMeshSameFile) {
+    const PolyMesh mesh = hexBox(8, 7, 6, 0.2, 5);
+    TsfslBuildOptions o;
+    o.maxBrickCells = 30;
+    const format::TsfslFile a = buildTsfslFile(mesh, o), b = buildTsfslFile(mesh, o);
+    expectSameFile(a, b);
+}
+
+TEST(TsfslBuilder, BadOptions) {
+    const PolyMesh mesh = hexBox(2, 2, 2);
+    TsfslBuildOptions o;
+    o.indexBits = 24;
+    EXPECT_THROW(buildTsfslFile(mesh, o), std::invalid_argument);
+    o.indexBits = 16;
+    o.maxBrickCells = 0;
+    EXPECT_THROW(buildTsfslFile(mesh, o), std::invalid_argument);
+}
+
+TEST(TsfslBuilder, HugeOffsetKeepsRelativePrecision) {
+    // positions are stored relative to the brick's centre: a mesh at 1e6 is stored as precisely
+    // as at the origin
+    PolyMesh mesh = hexBox(4, 4, 4, 0.2, 11);
+    const format::TsfslFile near = buildTsfslFile(mesh, {});
+    for (Vec3& p : mesh.points)
+        p += Vec3{1e6, -1e6, 1e6};
+    const format::TsfslFile far = buildTsfslFile(mesh, {});
+    ASSERT_EQ(near.bricks.size(), 1u);
+    ASSERT_EQ(far.bricks.size(), 1u);
+    const auto& a = near.bricks[0].positions;
+    const auto& b = far.bricks[0].positions;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        EXPECT_NEAR(a[i], b[i], 1e-6f);
+}
+
+} // namespace
+} // namespace tsfsl

@@ -6,8 +6,8 @@
 #    (default 5), alternating so that machine noise hits both alike; wall time and peak RSS from
 #    /usr/bin/time. TSFSL creation alone (sequences, triangulation, bricking, writing) and the
 #    file's bytes per equivalent tetrahedron come from tsfsl-convert's --report.
-# 2. With --sweep: the trade-off of brick size and index width (bytes/tet, cell overhead, bricks,
-#    conversion time), one conversion per setting and RUNS repetitions for the times.
+# 2. With --sweep, instead: the trade-off of brick size and index width (bytes/tet, cell overhead,
+#    bricks, creation and conversion time), RUNS conversions per setting.
 # Prints Markdown tables of medians. Needs a release build (build/release, or BUILD=...).
 set -euo pipefail
 runs=5 sweep=0
@@ -41,6 +41,7 @@ timed() {
     cat "$tmp/time" >> "$tmp/$name"
 }
 
+if [ "$sweep" = 0 ]; then
 for ((i = 0; i < runs; i++)); do
     timed tsfsl "$convert" "$case" -o "$tmp/out.tsfsl" --report "$tmp/report.$i.json" -q
     rm -rf "$case/VTK-bench"
@@ -71,11 +72,13 @@ printf 'TSFSL creation alone (sequences, triangulation, bricking, writing): %.3f
     "$(jnum "$tmp/report.0.json" fileBytes)" "$(jnum "$tmp/report.0.json" bytesPerEquivalentTetrahedron)" \
     "$(jnum "$tmp/report.0.json" cellOverhead | awk '{print 100*$1}')" "$(jnum "$tmp/report.0.json" bricks)"
 
-[ "$sweep" = 1 ] || exit 0
+exit 0
+fi
+echo "case: $case, $runs runs per setting"
 echo
 echo "| index bits | --max-brick-cells | bricks | cell overhead % | bytes/tet | file MB | creation s, median | conversion s, median |"
 echo "|---:|---:|---:|---:|---:|---:|---:|---:|"
-for setting in "16 8192" "16 16384" "16 32768" "16 65536" "32 65536" "32 262144" "32 1048576" "32 1073741824"; do
+for setting in "16 16384" "16 32768" "16 65536" "32 65536" "32 262144" "32 1073741824"; do
     set -- $setting
     rm -f "$tmp/sw.c" "$tmp/sw.t"
     for ((i = 0; i < runs; i++)); do

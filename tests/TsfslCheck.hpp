@@ -48,12 +48,14 @@ inline std::vector<Label> mapVertices(const PolyMesh& mesh, const Brick& brick) 
     std::map<std::array<float, 3>, Label> byPosition;
     for (Label p = 0; p < mesh.nPoints(); ++p) {
         const Vec3& x = mesh.points[static_cast<std::size_t>(p)];
-        byPosition[{static_cast<float>(x.x - brick.origin[0]), static_cast<float>(x.y - brick.origin[1]),
+        byPosition[{static_cast<float>(x.x - brick.origin[0]),
+                    static_cast<float>(x.y - brick.origin[1]),
                     static_cast<float>(x.z - brick.origin[2])}] = p;
     }
     std::vector<Label> global(brick.nPoints, -1);
     for (std::uint32_t v = 0; v < brick.nPoints; ++v) {
-        const auto it = byPosition.find({brick.positions[3 * v], brick.positions[3 * v + 1], brick.positions[3 * v + 2]});
+        const auto it = byPosition.find(
+            {brick.positions[3 * v], brick.positions[3 * v + 1], brick.positions[3 * v + 2]});
         if (it != byPosition.end()) global[v] = it->second;
     }
     return global;
@@ -170,16 +172,20 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
             for (const auto& t : tris) {
                 Vec3 x[3];
                 for (int k = 0; k < 3; ++k)
-                    x[k] = c && t[static_cast<std::size_t>(k)] == *c ? centre
-                                                                     : mesh.points[static_cast<std::size_t>(global[t[static_cast<std::size_t>(k)]])];
+                    x[k] = c && t[static_cast<std::size_t>(k)] == *c
+                               ? centre
+                               : mesh.points[static_cast<std::size_t>(
+                                     global[t[static_cast<std::size_t>(k)]])];
                 const Vec3 a = 0.5 * cross(x[1] - x[0], x[2] - x[0]);
                 sum += a;
                 mag += norm(a);
             }
             EXPECT_LE(norm(sum - area), 1e-12 * std::max(mag, 1e-300)) << "face at word " << face;
             const std::uint32_t back = walker.backLinkRaw(face);
-            if (back == format::kLinkOutsideMesh || back == format::kLinkOutsideBrick) outside.push_back(face);
-            else ++links;
+            if (back == format::kLinkOutsideMesh || back == format::kLinkOutsideBrick)
+                outside.push_back(face);
+            else
+                ++links;
         });
         links += brick.nCells;
         std::sort(outside.begin(), outside.end());
@@ -205,7 +211,8 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
                 EXPECT_EQ(walker.cellOf(s), c);
                 const std::vector<Label> poly = globalPolygon(s.face);
                 const auto it = faceByKey.find(canonical(poly));
-                ASSERT_NE(it, faceByKey.end()) << "cell " << gc << ": a stored face is no mesh face";
+                ASSERT_NE(it, faceByKey.end())
+                    << "cell " << gc << ": a stored face is no mesh face";
                 const Label f = it->second;
                 EXPECT_TRUE(got.insert(f).second) << "cell " << gc << ": face " << f << " twice";
                 // orientation: a face faces toward the cell in front of it; the mesh's normal
@@ -215,7 +222,8 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
                 const Label front = s.cellInFront ? gc : (gc == own ? nei : own);
                 const Vec3 a = polygonArea(mesh, poly);
                 const Vec3 meshArea = faceGeometry(mesh.points, mesh.face(f)).area;
-                EXPECT_GT(dot(a, meshArea) * (front == nei ? 1 : -1), 0) << "face " << f << " orientation";
+                EXPECT_GT(dot(a, meshArea) * (front == nei ? 1 : -1), 0)
+                    << "face " << f << " orientation";
                 outward += s.cellInFront ? -1.0 * a : a;
                 mag += norm(a);
                 // across
@@ -228,8 +236,9 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
                     EXPECT_EQ(walker.cellOf(*across), localOf[other]);
                 }
                 if (!otherInBrick && s.cellInFront) {
-                    EXPECT_EQ(walker.backLinkRaw(s.face),
-                              other == kNoCell ? format::kLinkOutsideMesh : format::kLinkOutsideBrick);
+                    EXPECT_EQ(walker.backLinkRaw(s.face), other == kNoCell
+                                                              ? format::kLinkOutsideMesh
+                                                              : format::kLinkOutsideBrick);
                 }
             }
             std::set<Label> want(cellFaces.of(gc).begin(), cellFaces.of(gc).end());
@@ -242,10 +251,13 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
         for (std::size_t k = 0; k < fields.size(); ++k) {
             const Field& fl = mesh.fields[fields[k].meshField];
             auto value = [&](std::size_t i) {
-                if (!fields[k].magnitude) return fl.values[i * static_cast<std::size_t>(fl.components)];
+                if (!fields[k].magnitude)
+                    return fl.values[i * static_cast<std::size_t>(fl.components)];
                 double s = 0;
                 for (int m = 0; m < fl.components; ++m)
-                    s += std::pow(fl.values[i * static_cast<std::size_t>(fl.components) + static_cast<std::size_t>(m)], 2);
+                    s += std::pow(fl.values[i * static_cast<std::size_t>(fl.components) +
+                                            static_cast<std::size_t>(m)],
+                                  2);
                 return std::sqrt(s);
             };
             if (fields[k].info.centring == format::Centring::Cell) {
@@ -253,15 +265,18 @@ inline void checkTsfslInto(const PolyMesh& mesh, const Expect& e, TsfslBuildRepo
                     EXPECT_EQ(brick.fields[k][c], static_cast<float>(value(brick.cellIds[c])));
             } else {
                 for (std::uint32_t v = 0; v < brick.nPoints; ++v)
-                    EXPECT_EQ(brick.fields[k][v], static_cast<float>(value(static_cast<std::size_t>(global[v]))));
+                    EXPECT_EQ(brick.fields[k][v],
+                              static_cast<float>(value(static_cast<std::size_t>(global[v]))));
             }
-            const auto [mn, mx] = std::minmax_element(brick.fields[k].begin(), brick.fields[k].end());
+            const auto [mn, mx] =
+                std::minmax_element(brick.fields[k].begin(), brick.fields[k].end());
             EXPECT_EQ(brick.fieldRanges[k].min, *mn);
             EXPECT_EQ(brick.fieldRanges[k].max, *mx);
         }
     }
     for (Label c = 0; c < mesh.nCells; ++c)
-        EXPECT_GE(bricksOfCell[static_cast<std::size_t>(c)], 1) << "cell " << c << " is in no brick";
+        EXPECT_GE(bricksOfCell[static_cast<std::size_t>(c)], 1)
+            << "cell " << c << " is in no brick";
     EXPECT_EQ(links, rep.links);
     EXPECT_EQ(brickCells, rep.brickCells);
     EXPECT_EQ(static_cast<std::int64_t>(file.bricks.size()), rep.bricks);

@@ -225,8 +225,9 @@ TEST(ConvertCli, OpenFoamToTsfslAndStatsReadsIt) {
                 rep["bytesPerEquivalentTetrahedron"].get<double>(), 1e-9);
     r = run(quoted(out));
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    for (const char* label : {"cells / points / faces", "equivalent tetrahedra", "bricks / cell overhead",
-                              "TSFSL creation time", "bytes per equivalent tet", "standard representation"})
+    for (const char* label :
+         {"cells / points / faces", "equivalent tetrahedra", "bricks / cell overhead",
+          "TSFSL creation time", "bytes per equivalent tet", "standard representation"})
         EXPECT_NE(r.out.find(label), std::string::npos) << label << "\n" << r.out;
 
     // a damaged file is refused with its name and the byte offset

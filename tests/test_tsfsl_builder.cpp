@@ -27,7 +27,9 @@ PolyMesh hexBox(int nx, int ny, int nz, double jitter = 0, std::uint64_t seed = 
 // Kuhn's six tetrahedra per hexahedron of a regular grid (conforming across cells).
 PolyMesh tetBox(int n) {
     std::vector<Vec3> points;
-    auto id = [n](int i, int j, int k) { return static_cast<Label>(i + (n + 1) * (j + (n + 1) * k)); };
+    auto id = [n](int i, int j, int k) {
+        return static_cast<Label>(i + (n + 1) * (j + (n + 1) * k));
+    };
     for (int k = 0; k <= n; ++k)
         for (int j = 0; j <= n; ++j)
             for (int i = 0; i <= n; ++i)
@@ -45,7 +47,10 @@ PolyMesh tetBox(int n) {
                         ++c[p[s]];
                         v[s + 1] = id(c[0], c[1], c[2]);
                     }
-                    const Label faces[4][3] = {{v[0], v[2], v[1]}, {v[0], v[1], v[3]}, {v[0], v[3], v[2]}, {v[1], v[2], v[3]}};
+                    const Label faces[4][3] = {{v[0], v[2], v[1]},
+                                               {v[0], v[1], v[3]},
+                                               {v[0], v[3], v[2]},
+                                               {v[1], v[2], v[3]}};
                     for (const auto& f : faces)
                         loops.addLoop(f);
                     loops.endCell(); // orientation is repaired by the matcher
@@ -72,7 +77,8 @@ PolyMesh subdivideEdges(const PolyMesh& mesh, double fraction, double dent, std:
             if (it == mid.end()) {
                 Label m = -1;
                 if (u(rng) < fraction) {
-                    const Vec3 pa = mesh.points[static_cast<std::size_t>(a)], pb = mesh.points[static_cast<std::size_t>(b)];
+                    const Vec3 pa = mesh.points[static_cast<std::size_t>(a)],
+                               pb = mesh.points[static_cast<std::size_t>(b)];
                     const Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
                     m = out.nPoints();
                     out.points.push_back(0.5 * (pa + pb) + dent * norm(pb - pa) * d);
@@ -160,7 +166,8 @@ TEST(TsfslBuilder, HexGridsManyBricksNoOverhead) {
 TEST(TsfslBuilder, PerturbedHexNonPlanarFaces) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         SCOPED_TRACE(seed);
-        const TsfslBuildReport r = checkTsfsl(hexBox(6, 5, 4, 0.24, seed), {40, seed % 2 ? 16 : 32});
+        const TsfslBuildReport r =
+            checkTsfsl(hexBox(6, 5, 4, 0.24, seed), {40, seed % 2 ? 16 : 32});
         EXPECT_GT(r.bricks, 1);
         EXPECT_GT(r.cellOverhead, 0); // jittered cells straddle the planes
     }
@@ -185,7 +192,8 @@ TEST(TsfslBuilder, FanSplitPolyhedra) {
 TEST(TsfslBuilder, PolygonFacesNonPlanarAndNonStar) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
         SCOPED_TRACE(seed);
-        const PolyMesh mesh = subdivideEdges(hexBox(4, 4, 3, 0.15, seed), 0.6, 0.3 * static_cast<double>(seed), seed);
+        const PolyMesh mesh =
+            subdivideEdges(hexBox(4, 4, 3, 0.15, seed), 0.6, 0.3 * static_cast<double>(seed), seed);
         const TsfslBuildReport r = checkTsfsl(mesh, {12, 16});
         EXPECT_GT(r.faceSplits[static_cast<std::size_t>(FaceSplit::Fan)], 0);
         EXPECT_GT(r.bricksByKind[static_cast<std::size_t>(format::GeometryKind::General)], 0);

@@ -13,15 +13,15 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // The names of FaceSplit values, in enum order (for reports).
-constexpr std::array<const char*, 7> kSplitNames = {"triangles",   "quads",      "quadsRotated",
-                                                    "fans",        "triangulated", "unresolved",
-                                                    "badQuads"};
+constexpr std::array<const char*, 7> kSplitNames = {
+    "triangles", "quads", "quadsRotated", "fans", "triangulated", "unresolved", "badQuads"};
 
 Json creationJson(const TsfslExportResult& r) {
     const TsfslBuildReport& b = r.build;
     Json shapes = Json::object();
     for (int s = 0; s < kCellShapeCount; ++s)
-        shapes[std::string(cellShapeName(static_cast<CellShape>(s)))] = r.cellShapes[static_cast<std::size_t>(s)];
+        shapes[std::string(cellShapeName(static_cast<CellShape>(s)))] =
+            r.cellShapes[static_cast<std::size_t>(s)];
     Json splits = Json::object();
     for (std::size_t i = 0; i < kSplitNames.size(); ++i)
         splits[kSplitNames[i]] = b.faceSplits[i];
@@ -36,7 +36,9 @@ Json creationJson(const TsfslExportResult& r) {
         {"faceSplits", splits},
         {"bricks", b.bricks},
         {"bricksByKind",
-         {{"triangles", b.bricksByKind[1]}, {"trianglesQuads", b.bricksByKind[2]}, {"general", b.bricksByKind[3]}}},
+         {{"triangles", b.bricksByKind[1]},
+          {"trianglesQuads", b.bricksByKind[2]},
+          {"general", b.bricksByKind[3]}}},
         {"brickCells", b.brickCells},
         {"cellOverhead", b.cellOverhead},
         {"kdDepth", b.kdDepth},
@@ -89,19 +91,24 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const MeshSource& source,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     Json meta{{"format", "tsfsl"},
-              {"formatVersion", std::to_string(format::kVersionMajor) + "." + std::to_string(format::kVersionMinor)},
+              {"formatVersion",
+               std::to_string(format::kVersionMajor) + "." + std::to_string(format::kVersionMinor)},
               {"toolVersion", tsfslToolVersion()},
-              {"source", {{"path", source.path.string()}, {"format", formatName(source.format)}, {"detail", source.detail}}},
+              {"source",
+               {{"path", source.path.string()},
+                {"format", formatName(source.format)},
+                {"detail", source.detail}}},
               {"units", {{"length", "m"}}},
               {"fields", Json::array()},
               {"indexBits", options.indexBits},
               {"maxBrickCells", options.maxBrickCells}};
     for (const TsfslFieldSource& f : fields) {
         const Field& mf = mesh.fields[f.meshField];
-        meta["fields"].push_back({{"name", f.info.name},
-                                  {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
-                                  {"from", mf.name},
-                                  {"op", f.magnitude ? "magnitude" : "value"}});
+        meta["fields"].push_back(
+            {{"name", f.info.name},
+             {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
+             {"from", mf.name},
+             {"op", f.magnitude ? "magnitude" : "value"}});
     }
     meta["creation"] = creationJson(result);
     result.metadata = meta.dump(2);
@@ -117,7 +124,8 @@ std::string tsfslReportJson(const TsfslExportResult& result) {
     j["fileBytes"] = result.fileBytes;
     j["bytesPerEquivalentTetrahedron"] =
         result.build.equivalentTetrahedra > 0
-            ? static_cast<double>(result.fileBytes) / static_cast<double>(result.build.equivalentTetrahedra)
+            ? static_cast<double>(result.fileBytes) /
+                  static_cast<double>(result.build.equivalentTetrahedra)
             : 0.0;
     j["standardBytesPerEquivalentTetrahedron"] =
         result.build.equivalentTetrahedra > 0

@@ -311,7 +311,9 @@ PolyMesh extractCells(const PolyMesh& mesh, std::span<const std::uint8_t> keep,
     for (Label f = 0; f < mesh.nFaces(); ++f) {
         const auto fu = static_cast<std::size_t>(f);
         const Label own = newCell[static_cast<std::size_t>(mesh.owner[fu])];
-        const Label nei = mesh.neighbour[fu] == kNoCell ? kNoCell : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
+        const Label nei = mesh.neighbour[fu] == kNoCell
+                              ? kNoCell
+                              : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
         if (own == kNoCell && nei == kNoCell) continue;
         if (own != kNoCell && nei != kNoCell) {
             appendFace(out, mesh.face(f), false, own, nei);
@@ -332,8 +334,10 @@ PolyMesh extractCells(const PolyMesh& mesh, std::span<const std::uint8_t> keep,
         Field g{f.name, f.centring, f.components, {}};
         const auto nc = static_cast<std::size_t>(f.components);
         for (std::size_t c = 0; c < keep.size(); ++c)
-            if (keep[c]) g.values.insert(g.values.end(), f.values.begin() + static_cast<std::ptrdiff_t>(c * nc),
-                                         f.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * nc));
+            if (keep[c])
+                g.values.insert(g.values.end(),
+                                f.values.begin() + static_cast<std::ptrdiff_t>(c * nc),
+                                f.values.begin() + static_cast<std::ptrdiff_t>((c + 1) * nc));
         out.fields.push_back(std::move(g));
     }
     finishMesh(out, facePatch);
@@ -351,7 +355,8 @@ PolyMesh mergeMeshes(const PolyMesh& a, const PolyMesh& b, const std::string& bP
     std::vector<Label> facePatch;
     const std::vector<Label> pa = patchOfFaces(a), pb = patchOfFaces(b);
     for (Label f = 0; f < a.nFaces(); ++f) {
-        appendFace(out, a.face(f), false, a.owner[static_cast<std::size_t>(f)], a.neighbour[static_cast<std::size_t>(f)]);
+        appendFace(out, a.face(f), false, a.owner[static_cast<std::size_t>(f)],
+                   a.neighbour[static_cast<std::size_t>(f)]);
         facePatch.push_back(pa[static_cast<std::size_t>(f)]);
     }
     std::vector<Label> verts;
@@ -360,7 +365,8 @@ PolyMesh mergeMeshes(const PolyMesh& a, const PolyMesh& b, const std::string& bP
         for (const Label p : b.face(f))
             verts.push_back(p + a.nPoints());
         const Label nei = b.neighbour[static_cast<std::size_t>(f)];
-        appendFace(out, verts, false, b.owner[static_cast<std::size_t>(f)] + a.nCells, nei == kNoCell ? kNoCell : nei + a.nCells);
+        appendFace(out, verts, false, b.owner[static_cast<std::size_t>(f)] + a.nCells,
+                   nei == kNoCell ? kNoCell : nei + a.nCells);
         const Label p = pb[static_cast<std::size_t>(f)];
         facePatch.push_back(p < 0 ? -1 : p + static_cast<Label>(a.patches.size()));
     }
@@ -377,17 +383,20 @@ PolyMesh mergeMeshes(const PolyMesh& a, const PolyMesh& b, const std::string& bP
 
 PolyMesh agglomerateCells(const PolyMesh& mesh, std::span<const Label> cellMap, Label nNewCells) {
     if (cellMap.size() != static_cast<std::size_t>(mesh.nCells))
-        throw std::invalid_argument("agglomerateCells: the map has " + std::to_string(cellMap.size()) +
-                                    " entries for " + std::to_string(mesh.nCells) + " cells");
+        throw std::invalid_argument("agglomerateCells: the map has " +
+                                    std::to_string(cellMap.size()) + " entries for " +
+                                    std::to_string(mesh.nCells) + " cells");
     std::vector<std::uint8_t> used(static_cast<std::size_t>(nNewCells), 0);
     for (const Label c : cellMap) {
         if (c < 0 || c >= nNewCells)
-            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) + " out of range");
+            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) +
+                                        " out of range");
         used[static_cast<std::size_t>(c)] = 1;
     }
     for (Label c = 0; c < nNewCells; ++c)
         if (!used[static_cast<std::size_t>(c)])
-            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) + " gets no old cell");
+            throw std::invalid_argument("agglomerateCells: new cell " + std::to_string(c) +
+                                        " gets no old cell");
     PolyMesh out;
     out.points = mesh.points;
     out.nCells = nNewCells;

@@ -1,6 +1,7 @@
 #include "tsfsl/mesh/MeshLocality.hpp"
 
 #include "tsfsl/mesh/Geometry.hpp"
+#include "tsfsl/mesh/HugePages.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -40,23 +41,29 @@ struct Morton {
 
 // A permutation: the indices 0..n-1 sorted by key (ties by index, so the result is unique).
 std::vector<Label> sortedBy(const std::vector<std::uint64_t>& key) {
-    std::vector<std::pair<std::uint64_t, Label>> pairs(key.size());
-    tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t i) { pairs[i] = {key[i], static_cast<Label>(i)}; });
+    auto pairs = hugeVector<std::pair<std::uint64_t, Label>>(key.size());
+    tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t i) {
+        pairs[i] = {key[i], static_cast<Label>(i)};
+    });
     tbb::parallel_sort(pairs.begin(), pairs.end());
-    std::vector<Label> order(key.size());
-    tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t i) { order[i] = pairs[i].second; });
+    auto order = hugeVector<Label>(key.size());
+    tbb::parallel_for(std::size_t{0}, key.size(),
+                      [&](std::size_t i) { order[i] = pairs[i].second; });
     return order;
 }
 
 std::vector<Label> inverse(const std::vector<Label>& perm) {
-    std::vector<Label> inv(perm.size());
-    tbb::parallel_for(std::size_t{0}, perm.size(), [&](std::size_t i) { inv[static_cast<std::size_t>(perm[i])] = static_cast<Label>(i); });
+    auto inv = hugeVector<Label>(perm.size());
+    tbb::parallel_for(std::size_t{0}, perm.size(), [&](std::size_t i) {
+        inv[static_cast<std::size_t>(perm[i])] = static_cast<Label>(i);
+    });
     return inv;
 }
 
 template <class T>
-std::vector<T> permuted(const std::vector<T>& v, const std::vector<Label>& oldOfNew, std::size_t stride) {
-    std::vector<T> out(v.size());
+std::vector<T> permuted(const std::vector<T>& v, const std::vector<Label>& oldOfNew,
+                        std::size_t stride) {
+    auto out = hugeVector<T>(v.size());
     tbb::parallel_for(std::size_t{0}, oldOfNew.size(), [&](std::size_t i) {
         const auto o = static_cast<std::size_t>(oldOfNew[i]);
         for (std::size_t k = 0; k < stride; ++k)
@@ -77,14 +84,15 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
 
     // points by position; cells by their first face's first vertex (faces are grouped by
     // owner, so a cell's first owned face is found without the cell->face table)
-    std::vector<std::uint64_t> key(mesh.points.size());
-    tbb::parallel_for(std::size_t{0}, key.size(), [&](std::size_t p) { key[p] = morton(mesh.points[p]); });
+    auto key = hugeVector<std::uint64_t>(mesh.points.size());
+    tbb::parallel_for(std::size_t{0}, key.size(),
+                      [&](std::size_t p) { key[p] = morton(mesh.points[p]); });
     const std::vector<Label> oldPoint = sortedBy(key);
     const std::vector<Label> newPoint = inverse(oldPoint);
     // A cell's representative face: the first face naming it (one sequential pass over the
     // owner and neighbour arrays).
     constexpr Label kUnset = -1;
-    std::vector<Label> firstFace(nCells, kUnset);
+    auto firstFace = hugeVector<Label>(nCells, kUnset);
     for (std::size_t f = 0; f < nFaces; ++f) {
         for (const Label c : {mesh.owner[f], mesh.neighbour[f]})
             if (c != kNoCell && firstFace[static_cast<std::size_t>(c)] == kUnset)
@@ -101,11 +109,13 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
 
     // faces: internal by (owner, neighbour) in new numbers (a counting sort by owner, then each
     // owner's few faces by neighbour), boundary faces per patch by owner
-    std::vector<std::pair<std::uint32_t, Label>> order(nFaces); // (neighbour or 0, old face)
-    std::vector<Label> ownerOf(nFaces);
+    auto order = hugeVector<std::pair<std::uint32_t, Label>>(nFaces); // (neighbour or 0, old face)
+    auto ownerOf = hugeVector<Label>(nFaces);
     tbb::parallel_for(std::size_t{0}, nFaces, [&](std::size_t f) {
         const Label own = newCell[static_cast<std::size_t>(mesh.owner[f])];
-        const Label nei = mesh.neighbour[f] == kNoCell ? kNoCell : newCell[static_cast<std::size_t>(mesh.neighbour[f])];
+        const Label nei = mesh.neighbour[f] == kNoCell
+                              ? kNoCell
+                              : newCell[static_cast<std::size_t>(mesh.neighbour[f])];
         ownerOf[f] = nei == kNoCell ? own : std::min(own, nei);
         order[f].first = static_cast<std::uint32_t>(nei == kNoCell ? 0 : std::max(own, nei));
     });
@@ -115,10 +125,11 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
             ++start[static_cast<std::size_t>(ownerOf[f]) + 1];
         for (std::size_t c = 0; c < nCells; ++c)
             start[c + 1] += start[c];
-        std::vector<std::pair<std::uint32_t, Label>> sorted(end - begin);
+        auto sorted = hugeVector<std::pair<std::uint32_t, Label>>(end - begin);
         std::vector<Offset> next(start.begin(), start.end() - 1);
         for (std::size_t f = begin; f < end; ++f)
-            sorted[static_cast<std::size_t>(next[static_cast<std::size_t>(ownerOf[f])]++)] = {order[f].first, static_cast<Label>(f)};
+            sorted[static_cast<std::size_t>(next[static_cast<std::size_t>(ownerOf[f])]++)] = {
+                order[f].first, static_cast<Label>(f)};
         tbb::parallel_for(std::size_t{0}, nCells, [&](std::size_t c) {
             std::sort(sorted.begin() + start[c], sorted.begin() + start[c + 1]);
         });
@@ -134,31 +145,37 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
     out.nInternalFaces = mesh.nInternalFaces;
     out.patches = mesh.patches;
     out.points = permuted(mesh.points, oldPoint, 1);
-    out.owner.resize(nFaces);
-    out.neighbour.resize(nFaces);
-    out.faceOffsets.resize(nFaces + 1);
+    out.owner = hugeVector<Label>(nFaces);
+    out.neighbour = hugeVector<Label>(nFaces);
+    out.faceOffsets = hugeVector<Offset>(nFaces + 1);
     out.faceOffsets[0] = 0;
-    tbb::parallel_for(std::size_t{0}, nFaces, [&](std::size_t i) { out.faceOffsets[i + 1] = mesh.faceSize(order[i].second); });
+    tbb::parallel_for(std::size_t{0}, nFaces, [&](std::size_t i) {
+        out.faceOffsets[i + 1] = mesh.faceSize(order[i].second);
+    });
     for (std::size_t i = 0; i < nFaces; ++i)
         out.faceOffsets[i + 1] += out.faceOffsets[i];
-    out.faceVertices.resize(static_cast<std::size_t>(out.faceOffsets.back()));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nFaces, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const Label f = order[i].second;
-            const auto fu = static_cast<std::size_t>(f);
-            Label own = newCell[static_cast<std::size_t>(mesh.owner[fu])];
-            Label nei = mesh.neighbour[fu] == kNoCell ? kNoCell : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
-            const bool flip = nei != kNoCell && nei < own;
-            if (flip) std::swap(own, nei);
-            out.owner[i] = own;
-            out.neighbour[i] = nei;
-            const auto face = mesh.face(f);
-            Label* dst = out.faceVertices.data() + out.faceOffsets[i];
-            dst[0] = newPoint[static_cast<std::size_t>(face[0])];
-            for (std::size_t k = 1; k < face.size(); ++k)
-                dst[k] = newPoint[static_cast<std::size_t>(face[flip ? face.size() - k : k])];
-        }
-    });
+    out.faceVertices = hugeVector<Label>(static_cast<std::size_t>(out.faceOffsets.back()));
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, nFaces, 4096),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                const Label f = order[i].second;
+                const auto fu = static_cast<std::size_t>(f);
+                Label own = newCell[static_cast<std::size_t>(mesh.owner[fu])];
+                Label nei = mesh.neighbour[fu] == kNoCell
+                                ? kNoCell
+                                : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
+                const bool flip = nei != kNoCell && nei < own;
+                if (flip) std::swap(own, nei);
+                out.owner[i] = own;
+                out.neighbour[i] = nei;
+                const auto face = mesh.face(f);
+                Label* dst = out.faceVertices.data() + out.faceOffsets[i];
+                dst[0] = newPoint[static_cast<std::size_t>(face[0])];
+                for (std::size_t k = 1; k < face.size(); ++k)
+                    dst[k] = newPoint[static_cast<std::size_t>(face[flip ? face.size() - k : k])];
+            }
+        });
     for (const Field& f : mesh.fields) {
         Field g{f.name, f.centring, f.components, {}};
         g.values = permuted(f.values, f.centring == FieldCentring::Cell ? oldCell : oldPoint,

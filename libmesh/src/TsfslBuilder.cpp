@@ -2,6 +2,7 @@
 
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
+#include "tsfsl/mesh/HugePages.hpp"
 #include "tsfsl/mesh/MeshLocality.hpp"
 #include "tsfsl/tsfsl/FaceSequences.hpp"
 #include "tsfsl/tsfsl/FaceTriangulation.hpp"
@@ -95,9 +96,9 @@ struct Scratch {
 
     void begin(const PolyMesh& mesh) {
         if (cells.empty()) {
-            cells.resize(static_cast<std::size_t>(mesh.nCells));
-            faces.assign(static_cast<std::size_t>(mesh.nFaces()), 0);
-            points.resize(static_cast<std::size_t>(mesh.nPoints()));
+            cells = hugeVector<Mark>(static_cast<std::size_t>(mesh.nCells));
+            faces = hugeVector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces()), 0);
+            points = hugeVector<Mark>(static_cast<std::size_t>(mesh.nPoints()));
         }
         if (++epoch == 0) {
             std::fill(cells.begin(), cells.end(), Mark{});
@@ -197,7 +198,8 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
     std::vector<Label> seqFaces(nLocalFaces), behFaces(static_cast<std::size_t>(behOff.back()));
     std::vector<Label> behIndex(nLocalFaces, -1); // position of face k in its behind cell's list
     {
-        std::vector<Offset> sp(seqOff.begin(), seqOff.end() - 1), bp(behOff.begin(), behOff.end() - 1);
+        std::vector<Offset> sp(seqOff.begin(), seqOff.end() - 1),
+            bp(behOff.begin(), behOff.end() - 1);
         for (std::size_t k = 0; k < nLocalFaces; ++k) {
             seqFaces[static_cast<std::size_t>(sp[static_cast<std::size_t>(seq.frontCell[k])]++)] =
                 static_cast<Label>(k);
@@ -216,7 +218,8 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
     std::uint64_t pos = 0;
     Label nCentroids = 0;
     for (Label c = 0; c < nLocalCells; ++c) {
-        for (Offset j = seqOff[static_cast<std::size_t>(c)]; j < seqOff[static_cast<std::size_t>(c) + 1]; ++j) {
+        for (Offset j = seqOff[static_cast<std::size_t>(c)];
+             j < seqOff[static_cast<std::size_t>(c) + 1]; ++j) {
             const auto k = static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(j)]);
             const Label f = faceGlobal[k];
             address[k] = static_cast<std::uint32_t>(pos);
@@ -256,8 +259,9 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
         brick.positions[3 * v + 2] = static_cast<float>(d.z);
     };
     for (Label v = 0; v < nPoints; ++v)
-        setPosition(static_cast<std::size_t>(v),
-                    mesh.points[static_cast<std::size_t>(vertexGlobal[static_cast<std::size_t>(v)])]);
+        setPosition(
+            static_cast<std::size_t>(v),
+            mesh.points[static_cast<std::size_t>(vertexGlobal[static_cast<std::size_t>(v)])]);
     // float32 positions move by up to half an ulp of the brick's half size: widen each bounding
     // sphere by that (both the centre and a vertex move), so no vertex falls outside it
     const double halfSize = 0.5 * norm(box.size());
@@ -266,7 +270,8 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
     brick.words.assign(static_cast<std::size_t>(pos), 0);
     brick.cellIds.resize(cells.size());
     for (std::size_t i = 0; i < cells.size(); ++i)
-        brick.cellIds[i] = static_cast<std::uint32_t>(t.inputCell ? (*t.inputCell)[static_cast<std::size_t>(cells[i])] : cells[i]);
+        brick.cellIds[i] = static_cast<std::uint32_t>(
+            t.inputCell ? (*t.inputCell)[static_cast<std::size_t>(cells[i])] : cells[i]);
     std::vector<std::uint32_t>& w = brick.words;
     std::vector<Label> centroidFace; // per centroid vertex: its global face
     centroidFace.reserve(static_cast<std::size_t>(nCentroids));
@@ -307,7 +312,8 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
             const bool reversed = cells[cu] == mesh.owner[fu];
             if (behind[k] != kNoCell) ++internalFaces;
             verts.assign(face.begin(), face.end());
-            if (split == FaceSplit::QuadRotated) std::rotate(verts.begin(), verts.begin() + 1, verts.end());
+            if (split == FaceSplit::QuadRotated)
+                std::rotate(verts.begin(), verts.begin() + 1, verts.end());
             if (reversed) std::reverse(verts.begin() + 1, verts.end());
             const auto tris = t.tri.trianglesOf(f);
             const RecordShape rs =
@@ -328,10 +334,12 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
                 setPosition(static_cast<std::size_t>(cv), fan.centroid);
                 const double r = std::sqrt(fan.radius2) + slack;
                 float r2 = static_cast<float>(r * r);
-                if (static_cast<double>(r2) < r * r) r2 = std::nextafter(r2, std::numeric_limits<float>::infinity());
+                if (static_cast<double>(r2) < r * r)
+                    r2 = std::nextafter(r2, std::numeric_limits<float>::infinity());
                 if (rs.shape == format::kShapeLongFan) w[at++] = static_cast<std::uint32_t>(n);
                 if (rs.shape == format::kShapeTriangulated)
-                    w[at++] = static_cast<std::uint32_t>(n) | (static_cast<std::uint32_t>(tris.size()) << 16);
+                    w[at++] = static_cast<std::uint32_t>(n) |
+                              (static_cast<std::uint32_t>(tris.size()) << 16);
                 std::uint32_t bits;
                 static_assert(sizeof bits == sizeof r2);
                 std::memcpy(&bits, &r2, sizeof bits);
@@ -339,12 +347,15 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
                 idx.push_back(static_cast<std::uint32_t>(cv));
             }
             for (const Label p : verts)
-                idx.push_back(static_cast<std::uint32_t>(s.points[static_cast<std::size_t>(p)].local));
+                idx.push_back(
+                    static_cast<std::uint32_t>(s.points[static_cast<std::size_t>(p)].local));
             if (split == FaceSplit::Triangulated) {
                 for (const auto& tr : tris) {
-                    const std::array<Label, 3> o = reversed ? std::array<Label, 3>{tr[0], tr[2], tr[1]} : tr;
+                    const std::array<Label, 3> o =
+                        reversed ? std::array<Label, 3>{tr[0], tr[2], tr[1]} : tr;
                     for (const Label p : o)
-                        idx.push_back(static_cast<std::uint32_t>(s.points[static_cast<std::size_t>(p)].local));
+                        idx.push_back(static_cast<std::uint32_t>(
+                            s.points[static_cast<std::size_t>(p)].local));
                 }
             }
             if (t.indexBits == 16) {
@@ -357,9 +368,11 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
             if (last) {
                 // terminator: the first face the cell lies behind, else back to its first face
                 const bool none = behOff[cu] == behOff[cu + 1];
-                const std::uint32_t to =
-                    none ? address[static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(seqOff[cu])])]
-                         : address[static_cast<std::size_t>(behFaces[static_cast<std::size_t>(behOff[cu])])];
+                const std::uint32_t to = none
+                                             ? address[static_cast<std::size_t>(
+                                                   seqFaces[static_cast<std::size_t>(seqOff[cu])])]
+                                             : address[static_cast<std::size_t>(
+                                                   behFaces[static_cast<std::size_t>(behOff[cu])])];
                 w[at++] = format::makeTerminator(to, none);
                 w[at++] = static_cast<std::uint32_t>(c);
             }
@@ -386,20 +399,24 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
             values.resize(brick.nVertices);
             for (Label v = 0; v < nPoints; ++v)
                 values[static_cast<std::size_t>(v)] =
-                    fieldValue(field, src.magnitude, static_cast<std::size_t>(vertexGlobal[static_cast<std::size_t>(v)]));
+                    fieldValue(field, src.magnitude,
+                               static_cast<std::size_t>(vertexGlobal[static_cast<std::size_t>(v)]));
             for (std::size_t j = 0; j < centroidFace.size(); ++j) {
                 double sum = 0;
                 const auto face = mesh.face(centroidFace[j]);
                 for (const Label p : face)
                     sum += fieldValue(field, src.magnitude, static_cast<std::size_t>(p));
-                values[static_cast<std::size_t>(nPoints) + j] = static_cast<float>(sum / static_cast<double>(face.size()));
+                values[static_cast<std::size_t>(nPoints) + j] =
+                    static_cast<float>(sum / static_cast<double>(face.size()));
             }
         }
-        format::FieldRange range{std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+        format::FieldRange range{std::numeric_limits<float>::infinity(),
+                                 -std::numeric_limits<float>::infinity()};
         for (const float v : values) {
             if (!std::isfinite(v))
-                throw std::runtime_error("field " + src.info.name + " has a value that is not finite (" +
-                                         std::to_string(v) + ")");
+                throw std::runtime_error("field " + src.info.name +
+                                         " has a value that is not finite (" + std::to_string(v) +
+                                         ")");
             range.min = std::min(range.min, v);
             range.max = std::max(range.max, v);
         }
@@ -419,7 +436,8 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
         const Field& f = mesh.fields[i];
         TsfslFieldSource s;
         s.info.name = magnitude ? "|" + f.name + "|" : f.name;
-        s.info.centring = f.centring == FieldCentring::Cell ? format::Centring::Cell : format::Centring::Point;
+        s.info.centring =
+            f.centring == FieldCentring::Cell ? format::Centring::Cell : format::Centring::Point;
         s.meshField = i;
         s.magnitude = magnitude;
         for (const TsfslFieldSource& o : out)
@@ -427,18 +445,21 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
         out.push_back(std::move(s));
     };
     auto expected = [&](const Field& f) {
-        const std::size_t n = f.centring == FieldCentring::Cell ? static_cast<std::size_t>(mesh.nCells)
-                                                                  : mesh.points.size();
+        const std::size_t n = f.centring == FieldCentring::Cell
+                                  ? static_cast<std::size_t>(mesh.nCells)
+                                  : mesh.points.size();
         if (f.components < 1 || f.values.size() != n * static_cast<std::size_t>(f.components))
-            throw std::invalid_argument("field " + f.name + " has " + std::to_string(f.values.size()) +
-                                        " values, expected " + std::to_string(f.components) + " x " +
-                                        std::to_string(n));
+            throw std::invalid_argument("field " + f.name + " has " +
+                                        std::to_string(f.values.size()) + " values, expected " +
+                                        std::to_string(f.components) + " x " + std::to_string(n));
     };
     if (options.fields.empty()) {
         for (std::size_t i = 0; i < mesh.fields.size(); ++i) {
             expected(mesh.fields[i]);
-            if (mesh.fields[i].components == 1) add(i, false);
-            else if (options.magnitudes) add(i, true);
+            if (mesh.fields[i].components == 1)
+                add(i, false);
+            else if (options.magnitudes)
+                add(i, true);
         }
         return out;
     }
@@ -449,19 +470,23 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
             if (f.name != name) continue;
             found = true;
             expected(f);
-            if (f.components == 1) add(i, false);
-            else if (options.magnitudes) add(i, true);
+            if (f.components == 1)
+                add(i, false);
+            else if (options.magnitudes)
+                add(i, true);
             else
-                throw std::invalid_argument("field " + name + " has " + std::to_string(f.components) +
+                throw std::invalid_argument("field " + name + " has " +
+                                            std::to_string(f.components) +
                                             " components; a .tsfsl file holds scalars: add "
-                                            "--magnitude to store |" + name + "|");
+                                            "--magnitude to store |" +
+                                            name + "|");
         }
         if (!found) {
             std::string have;
             for (const Field& f : mesh.fields)
                 have += (have.empty() ? "" : ", ") + f.name;
-            throw std::invalid_argument("no field named " + name + " (the mesh has: " +
-                                        (have.empty() ? "none" : have) + ")");
+            throw std::invalid_argument("no field named " + name +
+                                        " (the mesh has: " + (have.empty() ? "none" : have) + ")");
         }
     }
     return out;
@@ -471,7 +496,8 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink) {
     const auto tStart = Clock::now();
     if (options.indexBits != 16 && options.indexBits != 32)
-        throw std::invalid_argument("index bits must be 16 or 32, not " + std::to_string(options.indexBits));
+        throw std::invalid_argument("index bits must be 16 or 32, not " +
+                                    std::to_string(options.indexBits));
     if (options.maxBrickCells < 1)
         throw std::invalid_argument("the brick cell limit must be at least 1");
     if (input.nCells < 1) throw std::invalid_argument("the mesh has no cells");
@@ -509,8 +535,13 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     // representation's face->vertex bytes come with it.
     t0 = Clock::now();
     const CellFaces cellFaces = buildCellFaces(mesh);
-    MeshTables t{mesh, cellFaces, tri, fields, std::vector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces())),
-                 options.indexBits, options.renumber ? &renumbering.oldCell : nullptr};
+    MeshTables t{mesh,
+                 cellFaces,
+                 tri,
+                 fields,
+                 hugeVector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces())),
+                 options.indexBits,
+                 options.renumber ? &renumbering.oldCell : nullptr};
     struct FaceSums {
         std::int64_t tets = 0, refs = 0;
     };
@@ -520,15 +551,18 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
             for (Label f = r.begin(); f != r.end(); ++f) {
                 const Label n = mesh.faceSize(f);
                 if (n < 3)
-                    throw std::runtime_error("face " + std::to_string(f) + " has " + std::to_string(n) +
+                    throw std::runtime_error("face " + std::to_string(f) + " has " +
+                                             std::to_string(n) +
                                              " vertices; a face needs at least 3");
                 if (n > 65535)
-                    throw std::runtime_error("face " + std::to_string(f) + " has " + std::to_string(n) +
+                    throw std::runtime_error("face " + std::to_string(f) + " has " +
+                                             std::to_string(n) +
                                              " vertices, more than the 65,535 a record holds");
                 const FaceSplit split = tri.split[static_cast<std::size_t>(f)];
                 const auto nt = static_cast<std::int64_t>(
                     split == FaceSplit::Triangulated ? tri.trianglesOf(f).size() : 0);
-                t.recordWords[static_cast<std::size_t>(f)] = 1 + recordShape(n, split, nt, options.indexBits).geometryWords;
+                t.recordWords[static_cast<std::size_t>(f)] =
+                    1 + recordShape(n, split, nt, options.indexBits).geometryWords;
                 acc.tets += subTriangles(n, split, nt) * (mesh.isInternal(f) ? 2 : 1);
                 acc.refs += n;
             }
@@ -551,27 +585,29 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
 
     // Cell boxes, and each cell's share of the vertices of a brick: a face-vertex reference of a
     // point used by r cell-sides counts 1/r, a fan centroid 1/(cells of its face).
-    std::vector<double> pointShare(static_cast<std::size_t>(mesh.nPoints()), 0.0);
+    auto pointShare = hugeVector<double>(static_cast<std::size_t>(mesh.nPoints()), 0.0);
     for (Label f = 0; f < mesh.nFaces(); ++f)
         for (const Label p : mesh.face(f))
             pointShare[static_cast<std::size_t>(p)] += mesh.isInternal(f) ? 2.0 : 1.0;
-    std::vector<BoundingBox> cellBoxes(static_cast<std::size_t>(mesh.nCells));
-    std::vector<double> weight(static_cast<std::size_t>(mesh.nCells), 0.0);
-    tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nCells, 1024), [&](const tbb::blocked_range<Label>& r) {
-        for (Label c = r.begin(); c != r.end(); ++c) {
-            BoundingBox box;
-            double wsum = 0;
-            for (const Label f : cellFaces.of(c)) {
-                for (const Label p : mesh.face(f)) {
-                    box.add(mesh.points[static_cast<std::size_t>(p)]);
-                    wsum += 1.0 / pointShare[static_cast<std::size_t>(p)];
-                }
-                if (hasCentroid(tri.split[static_cast<std::size_t>(f)])) wsum += mesh.isInternal(f) ? 0.5 : 1.0;
-            }
-            cellBoxes[static_cast<std::size_t>(c)] = box;
-            weight[static_cast<std::size_t>(c)] = wsum;
-        }
-    });
+    auto cellBoxes = hugeVector<BoundingBox>(static_cast<std::size_t>(mesh.nCells));
+    auto weight = hugeVector<double>(static_cast<std::size_t>(mesh.nCells), 0.0);
+    tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nCells, 1024),
+                      [&](const tbb::blocked_range<Label>& r) {
+                          for (Label c = r.begin(); c != r.end(); ++c) {
+                              BoundingBox box;
+                              double wsum = 0;
+                              for (const Label f : cellFaces.of(c)) {
+                                  for (const Label p : mesh.face(f)) {
+                                      box.add(mesh.points[static_cast<std::size_t>(p)]);
+                                      wsum += 1.0 / pointShare[static_cast<std::size_t>(p)];
+                                  }
+                                  if (hasCentroid(tri.split[static_cast<std::size_t>(f)]))
+                                      wsum += mesh.isInternal(f) ? 0.5 : 1.0;
+                              }
+                              cellBoxes[static_cast<std::size_t>(c)] = box;
+                              weight[static_cast<std::size_t>(c)] = wsum;
+                          }
+                      });
     std::vector<double>().swap(pointShare);
 
     tbb::enumerable_thread_specific<Scratch> scratch;
@@ -634,17 +670,18 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                                                   }
                                                   return nextIndex++;
                                               }) &
-            tbb::make_filter<std::uint32_t, Built>(tbb::filter_mode::parallel,
-                                                   [&](std::uint32_t b) {
-                                                       Built r;
-                                                       r.index = b;
-                                                       r.brick = std::make_shared<Brick>(
-                                                           buildBrick(t, kd, b, scratch.local(), r.stats));
-                                                       if (options.validate)
-                                                           format::validateBrick(*r.brick, out.fields.size(), out.fields,
-                                                                                 "brick " + std::to_string(b));
-                                                       return r;
-                                                   }) &
+            tbb::make_filter<std::uint32_t, Built>(
+                tbb::filter_mode::parallel,
+                [&](std::uint32_t b) {
+                    Built r;
+                    r.index = b;
+                    r.brick =
+                        std::make_shared<Brick>(buildBrick(t, kd, b, scratch.local(), r.stats));
+                    if (options.validate)
+                        format::validateBrick(*r.brick, out.fields.size(), out.fields,
+                                              "brick " + std::to_string(b));
+                    return r;
+                }) &
             tbb::make_filter<Built, void>(tbb::filter_mode::serial_in_order, [&](Built r) {
                 const Brick& br = *r.brick;
                 rep.brickFaces += r.stats.faces;

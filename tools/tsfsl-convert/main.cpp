@@ -76,11 +76,15 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
                static_cast<double>(b.faces) / r.creationSeconds * 1e-6);
     fmt::print("  bricks               {:>10}     cell overhead {:.1f} %, kD depth {}\n", b.bricks,
                100.0 * b.cellOverhead, b.kdDepth);
-    fmt::print("  sequences            {:>10}     repaired by phase 2: {} cells, longest chain {}\n",
-               b.brickCells, b.repairedCells, b.longestChain);
+    fmt::print(
+        "  sequences            {:>10}     repaired by phase 2: {} cells, longest chain {}\n",
+        b.brickCells, b.repairedCells, b.longestChain);
     fmt::print("  equivalent tets      {:>10}\n", b.equivalentTetrahedra);
-    fmt::print("  wrote {} ({:.1f} MB, {:.2f} bytes/tet)\n", output, static_cast<double>(r.fileBytes) * 1e-6,
-               b.equivalentTetrahedra > 0 ? static_cast<double>(r.fileBytes) / static_cast<double>(b.equivalentTetrahedra) : 0.0);
+    fmt::print("  wrote {} ({:.1f} MB, {:.2f} bytes/tet)\n", output,
+               static_cast<double>(r.fileBytes) * 1e-6,
+               b.equivalentTetrahedra > 0
+                   ? static_cast<double>(r.fileBytes) / static_cast<double>(b.equivalentTetrahedra)
+                   : 0.0);
     return 0;
 }
 
@@ -96,8 +100,7 @@ int main(int argc, char** argv) {
     OpenFoamWriteOptions foam;
     bool ascii = false, quiet = false;
     tools::addInputOptions(app, input, readOptions);
-    app.add_option("-o,--output", output,
-                   "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
+    app.add_option("-o,--output", output, "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
         ->required();
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "openfoam"}));
@@ -138,7 +141,9 @@ int main(int argc, char** argv) {
     }
     const double readSeconds = secondsSince(t0);
     t0 = std::chrono::steady_clock::now();
-    if (to == "tsfsl") return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, reportPath, quiet, readSeconds);
+    if (to == "tsfsl")
+        return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, reportPath, quiet,
+                                readSeconds);
     try {
         if (to == "vtu") {
             VtuWriteOptions o;

@@ -5,8 +5,8 @@
 // 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
 #include "InputOptions.hpp"
 #include "StatsReport.hpp"
-#include "TsfslFileReport.hpp"
 #include "Stopwatch.hpp"
+#include "TsfslFileReport.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"

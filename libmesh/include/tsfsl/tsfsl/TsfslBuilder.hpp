@@ -67,7 +67,8 @@ struct TsfslBuildReport {
     // offsets, all 4-byte; float32 positions and field values
     std::int64_t standardBytes = 0;
     // wall time per stage, seconds
-    double renumberSeconds = 0, triangulateSeconds = 0, brickingSeconds = 0, bricksSeconds = 0, totalSeconds = 0;
+    double renumberSeconds = 0, triangulateSeconds = 0, brickingSeconds = 0, bricksSeconds = 0,
+           totalSeconds = 0;
 };
 
 using TsfslBrickSink = std::function<void(std::uint32_t index, format::Brick&& brick)>;

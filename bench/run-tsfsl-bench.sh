@@ -42,37 +42,37 @@ timed() {
 }
 
 if [ "$sweep" = 0 ]; then
-for ((i = 0; i < runs; i++)); do
-    timed tsfsl "$convert" "$case" -o "$tmp/out.tsfsl" --report "$tmp/report.$i.json" -q
-    rm -rf "$case/VTK-bench"
-    (cd "$case" && timed foam foamToVTK -name VTK-bench)
-    rm -rf "$case/VTK-bench"
-done
-for i in $(seq 0 $((runs - 1))); do
-    jnum "$tmp/report.$i.json" seconds.creation >> "$tmp/creation"
-done
-faces=$(jnum "$tmp/report.0.json" faces)
-cells=$(jnum "$tmp/report.0.json" cells)
-t_ref=$(cut -d' ' -f1 "$tmp/tsfsl" | median); m_ref=$(cut -d' ' -f2 "$tmp/tsfsl" | median)
-echo "case: $case ($cells cells, $faces faces), $runs runs each, alternating"
-echo
-echo "| converter | wall s, median (min-max) | peak RSS MiB, median | time vs tsfsl | RSS vs tsfsl |"
-echo "|---|---:|---:|---:|---:|"
-for r in tsfsl foam; do
-    t=$(cut -d' ' -f1 "$tmp/$r" | median); m=$(cut -d' ' -f2 "$tmp/$r" | median)
-    label=$([ $r = tsfsl ] && echo "tsfsl-convert → .tsfsl" || echo "foamToVTK → .vtu")
-    printf '| %s | %.2f (%s) | %.0f | %.2fx | %.2fx |\n' "$label" "$t" "$(cut -d' ' -f1 "$tmp/$r" | minmax)" \
-        "$(echo "$m" | awk '{print $1/1024}')" "$(echo "$t $t_ref" | awk '{print $1/$2}')" \
-        "$(echo "$m $m_ref" | awk '{print $1/$2}')"
-done
-c=$(median < "$tmp/creation")
-echo
-printf 'TSFSL creation alone (sequences, triangulation, bricking, writing): %.3f s median (%s), %.2f M faces/s; file %s bytes, %.2f bytes per equivalent tetrahedron, cell overhead %.2f %%, %s bricks\n' \
-    "$c" "$(minmax < "$tmp/creation")" "$(echo "$faces $c" | awk '{print $1/$2/1e6}')" \
-    "$(jnum "$tmp/report.0.json" fileBytes)" "$(jnum "$tmp/report.0.json" bytesPerEquivalentTetrahedron)" \
-    "$(jnum "$tmp/report.0.json" cellOverhead | awk '{print 100*$1}')" "$(jnum "$tmp/report.0.json" bricks)"
+    for ((i = 0; i < runs; i++)); do
+        timed tsfsl "$convert" "$case" -o "$tmp/out.tsfsl" --report "$tmp/report.$i.json" -q
+        rm -rf "$case/VTK-bench"
+        (cd "$case" && timed foam foamToVTK -name VTK-bench)
+        rm -rf "$case/VTK-bench"
+    done
+    for i in $(seq 0 $((runs - 1))); do
+        jnum "$tmp/report.$i.json" seconds.creation >> "$tmp/creation"
+    done
+    faces=$(jnum "$tmp/report.0.json" faces)
+    cells=$(jnum "$tmp/report.0.json" cells)
+    t_ref=$(cut -d' ' -f1 "$tmp/tsfsl" | median); m_ref=$(cut -d' ' -f2 "$tmp/tsfsl" | median)
+    echo "case: $case ($cells cells, $faces faces), $runs runs each, alternating"
+    echo
+    echo "| converter | wall s, median (min-max) | peak RSS MiB, median | time vs tsfsl | RSS vs tsfsl |"
+    echo "|---|---:|---:|---:|---:|"
+    for r in tsfsl foam; do
+        t=$(cut -d' ' -f1 "$tmp/$r" | median); m=$(cut -d' ' -f2 "$tmp/$r" | median)
+        label=$([ $r = tsfsl ] && echo "tsfsl-convert → .tsfsl" || echo "foamToVTK → .vtu")
+        printf '| %s | %.2f (%s) | %.0f | %.2fx | %.2fx |\n' "$label" "$t" "$(cut -d' ' -f1 "$tmp/$r" | minmax)" \
+            "$(echo "$m" | awk '{print $1/1024}')" "$(echo "$t $t_ref" | awk '{print $1/$2}')" \
+            "$(echo "$m $m_ref" | awk '{print $1/$2}')"
+    done
+    c=$(median < "$tmp/creation")
+    echo
+    printf 'TSFSL creation alone (sequences, triangulation, bricking, writing): %.3f s median (%s), %.2f M faces/s; file %s bytes, %.2f bytes per equivalent tetrahedron, cell overhead %.2f %%, %s bricks\n' \
+        "$c" "$(minmax < "$tmp/creation")" "$(echo "$faces $c" | awk '{print $1/$2/1e6}')" \
+        "$(jnum "$tmp/report.0.json" fileBytes)" "$(jnum "$tmp/report.0.json" bytesPerEquivalentTetrahedron)" \
+        "$(jnum "$tmp/report.0.json" cellOverhead | awk '{print 100*$1}')" "$(jnum "$tmp/report.0.json" bricks)"
 
-exit 0
+    exit 0
 fi
 echo "case: $case, $runs runs per setting"
 echo

@@ -9,6 +9,7 @@
 //   4. the boundary face list (paper §4.2, §5.1) is exactly the faces with an outside back link.
 #include "BrickCheck.hpp"
 #include "FaceRecord.hpp"
+#include "NumberText.hpp"
 #include "tsfsl/format/TsfslLayout.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 
@@ -23,33 +24,15 @@ namespace tsfsl::format {
 namespace detail {
 namespace {
 
+using detail::hex;
+using detail::num;
+using detail::real;
+
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 
 [[noreturn]] void fault(BrickPlace place, std::uint64_t index, std::string what,
                         std::uint32_t field = 0) {
     throw BrickFault{place, field, index, std::move(what)};
-}
-
-std::string num(std::uint64_t v) {
-    return std::to_string(v);
-}
-
-std::string hex(std::uint64_t v) {
-    char buf[24];
-    auto r = std::to_chars(buf, buf + sizeof buf, v, 16);
-    return "0x" + std::string(buf, r.ptr);
-}
-
-std::string real(double v) {
-    char buf[32];
-    auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-
-std::string real(float v) {
-    char buf[32];
-    auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
 }
 
 std::string shapeName(std::uint32_t shape) {

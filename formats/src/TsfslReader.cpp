@@ -9,6 +9,7 @@
 #include "BrickCheck.hpp"
 #include "ByteOrder.hpp"
 #include "KdCheck.hpp"
+#include "NumberText.hpp"
 #include "Utf8.hpp"
 #include "tsfsl/format/TsfslLayout.hpp"
 #include "tsfsl/format/Xxh64.hpp"
@@ -29,22 +30,15 @@ FormatError::FormatError(std::string where, std::uint64_t offset, std::string wh
 
 namespace {
 
+using detail::hex;
+using detail::num;
+
 namespace L = layout;
 using detail::load16;
 using detail::load32;
 using detail::load64;
 using detail::loadF32;
 using detail::loadF64;
-
-std::string num(std::uint64_t v) {
-    return std::to_string(v);
-}
-
-std::string hex(std::uint64_t v) {
-    char buf[24];
-    auto r = std::to_chars(buf, buf + sizeof buf, v, 16);
-    return "0x" + std::string(buf, r.ptr);
-}
 
 // Where the bytes come from: memory or a file, read piecewise so that a file is never copied whole.
 class Source {

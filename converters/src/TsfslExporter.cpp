@@ -21,7 +21,7 @@ Json creationJson(const TsfslExportResult& r) {
     Json shapes = Json::object();
     for (int s = 0; s < kCellShapeCount; ++s)
         shapes[std::string(cellShapeName(static_cast<CellShape>(s)))] =
-            r.cellShapes[static_cast<std::size_t>(s)];
+            b.cellShapes[static_cast<std::size_t>(s)];
     Json splits = Json::object();
     for (std::size_t i = 0; i < kSplitNames.size(); ++i)
         splits[kSplitNames[i]] = b.faceSplits[i];
@@ -68,7 +68,6 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const MeshSource& source,
                               const std::filesystem::path& path, const TsfslBuildOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     TsfslExportResult result;
-    result.cellShapes = countCellShapes(mesh, buildCellFaces(mesh));
     const std::vector<TsfslFieldSource> fields = selectTsfslFields(mesh, options);
 
     // the builder validates each brick in parallel; the writer need not do it again

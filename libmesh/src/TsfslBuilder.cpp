@@ -535,6 +535,7 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     // representation's face->vertex bytes come with it.
     t0 = Clock::now();
     const CellFaces cellFaces = buildCellFaces(mesh);
+    rep.cellShapes = countCellShapes(mesh, cellFaces);
     MeshTables t{mesh,
                  cellFaces,
                  tri,

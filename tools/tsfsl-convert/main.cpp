@@ -54,12 +54,17 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
     }
     if (options.progress) std::fputc('\n', stderr);
     if (!reportPath.empty()) {
-        const std::string tmp = reportPath + ".tmp";
-        std::ofstream(tmp) << tsfslReportJson(r);
+        // temporary file + rename, as every output; a failed write leaves nothing behind
+        const std::string tmp = reportPath + ".tmp-" + std::to_string(::getpid());
+        std::ofstream out(tmp);
+        out << tsfslReportJson(r);
+        out.close();
         std::error_code ec;
-        std::filesystem::rename(tmp, reportPath, ec);
-        if (ec) {
-            fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, ec.message());
+        if (out) std::filesystem::rename(tmp, reportPath, ec);
+        if (!out || ec) {
+            const std::string why = out ? ec.message() : "cannot write the file";
+            std::filesystem::remove(tmp, ec);
+            fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, why);
             return 3;
         }
     }

@@ -3,10 +3,8 @@
 #pragma once
 
 #include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
-#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -16,7 +14,6 @@ namespace tsfsl {
 
 struct TsfslExportResult {
     TsfslBuildReport build;
-    std::array<std::int64_t, kCellShapeCount> cellShapes{};
     std::uint64_t fileBytes = 0;
     double creationSeconds = 0; // sequences, triangulation, bricking and writing, end to end
     std::string metadata;       // the JSON text stored in the file

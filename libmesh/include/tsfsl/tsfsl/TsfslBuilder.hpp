@@ -9,6 +9,7 @@
 #pragma once
 
 #include "tsfsl/format/TsfslFormat.hpp"
+#include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <array>
@@ -49,6 +50,7 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
 struct TsfslBuildReport {
     // the mesh
     std::int64_t cells = 0, faces = 0, internalFaces = 0, boundaryFaces = 0, points = 0;
+    std::array<std::int64_t, kCellShapeCount> cellShapes{}; // per CellShape, as checkMesh counts
     // paper §5.2: each sub-triangle of an internal face gives two tetrahedra (with the two cell
     // centroids), of a boundary face one
     std::int64_t equivalentTetrahedra = 0;

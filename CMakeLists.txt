@@ -31,19 +31,24 @@ find_package(ZLIB REQUIRED)
 find_package(FastFloat REQUIRED)
 # CGAL: the constrained triangulation of faces that are not star-shaped about their centroid.
 find_package(CGAL REQUIRED)
+# Embree: the BVH over each brick's submesh boundary that the renderer's ray setup queries.
+find_package(embree 3 REQUIRED)
+find_package(PNG REQUIRED)
 # VTK 9: the VTK importer and the VTU writer go through VTK's own readers and writers; only the
 # modules they need are linked. The benchmarks add VTK's OpenFOAM and Fluent readers (IOGeometry)
 # as peers. (One find_package for all: VTK's config cannot be loaded twice with other modules.)
 set(tsfsl_vtk_modules CommonCore CommonDataModel IOLegacy IOXML)
 if(TSFSL_BUILD_BENCH)
-  list(APPEND tsfsl_vtk_modules IOGeometry)
+  list(APPEND tsfsl_vtk_modules IOGeometry FiltersCore FiltersGeneral IOImage RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2)
 endif()
 find_package(VTK 9 REQUIRED COMPONENTS ${tsfsl_vtk_modules})
 
-# Dependencies point one way: tools -> converters -> libmesh -> formats; formats depends on nothing.
+# Dependencies point one way: tools -> converters -> libmesh -> formats, tools -> render -> formats;
+# formats depends on nothing.
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
+add_subdirectory(render)
 add_subdirectory(tools)
 
 if(TSFSL_BUILD_TESTS)

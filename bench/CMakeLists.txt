@@ -6,3 +6,18 @@ add_executable(tsfsl-bench-import import_bench.cpp)
 target_link_libraries(tsfsl-bench-import PRIVATE tsfsl::converters ${peer_modules} CLI11::CLI11
                                                  fmt::fmt tsfsl_warnings)
 vtk_module_autoinit(TARGETS tsfsl-bench-import MODULES ${peer_modules})
+
+# Rendering: VTK's CPU ray caster for unstructured grids as tsfsl-render's peer (run it under
+# xvfb-run: this VTK renders through X/GLX only), and the image comparison of the accuracy table.
+set(render_peer_modules
+    VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingCore
+    VTK::IOImage VTK::FiltersGeneral VTK::FiltersCore VTK::IOGeometry VTK::IOLegacy VTK::IOXML
+    VTK::CommonDataModel VTK::CommonCore)
+add_executable(vtk-volume-render vtk-volume-render.cpp)
+target_link_libraries(vtk-volume-render PRIVATE ${render_peer_modules} CLI11::CLI11 fmt::fmt
+                                                nlohmann_json::nlohmann_json tsfsl_warnings)
+vtk_module_autoinit(TARGETS vtk-volume-render MODULES ${render_peer_modules})
+
+add_executable(image-diff image-diff.cpp)
+target_link_libraries(image-diff PRIVATE tsfsl::render CLI11::CLI11 fmt::fmt
+                                         nlohmann_json::nlohmann_json tsfsl_warnings)

@@ -13,6 +13,7 @@ add_library(tsfsl_mesh
   src/KdBricking.cpp
   src/MeshLocality.cpp
   src/TsfslBuilder.cpp
+  src/FieldInterpolation.cpp
 )
 add_library(tsfsl::mesh ALIAS tsfsl_mesh)
 target_include_directories(tsfsl_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

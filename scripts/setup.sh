@@ -8,7 +8,7 @@ packages=(
     g++ cmake ninja-build
     # libraries
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
-    libvtk9-dev libcgal-dev
+    libvtk9-dev libcgal-dev libembree-dev libpng-dev
     # tests
     libgtest-dev libxxhash-dev
     # OpenFOAM and TetGen: the demo mesh and the conformance tests are generated with them

@@ -1,14 +1,19 @@
-// End-to-end tests of the command lines (tsfsl-stats, tsfsl-convert) on a case OpenFOAM generated
-// at test time.
-// Usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR   (registered by tests/CMakeLists.txt)
+// End-to-end tests of the command lines (tsfsl-stats, tsfsl-convert, tsfsl-render) on a case
+// OpenFOAM generated at test time.
+// Usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR TSFSL_RENDER_EXE
+// (registered by tests/CMakeLists.txt)
 #include "TestSupport.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
+#include "tsfsl/render/ImageIO.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -19,7 +24,7 @@
 
 namespace {
 
-std::string gExe, gConvert;
+std::string gExe, gConvert, gRender;
 std::filesystem::path gCase;
 
 struct RunResult {
@@ -248,13 +253,104 @@ TEST(ConvertCli, OpenFoamToTsfslAndStatsReadsIt) {
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "x.tsfsl"));
 }
 
+TEST(RenderCli, ThicknessCellsAndColorWithTheirJson) {
+    tsfsl::test::ScratchDir dir("tmp-cli-render");
+    // OpenFOAM's own postProcess gives the case cell-centred fields (written to constant/)
+    const auto foam = dir.path() / "case";
+    std::filesystem::copy(gCase, foam, std::filesystem::copy_options::recursive);
+    ::setenv("WM_PROJECT_DIR", "/usr/share/openfoam", 0);
+    ASSERT_EQ(std::system(
+                  ("postProcess -func writeCellCentres -case " + quoted(foam) + " >/dev/null 2>&1")
+                      .c_str()),
+              0);
+    const auto mesh = dir.path() / "mesh.tsfsl";
+    RunResult r = runExe(gConvert, quoted(foam) + " -o " + quoted(mesh) +
+                                       " --time constant --field Cx --cell-to-point "
+                                       "--max-brick-cells 300 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+
+    // thickness: float image, one value per ray, never longer than the bounds' diagonal
+    const auto thick = dir.path() / "thick.pfm";
+    r = runExe(gRender, quoted(mesh) + " -o " + quoted(thick) +
+                            " --mode thickness --width 80 --height 60 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const tsfsl::render::FloatImage t = tsfsl::render::readPfm(thick);
+    ASSERT_EQ(t.width, 80);
+    ASSERT_EQ(t.height, 60);
+    const auto j = nlohmann::json::parse(slurp(dir.path() / "thick.json"));
+    EXPECT_EQ(j["rays"]["cast"].get<long>(), 80 * 60);
+    EXPECT_EQ(j["rays"]["lost"].get<long>(), 0);
+    EXPECT_GT(j["rays"]["entered"].get<long>(), 80 * 60 / 10);
+    EXPECT_GT(j["camera"]["pixel_width"].get<double>(), 0);
+    EXPECT_EQ(j["camera"]["projection"], "orthographic");
+    EXPECT_GT(j["time"]["frame_s"].get<double>(), 0);
+    const tsfsl::PolyMesh pm = tsfsl::readMesh(gCase);
+    tsfsl::Vec3 lo = pm.points[0], hi = pm.points[0];
+    for (const tsfsl::Vec3& p : pm.points)
+        lo = min(lo, p), hi = max(hi, p);
+    float maxT = 0;
+    long covered = 0;
+    for (float v : t.pixels)
+        maxT = std::max(maxT, v), covered += v > 0;
+    EXPECT_EQ(covered, j["rays"]["entered"].get<long>());
+    EXPECT_GT(maxT, 0.2 * norm(hi - lo));
+    EXPECT_LE(maxT, norm(hi - lo) * (1 + 1e-6));
+
+    // cells: the count of cells per ray, a whole number
+    r = runExe(gRender, quoted(mesh) + " -o " + quoted(dir.path() / "cells.pfm") +
+                            " --mode cells --width 40 --height 30 --projection perspective -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (float v : tsfsl::render::readPfm(dir.path() / "cells.pfm").pixels)
+        EXPECT_EQ(v, std::floor(v));
+
+    // colour, each sampling, PNG with its JSON
+    for (const char* sampling : {"cell", "linear", "mean-value", "adaptive"}) {
+        const auto png = dir.path() / (std::string(sampling) + ".png");
+        r = runExe(gRender, quoted(mesh) + " -o " + quoted(png) + " --field Cx --sampling " +
+                                sampling + " --width 64 --height 48 --colormap cool-warm");
+        ASSERT_EQ(r.exitCode, 0) << sampling << ": " << r.err;
+        EXPECT_NE(r.err.find("rays/s"), std::string::npos) << r.err;
+        const tsfsl::render::FloatImage img = tsfsl::render::readPng(png);
+        EXPECT_EQ(img.width, 64);
+        long lit = 0;
+        for (float v : img.pixels)
+            lit += v > 0;
+        EXPECT_GT(lit, 300) << sampling;
+        const auto cj =
+            nlohmann::json::parse(slurp(png.parent_path() / (std::string(sampling) + ".json")));
+        EXPECT_EQ(cj["options"]["sampling"], sampling);
+        EXPECT_EQ(cj["field"]["name"], std::string(sampling) == "cell" ? "Cx" : "Cx_point");
+        EXPECT_EQ(cj["rays"]["lost"].get<long>(), 0);
+    }
+
+    // what cannot be done is refused with exit 2; an unwritable image is exit 3
+    r = runExe(gRender, quoted(mesh) + " -o " + quoted(dir.path() / "x.png") + " --field nope");
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("nope"), std::string::npos) << r.err;
+    r = runExe(gRender,
+               quoted(dir.path() / "missing.tsfsl") + " -o " + quoted(dir.path() / "x.png"));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("missing.tsfsl"), std::string::npos) << r.err;
+    r = runExe(gRender, quoted(mesh) + " -o /nonexistent/dir/x.png --width 8 --height 8");
+    EXPECT_EQ(r.exitCode, 3) << r.err;
+    const auto noFields = dir.path() / "nofields.tsfsl";
+    ASSERT_EQ(
+        runExe(gConvert, quoted(gCase) + " -o " + quoted(noFields) + " --time none -q").exitCode,
+        0);
+    r = runExe(gRender, quoted(noFields) + " -o " + quoted(dir.path() / "x.png"));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("no fields"), std::string::npos) << r.err;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
     ::testing::InitGoogleTest(&argc, argv);
-    if (argc > 3) gExe = argv[1], gConvert = argv[2], gCase = argv[3];
+    if (argc > 4) gExe = argv[1], gConvert = argv[2], gCase = argv[3], gRender = argv[4];
     if (gExe.empty()) {
-        std::fprintf(stderr, "usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR\n");
+        std::fprintf(
+            stderr,
+            "usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR TSFSL_RENDER_EXE\n");
         return 2;
     }
     return RUN_ALL_TESTS();

@@ -4,3 +4,4 @@ target_include_directories(tsfsl_tools_common INTERFACE ${CMAKE_CURRENT_SOURCE_D
 
 add_subdirectory(tsfsl-stats)
 add_subdirectory(tsfsl-convert)
+add_subdirectory(tsfsl-render)

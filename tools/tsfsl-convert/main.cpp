@@ -6,6 +6,10 @@
 // fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so that OpenFOAM's
 // checkMesh can judge what was read.
 //
+// --cell-to-point (.tsfsl, .vtu): each cell-centred field NAME also becomes a point-centred copy
+// NAME_point, the average of the cells around each point (as VTK's vtkCellDataToPointData): cell
+// sampling uses NAME, linear and mean-value sampling NAME_point.
+//
 // Exit codes: 0 written; 2 bad input or bad arguments; 3 the output could not be written.
 #include "InputOptions.hpp"
 #include "Stopwatch.hpp"
@@ -13,16 +17,54 @@
 #include "tsfsl/io/OpenFoamWriter.hpp"
 #include "tsfsl/io/TsfslExporter.hpp"
 #include "tsfsl/io/VtuWriter.hpp"
+#include "tsfsl/mesh/FieldInterpolation.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
+#include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace {
+
+constexpr const char* kPointSuffix = "_point";
+
+// Appends NAME_point for each cell field NAME (the average over the cells around each point).
+// An existing point field of that name and shape is kept (a file written with --cell-to-point,
+// read again); any other field of that name is a clash. Returns the names of the cell fields
+// that have a point copy.
+std::vector<std::string> addPointCopies(tsfsl::PolyMesh& mesh, bool quiet) {
+    using namespace tsfsl;
+    std::vector<const Field*> todo;
+    std::vector<std::string> covered;
+    for (const Field& f : mesh.fields) {
+        if (f.centring != FieldCentring::Cell) continue;
+        const std::string name = f.name + kPointSuffix;
+        bool kept = false;
+        for (const Field& g : mesh.fields) {
+            if (g.name != name) continue;
+            if (g.centring != FieldCentring::Point || g.components != f.components)
+                throw std::invalid_argument("--cell-to-point: the mesh has a field " + name +
+                                            " already, not a point copy of " + f.name);
+            kept = true;
+        }
+        if (kept && !quiet)
+            fmt::print(stderr, "tsfsl-convert: keeping the mesh's point field {}\n", name);
+        if (!kept) todo.push_back(&f);
+        covered.push_back(f.name);
+    }
+    std::vector<Field> points = cellToPointAverage(mesh, todo); // before mesh.fields grows
+    for (Field& p : points) {
+        p.name += kPointSuffix;
+        mesh.fields.push_back(std::move(p));
+    }
+    return covered;
+}
 
 // Progress on the terminal only (a log file gets the summary alone).
 void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
@@ -35,10 +77,16 @@ void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
 
 int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& source,
                      const std::string& output, tsfsl::TsfslBuildOptions options,
-                     const tsfsl::MeshReadOptions& read, const std::string& reportPath, bool quiet,
-                     double readSeconds) {
+                     const tsfsl::MeshReadOptions& read, const std::vector<std::string>& withPoint,
+                     const std::string& reportPath, bool quiet, double readSeconds) {
     using namespace tsfsl;
-    options.fields = read.fields; // --field names what is read and what is stored
+    // --field names what is read and what is stored, the NAME_point copies of the named fields
+    // included (no --field: every scalar field, the copies among them)
+    for (const std::string& name : read.fields) {
+        options.fields.push_back(name);
+        if (std::find(withPoint.begin(), withPoint.end(), name) != withPoint.end())
+            options.fields.push_back(name + kPointSuffix);
+    }
     if (!quiet && ::isatty(2)) options.progress = showProgress;
     TsfslExportResult r;
     try {
@@ -103,7 +151,7 @@ int main(int argc, char** argv) {
     std::string input, output, to;
     MeshReadOptions readOptions;
     OpenFoamWriteOptions foam;
-    bool ascii = false, quiet = false;
+    bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
     app.add_option("-o,--output", output, "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
         ->required();
@@ -121,6 +169,10 @@ int main(int argc, char** argv) {
     app.add_flag("--magnitude", tsfsl.magnitudes,
                  "TSFSL: store |v| of vector fields as scalars (named |U|)");
     app.add_option("--report", reportPath, "TSFSL: write the creation report as JSON to this file");
+    app.add_flag("--cell-to-point", cellToPoint,
+                 "TSFSL, VTU: also store each cell field NAME as a point field NAME_point, the "
+                 "average of the cells around each point (as VTK's vtkCellDataToPointData), for "
+                 "linear and mean-value sampling");
     app.add_flag("--binary", foam.binary, "OpenFOAM output: binary instead of ASCII");
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
@@ -135,6 +187,12 @@ int main(int argc, char** argv) {
         to = ext == ".tsfsl" ? "tsfsl" : (ext == ".vtu" ? "vtu" : "openfoam");
     }
 
+    if (cellToPoint && to == "openfoam") {
+        fmt::print(stderr, "tsfsl-convert: error: --cell-to-point needs .tsfsl or .vtu output (an "
+                           "OpenFOAM case holds cell fields only)\n");
+        return 2;
+    }
+
     PolyMesh mesh;
     MeshSource source;
     auto t0 = std::chrono::steady_clock::now();
@@ -145,10 +203,19 @@ int main(int argc, char** argv) {
         return 2;
     }
     const double readSeconds = secondsSince(t0);
+    std::vector<std::string> withPoint;
+    if (cellToPoint) {
+        try {
+            withPoint = addPointCopies(mesh, quiet);
+        } catch (const std::invalid_argument& e) {
+            fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
+            return 2;
+        }
+    }
     t0 = std::chrono::steady_clock::now();
     if (to == "tsfsl")
-        return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, reportPath, quiet,
-                                readSeconds);
+        return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, withPoint, reportPath,
+                                quiet, readSeconds);
     try {
         if (to == "vtu") {
             VtuWriteOptions o;

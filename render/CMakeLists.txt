@@ -1,0 +1,22 @@
+# render: the reference ray caster over .tsfsl files (paper §4): camera, ray setup and traversal,
+# sampling, transfer functions, compositing, images. Depends on formats (the file), libmesh (only
+# its Vec3), Embree (the BVH of the ray setup) and oneTBB (tiles).
+add_library(tsfsl_render
+  src/Camera.cpp
+  src/Scene.cpp
+  src/BrickTraversal.cpp
+  src/MeanValueCoordinates.cpp
+  src/CellSampling.cpp
+  src/TransferFunction.cpp
+  src/ImageIO.cpp
+  src/Renderer.cpp
+)
+add_library(tsfsl::render ALIAS tsfsl_render)
+target_include_directories(tsfsl_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The watertight ray-triangle test relies on the edge functions of a shared edge being exact
+# negatives of each other in both triangles: no contraction into fused multiply-adds.
+target_compile_options(tsfsl_render PRIVATE -ffp-contract=off)
+target_link_libraries(tsfsl_render
+  PUBLIC tsfsl::format tsfsl::mesh
+  PRIVATE embree TBB::tbb PNG::PNG nlohmann_json::nlohmann_json fmt::fmt tsfsl_warnings)

@@ -1,0 +1,72 @@
+// Ray traversal of a prepared .tsfsl scene: ray setup per brick (§4.2, Fig. 5), the cell-to-cell
+// walk of Fig. 6 using only the stored links and flags, and the ray-face intersection of §4.3.2.
+// Bricks are visited in the given front-to-back order; each brick contributes only the part of
+// the ray inside its box, so straddling cells (stored in several bricks) are counted once.
+#pragma once
+
+#include "tsfsl/format/TsfslTraversal.hpp"
+#include "tsfsl/render/Camera.hpp"
+#include "tsfsl/render/Scene.hpp"
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace tsfsl::render {
+
+// Where a ray crosses a face: the ray parameter and the point as barycentric weights of one of
+// the face's triangles (brick vertex ids; a fan's centroid is a brick vertex too).
+struct FaceHit {
+    double t = 0;
+    std::uint32_t face = 0; // header address
+    std::array<std::uint32_t, 3> vertices{};
+    std::array<double, 3> weights{}; // non-negative, sum 1
+};
+
+// One cell crossed by a ray within one brick.
+struct Segment {
+    std::uint32_t brick = 0;
+    format::FaceSide cell;       // the cell, named as its side of the entry face
+    std::uint32_t cellIndex = 0; // local cell index (cell-centred fields, cellIds)
+    FaceHit entry, exit;         // entry.t <= exit.t
+    // The part inside the brick's box, which is what a renderer integrates:
+    // entry.t <= t0 <= t1 <= exit.t, and t0 == t1 for a cell the ray crosses only outside the box.
+    double t0 = 0, t1 = 0;
+};
+
+struct RayStats {
+    bool lost = false;             // a traversal failed somewhere along the ray (see lostEvents)
+    std::uint32_t lostEvents = 0;  // walks that found no exit or exceeded the step bound
+    std::uint32_t foldedCells = 0; // cells left backwards: a folded (tangled) cell boundary
+    std::uint64_t steps = 0;       // cells visited (Fig. 6 outer iterations), all bricks
+    std::uint32_t cells = 0;       // segments with t1 > t0
+    double length = 0;             // sum of t1 - t0: the length of the ray inside the mesh
+};
+
+// Called for each segment, front to back; return false to stop the ray (early termination).
+using SegmentVisitor = std::function<bool(const Segment&)>;
+
+// Orthographic rays share one direction, so the renderer rotates each brick's vertices into view
+// space once per frame (paper §4.3.2: "transforming all vertices of a brick from world space to
+// view space"); each ray's walk is then the same watertight test with the shear left out. The
+// rotation's rows are e0 = right, e1 = direction x right, e2 = direction (a proper rotation, so
+// orientations are kept). The ray setup keeps using the world-frame BVH.
+struct ViewSpace {
+    Vec3 e0, e1, e2;
+    std::vector<std::vector<double>> positions; // per brick: 3 per vertex, R * (brick-local)
+};
+// Builds the view space for rays along `direction` (unit), in parallel over bricks.
+[[nodiscard]] ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction);
+
+// Traces `ray` through the bricks of `order` (a front-to-back order valid for the ray's
+// direction, e.g. from format::bricksFrontToBack; bricks the ray misses cost a box test).
+// With `view` (from makeViewSpace for exactly this ray direction) the walk runs in view space.
+RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint32_t> order,
+                  const SegmentVisitor& onSegment, const ViewSpace* view = nullptr);
+
+// The same with the brick order computed for the ray and no visitor: thickness and counts only.
+RayStats traceRay(const Scene& scene, const Ray& ray);
+
+} // namespace tsfsl::render

@@ -1,0 +1,39 @@
+// Sampling inside one cell of a brick (§4.3.3): the cell's boundary as a closed triangle mesh,
+// gathered through the TSFSL links alone (the cell is one side of one of its faces), and mean
+// value interpolation of a point-centred field over it.
+#pragma once
+
+#include "tsfsl/format/TsfslTraversal.hpp"
+#include "tsfsl/mesh/Vec3.hpp"
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace tsfsl::render {
+
+// Reusable per thread: gatherCellBoundary overwrites every member.
+struct CellBoundary {
+    std::vector<std::uint32_t> vertices;                     // distinct brick vertex ids
+    std::vector<Vec3> positions;                             // brick-local, per entry of `vertices`
+    std::vector<std::array<std::uint32_t, 3>> triangles;     // into `vertices`, oriented outward
+    std::vector<double> weights;                             // scratch for the interpolation
+    std::vector<format::FaceSide> faces;                     // scratch: the cell's cycle
+    std::vector<std::array<std::uint32_t, 3>> faceTriangles; // scratch: one face's triangles
+};
+
+// The cell on side `cell`: its faces via walker.facesOfCell, each face's triangles (whose
+// right-hand normals point into the cell in front of the face) flipped where the cell is in front,
+// so that all point out of the cell. `positions` holds 3 doubles per brick vertex, brick-local
+// (PreparedBrick::positions). Allocates only while the scratch vectors grow.
+void gatherCellBoundary(const format::BrickWalker& walker, std::span<const double> positions,
+                        format::FaceSide cell, CellBoundary& out);
+
+// The mean value interpolation at brick-local point x of `pointField` (one value per brick
+// vertex, centroids included). False where the weights cannot be formed (see
+// meanValueWeights); `value` is then unchanged.
+bool sampleMeanValue(CellBoundary& cell, std::span<const float> pointField, const Vec3& x,
+                     double& value);
+
+} // namespace tsfsl::render

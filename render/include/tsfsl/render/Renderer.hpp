@@ -1,0 +1,70 @@
+// One frame of tsfsl-render: a ray per pixel, traced through the bricks in front-to-back kD
+// order (§4.1), sampled per cell segment as §4.3.3 and Table 2 describe, composited front to back
+// with early ray termination, in parallel over image tiles (oneTBB).
+#pragma once
+
+#include "tsfsl/render/Camera.hpp"
+#include "tsfsl/render/ImageIO.hpp"
+#include "tsfsl/render/Scene.hpp"
+#include "tsfsl/render/TransferFunction.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string_view>
+
+namespace tsfsl::render {
+
+// How a field is sampled along a ray segment through a cell (entry face to exit face):
+//  Cell      the cell's value, constant over the segment (cell-centred fields)
+//  Linear    barycentric values on the entry and exit faces, linear in between
+//  MeanValue mvSamples mean value samples inside the segment (evenly spaced; one: at the
+//            midpoint), linear between them and the face values
+//  Adaptive  MeanValue with one sample where the segment is longer than theta, else Linear
+enum class Sampling : std::uint8_t { Cell, Linear, MeanValue, Adaptive };
+enum class RenderMode : std::uint8_t {
+    Color,     // emission-absorption image, RGB over the background
+    Thickness, // the length of each ray inside the mesh (world units)
+    Cells,     // the number of cells each ray crossed
+};
+
+[[nodiscard]] std::string_view samplingName(Sampling s);
+[[nodiscard]] std::string_view modeName(RenderMode m);
+
+struct RenderOptions {
+    RenderMode mode = RenderMode::Color;
+    Sampling sampling = Sampling::Cell;
+    std::size_t field = 0;                      // index into the file's fields (Color mode)
+    const TransferFunction* transfer = nullptr; // Color mode: required
+    double theta = 0;                           // Adaptive: segment length threshold (world units)
+    int mvSamples = 1;                          // MeanValue: samples per segment, >= 1
+    Rgb background{0, 0, 0};
+    double terminationOpacity = 0.99; // early ray termination
+    int tileSize = 16;
+    // Called after each finished tile with (tiles done, tiles total), from worker threads but
+    // never concurrently.
+    std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct RenderStats {
+    std::uint64_t raysCast = 0;
+    std::uint64_t raysEntered = 0; // rays that crossed at least one cell
+    std::uint64_t raysLost = 0;    // rays whose traversal failed somewhere (RayStats::lost)
+    std::uint64_t steps = 0;       // cells visited, all rays
+    std::uint64_t segments = 0;    // segments sampled (inside a brick's box)
+    std::uint64_t meanValueSamples = 0;
+    double seconds = 0; // wall time of the frame
+};
+
+struct RenderResult {
+    FloatImage image; // Color: 3 channels; Thickness and Cells: 1
+    RenderStats stats;
+};
+
+// Throws std::invalid_argument when the options do not fit the file: a field index out of
+// range, Cell sampling of a point-centred field or the other samplings of a cell-centred one,
+// Color mode without a transfer function, mvSamples < 1, theta < 0.
+[[nodiscard]] RenderResult renderFrame(const Scene& scene, const Camera& camera,
+                                       const RenderOptions& options);
+
+} // namespace tsfsl::render

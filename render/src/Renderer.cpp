@@ -1,0 +1,228 @@
+#include "tsfsl/render/Renderer.hpp"
+
+#include "tsfsl/format/KdOrder.hpp"
+#include "tsfsl/render/BrickTraversal.hpp"
+#include "tsfsl/render/CellSampling.hpp"
+#include "tsfsl/render/EmissionAbsorption.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <tbb/blocked_range2d.h>
+#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+namespace tsfsl::render {
+
+std::string_view samplingName(Sampling s) {
+    switch (s) {
+    case Sampling::Cell:
+        return "cell";
+    case Sampling::Linear:
+        return "linear";
+    case Sampling::MeanValue:
+        return "mean-value";
+    case Sampling::Adaptive:
+        return "adaptive";
+    }
+    return "?";
+}
+
+std::string_view modeName(RenderMode m) {
+    switch (m) {
+    case RenderMode::Color:
+        return "color";
+    case RenderMode::Thickness:
+        return "thickness";
+    case RenderMode::Cells:
+        return "cells";
+    }
+    return "?";
+}
+
+namespace {
+
+struct ThreadScratch {
+    CellBoundary cell;
+    RenderStats stats;
+};
+
+// The value of a point field at a face crossing (barycentric on the hit triangle).
+double faceValue(const std::vector<float>& field, const FaceHit& h) {
+    return h.weights[0] * field[h.vertices[0]] + h.weights[1] * field[h.vertices[1]] +
+           h.weights[2] * field[h.vertices[2]];
+}
+
+// Integrates one segment into `acc` with the requested sampling (paper §4.3.3, Table 2).
+void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, const RenderOptions& o,
+                      ThreadScratch& scratch, Radiance& acc) {
+    const PreparedBrick& pb = scene.brick(s.brick);
+    const std::vector<float>& field = pb.brick->fields[o.field];
+    const TransferFunction& tf = *o.transfer;
+    const double len = s.t1 - s.t0;
+    if (o.sampling == Sampling::Cell) {
+        compositeConstant(acc, tf(field[s.cellIndex]), len);
+        return;
+    }
+    // Face values, then the values at the clipped ends by linear interpolation between them.
+    const double fe = faceValue(field, s.entry), fx = faceValue(field, s.exit);
+    const double span = s.exit.t - s.entry.t;
+    auto linearAt = [&](double t) {
+        return span > 0 ? fe + (fx - fe) * ((t - s.entry.t) / span) : fe;
+    };
+    const double v0 = linearAt(s.t0), v1 = linearAt(s.t1);
+    int samples = 0;
+    if (o.sampling == Sampling::MeanValue)
+        samples = o.mvSamples;
+    else if (o.sampling == Sampling::Adaptive && len > o.theta)
+        samples = 1;
+    if (samples == 0) {
+        compositePiece(acc, tf(v0), tf(v1), len);
+        return;
+    }
+    gatherCellBoundary(pb.walker, pb.positions, s.cell, scratch.cell);
+    const Vec3 localOrigin = pb.local(ray.origin);
+    TransferSample prev = tf(v0);
+    double tPrev = s.t0;
+    for (int k = 1; k <= samples; ++k) {
+        const double t = s.t0 + len * (double(k) / (samples + 1));
+        double v = linearAt(t); // kept where the weights cannot be formed
+        sampleMeanValue(scratch.cell, field, localOrigin + ray.direction * t, v);
+        ++scratch.stats.meanValueSamples;
+        const TransferSample cur = tf(v);
+        compositePiece(acc, prev, cur, t - tPrev);
+        prev = cur;
+        tPrev = t;
+        if (acc.a >= o.terminationOpacity) return;
+    }
+    compositePiece(acc, prev, tf(v1), s.t1 - tPrev);
+}
+
+void checkOptions(const Scene& scene, const RenderOptions& o) {
+    if (o.mode != RenderMode::Color) return;
+    const auto& fields = scene.file().fields;
+    if (o.field >= fields.size())
+        throw std::invalid_argument(fields.empty()
+                                        ? "the file has no fields to render in color mode"
+                                        : "field index out of range");
+    if (!o.transfer) throw std::invalid_argument("color mode needs a transfer function");
+    const bool cellField = fields[o.field].centring == format::Centring::Cell;
+    if (o.sampling == Sampling::Cell && !cellField)
+        throw std::invalid_argument("cell sampling needs a cell-centred field; '" +
+                                    fields[o.field].name + "' is point-centred");
+    if (o.sampling != Sampling::Cell && cellField)
+        throw std::invalid_argument(
+            std::string(samplingName(o.sampling)) + " sampling needs a point-centred field; '" +
+            fields[o.field].name + "' is cell-centred (tsfsl-convert --cell-to-point adds '" +
+            fields[o.field].name + "_point')");
+    if (o.mvSamples < 1) throw std::invalid_argument("--mv-samples must be >= 1");
+    if (!(o.theta >= 0)) throw std::invalid_argument("--theta must be >= 0");
+}
+
+} // namespace
+
+RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
+    checkOptions(scene, options);
+    const auto start = std::chrono::steady_clock::now();
+    const auto& nodes = scene.file().nodes;
+    const std::vector<std::uint32_t> order =
+        camera.projection == Projection::Orthographic
+            ? format::bricksFrontToBack(
+                  nodes, {camera.direction.x, camera.direction.y, camera.direction.z})
+            : format::bricksFrontToBackFromEye(nodes, {camera.eye.x, camera.eye.y, camera.eye.z});
+
+    // Orthographic: every ray has the camera's direction, so the walk runs in view space.
+    std::optional<ViewSpace> view;
+    if (camera.projection == Projection::Orthographic)
+        view = makeViewSpace(scene, camera.right, camera.direction);
+
+    RenderResult result;
+    FloatImage& img = result.image;
+    img.width = camera.width;
+    img.height = camera.height;
+    img.channels = options.mode == RenderMode::Color ? 3 : 1;
+    img.pixels.assign(std::size_t(img.width) * img.height * img.channels, 0.0f);
+
+    const int tile = std::max(1, options.tileSize);
+    const std::size_t tilesX = (img.width + tile - 1) / tile,
+                      tilesY = (img.height + tile - 1) / tile;
+    const std::size_t tilesTotal = tilesX * tilesY;
+    std::atomic<std::size_t> tilesDone{0};
+    std::mutex progressMutex;
+    tbb::enumerable_thread_specific<ThreadScratch> scratch;
+
+    tbb::parallel_for(
+        tbb::blocked_range2d<std::size_t>(0, tilesY, 1, 0, tilesX, 1),
+        [&](const tbb::blocked_range2d<std::size_t>& r) {
+            ThreadScratch& ts = scratch.local();
+            for (std::size_t ty = r.rows().begin(); ty != r.rows().end(); ++ty)
+                for (std::size_t tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
+                    const int y0 = int(ty) * tile, x0 = int(tx) * tile;
+                    const int y1 = std::min(img.height, y0 + tile);
+                    const int x1 = std::min(img.width, x0 + tile);
+                    // One visitor per tile (a std::function per pixel would allocate).
+                    Ray ray;
+                    Radiance acc;
+                    SegmentVisitor visit;
+                    if (options.mode == RenderMode::Color)
+                        visit = [&](const Segment& s) {
+                            ++ts.stats.segments;
+                            integrateSegment(scene, ray, s, options, ts, acc);
+                            return acc.a < options.terminationOpacity;
+                        };
+                    for (int py = y0; py < y1; ++py)
+                        for (int px = x0; px < x1; ++px) {
+                            ray = camera.primaryRay(px, py);
+                            acc = {};
+                            const RayStats rs =
+                                traceRay(scene, ray, order, visit, view ? &*view : nullptr);
+                            ++ts.stats.raysCast;
+                            ts.stats.raysEntered += rs.cells > 0;
+                            ts.stats.raysLost += rs.lost;
+                            ts.stats.steps += rs.steps;
+                            const std::size_t at =
+                                (std::size_t(py) * img.width + px) * img.channels;
+                            switch (options.mode) {
+                            case RenderMode::Color: {
+                                const Rgb& bg = options.background;
+                                img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
+                                img.pixels[at + 1] = float(acc.g + (1 - acc.a) * bg.g);
+                                img.pixels[at + 2] = float(acc.b + (1 - acc.a) * bg.b);
+                                break;
+                            }
+                            case RenderMode::Thickness:
+                                img.pixels[at] = float(rs.length);
+                                break;
+                            case RenderMode::Cells:
+                                img.pixels[at] = float(rs.cells);
+                                break;
+                            }
+                        }
+                    const std::size_t done = ++tilesDone;
+                    if (options.progress) {
+                        const std::lock_guard lock(progressMutex);
+                        options.progress(done, tilesTotal);
+                    }
+                }
+        });
+
+    for (const ThreadScratch& ts : scratch) {
+        RenderStats& s = result.stats;
+        s.raysCast += ts.stats.raysCast;
+        s.raysEntered += ts.stats.raysEntered;
+        s.raysLost += ts.stats.raysLost;
+        s.steps += ts.stats.steps;
+        s.segments += ts.stats.segments;
+        s.meanValueSamples += ts.stats.meanValueSamples;
+    }
+    result.stats.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+} // namespace tsfsl::render

@@ -1,0 +1,232 @@
+#include "tsfsl/render/Scene.hpp"
+
+#include "BoundaryIndex.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <tbb/parallel_for.h>
+
+namespace tsfsl::render {
+
+namespace {
+
+// One Embree device for the process: it owns Embree's thread pool and allocators.
+RTCDevice embreeDevice() {
+    struct Holder {
+        RTCDevice device = rtcNewDevice(nullptr);
+        ~Holder() {
+            if (device) rtcReleaseDevice(device);
+        }
+    };
+    static Holder holder;
+    if (!holder.device)
+        throw std::runtime_error("Embree: rtcNewDevice failed (error " +
+                                 std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    return holder.device;
+}
+
+// The geometry record of a face: every vertex its triangles use (centroid included).
+template <class F>
+void forEachRecordVertex(const detail::BrickArrays& b, std::uint32_t face, F&& f) {
+    const std::uint32_t* w = b.words;
+    const std::uint32_t shape = format::shapeOf(w[face]);
+    std::uint32_t n, stream;
+    if (shape == 3 || shape == 4) {
+        n = shape, stream = face + 1;
+        for (std::uint32_t k = 0; k < n; ++k)
+            f(b.index(stream, k));
+        return;
+    }
+    if (shape == format::kShapeLongFan) {
+        n = w[face + 1], stream = face + 3;
+    } else if (shape == format::kShapeTriangulated) {
+        n = w[face + 1] & 0xFFFFu, stream = face + 3;
+    } else {
+        n = shape, stream = face + 2;
+    }
+    for (std::uint32_t k = 0; k <= n; ++k)
+        f(b.index(stream, k));
+}
+
+void boundsOf(const RTCBoundsFunctionArguments* args) {
+    const auto* index = static_cast<const BoundaryIndex*>(args->geometryUserPtr);
+    const float* b = &index->bounds[6 * std::size_t(args->primID)];
+    RTCBounds* out = args->bounds_o;
+    out->lower_x = b[0], out->lower_y = b[1], out->lower_z = b[2];
+    out->upper_x = b[3], out->upper_y = b[4], out->upper_z = b[5];
+}
+
+// The context Embree hands back to our intersection callback: the double-precision ray.
+struct EntryQuery {
+    RTCIntersectContext context; // first: Embree passes a pointer to it
+    const detail::RayFrame* ray;
+    double tMin;
+    std::span<const std::uint32_t> exclude;
+    FaceHit hit;
+    bool found;
+    double tOffset; // the Embree ray starts at t = tOffset of ours
+};
+
+void intersectEntry(const RTCIntersectFunctionNArguments* args) {
+    if (!args->valid[0]) return;
+    auto* q = reinterpret_cast<EntryQuery*>(args->context);
+    const auto* index = static_cast<const BoundaryIndex*>(args->geometryUserPtr);
+    const std::uint32_t face = index->faces[args->primID];
+    if (std::find(q->exclude.begin(), q->exclude.end(), face) != q->exclude.end()) return;
+    // Entering the cell in front: the same test as leaving the (absent) cell behind.
+    if (!detail::crossFace(index->arrays, *q->ray, face, /*frontCell=*/false, q->tMin, q->hit))
+        return;
+    q->found = true;
+    auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+    // Let Embree cull boxes beyond the best hit, conservatively (float, rounded up).
+    const float tfar = std::nextafter(float(q->hit.t - q->tOffset) * (1 + 1e-6f),
+                                      std::numeric_limits<float>::infinity());
+    rh->ray.tfar = std::min(rh->ray.tfar, std::max(tfar, rh->ray.tnear));
+    rh->hit.geomID = 0;
+    rh->hit.primID = args->primID;
+}
+
+} // namespace
+
+BoundaryIndex::~BoundaryIndex() {
+    if (scene) rtcReleaseScene(scene);
+}
+
+void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
+                        std::span<const std::uint32_t> faces, double pad) {
+    index.arrays = arrays;
+    index.faces.assign(faces.begin(), faces.end());
+    index.bounds.resize(6 * faces.size());
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+        index.lo[a] = inf, index.hi[a] = -inf;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        double lo[3] = {inf, inf, inf}, hi[3] = {-inf, -inf, -inf};
+        forEachRecordVertex(arrays, faces[i], [&](std::uint32_t v) {
+            const double* p = arrays.vertex(v);
+            for (int a = 0; a < 3; ++a)
+                lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
+        });
+        for (int a = 0; a < 3; ++a) {
+            index.bounds[6 * i + a] = std::nextafter(float(lo[a] - pad), -HUGE_VALF);
+            index.bounds[6 * i + 3 + a] = std::nextafter(float(hi[a] + pad), HUGE_VALF);
+            index.lo[a] = std::min(index.lo[a], lo[a] - pad);
+            index.hi[a] = std::max(index.hi[a], hi[a] + pad);
+        }
+    }
+    if (faces.empty()) return;
+    RTCDevice device = embreeDevice();
+    index.scene = rtcNewScene(device);
+    rtcSetSceneFlags(index.scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(index.scene, RTC_BUILD_QUALITY_MEDIUM);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geometry, unsigned(faces.size()));
+    rtcSetGeometryUserData(geometry, &index);
+    rtcSetGeometryBoundsFunction(geometry, boundsOf, nullptr);
+    rtcSetGeometryIntersectFunction(geometry, intersectEntry);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(index.scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(index.scene);
+    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
+        throw std::runtime_error("Embree: building the ray setup BVH failed");
+}
+
+bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
+                std::span<const std::uint32_t> exclude, FaceHit& hit) {
+    if (!index.scene || !(tMin <= tMax)) return false;
+    // Clip to the boxes of all boundary faces first, so that the float ray Embree sees starts
+    // near the brick (its rounding error then scales with the brick, not with the ray origin).
+    double t0 = tMin, t1 = tMax;
+    for (int a = 0; a < 3; ++a) {
+        const double inv = 1.0 / ray.d[a];
+        double ta = (index.lo[a] - ray.o[a]) * inv, tb = (index.hi[a] - ray.o[a]) * inv;
+        if (ta > tb) std::swap(ta, tb);
+        if (!std::isnan(ta)) t0 = std::max(t0, ta);
+        if (!std::isnan(tb)) t1 = std::min(t1, tb);
+        if (ray.d[a] == 0 && (ray.o[a] < index.lo[a] || ray.o[a] > index.hi[a])) return false;
+    }
+    if (!(t0 <= t1)) return false;
+    EntryQuery q;
+    rtcInitIntersectContext(&q.context);
+    q.ray = &ray;
+    q.tMin = tMin;
+    q.exclude = exclude;
+    q.hit.t = tMax; // crossFace keeps t < hit.t: tMax itself is excluded, harmless
+    q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity());
+    q.found = false;
+    q.tOffset = t0;
+    RTCRayHit rh{};
+    rh.ray.org_x = float(ray.o[0] + t0 * ray.d[0]);
+    rh.ray.org_y = float(ray.o[1] + t0 * ray.d[1]);
+    rh.ray.org_z = float(ray.o[2] + t0 * ray.d[2]);
+    rh.ray.dir_x = float(ray.d[0]);
+    rh.ray.dir_y = float(ray.d[1]);
+    rh.ray.dir_z = float(ray.d[2]);
+    rh.ray.tnear = 0;
+    rh.ray.tfar = std::nextafter(float(t1 - t0) * (1 + 1e-6f), HUGE_VALF);
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(index.scene, &q.context, &rh);
+    if (!q.found) return false;
+    hit = q.hit;
+    return true;
+}
+
+PreparedBrick::PreparedBrick(const format::Brick& b) : brick(&b), walker(b) {
+    positions.assign(b.positions.begin(), b.positions.end());
+    origin = {b.origin[0], b.origin[1], b.origin[2]};
+    lo = {b.lo[0], b.lo[1], b.lo[2]};
+    hi = {b.hi[0], b.hi[1], b.hi[2]};
+    // The length scale of the brick's tolerances: its box, or its vertices if they reach further
+    // (straddling cells).
+    Vec3 vlo = lo - origin, vhi = hi - origin;
+    for (std::size_t i = 0; i + 2 < positions.size(); i += 3) {
+        vlo = min(vlo, Vec3{positions[i], positions[i + 1], positions[i + 2]});
+        vhi = max(vhi, Vec3{positions[i], positions[i + 1], positions[i + 2]});
+    }
+    scale = norm(vhi - vlo);
+    if (!(scale > 0) || !std::isfinite(scale)) scale = 1;
+    boundary = std::make_unique<BoundaryIndex>();
+    detail::BrickArrays arrays;
+    arrays.words = b.words.data();
+    arrays.pos = positions.data();
+    arrays.bits16 = b.indexBits == 16;
+    arrays.sphereSlack = 1e-6 * scale;
+    buildBoundaryIndex(*boundary, arrays, b.boundaryFaces, 1e-5 * scale);
+}
+
+PreparedBrick::PreparedBrick(PreparedBrick&&) noexcept = default;
+PreparedBrick::~PreparedBrick() = default;
+
+Scene::Scene(const format::TsfslFile& file) : file_(&file) {
+    std::vector<std::unique_ptr<PreparedBrick>> prepared(file.bricks.size());
+    tbb::parallel_for(std::size_t(0), file.bricks.size(), [&](std::size_t i) {
+        prepared[i] = std::make_unique<PreparedBrick>(file.bricks[i]);
+    });
+    bricks_.reserve(prepared.size());
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    lo_ = {inf, inf, inf}, hi_ = {-inf, -inf, -inf};
+    for (auto& p : prepared) {
+        const PreparedBrick& b = *p;
+        for (std::size_t i = 0; i + 2 < b.positions.size(); i += 3) {
+            const Vec3 w = b.origin + Vec3{b.positions[i], b.positions[i + 1], b.positions[i + 2]};
+            lo_ = min(lo_, w), hi_ = max(hi_, w);
+        }
+        preparedBytes_ += b.positions.size() * sizeof(double) +
+                          b.boundary->faces.size() * (sizeof(std::uint32_t) + 6 * sizeof(float) +
+                                                      64); // ~64 B per BVH primitive
+        bricks_.push_back(std::move(*p));
+    }
+}
+
+Scene::~Scene() = default;
+
+} // namespace tsfsl::render

@@ -1,0 +1,283 @@
+// Whole frames of the renderer checked against closed forms: cell sampling of a constant field
+// with an opacity-only transfer function gives 1 - exp(-sigma * thickness) per pixel; on
+// tetrahedra the mean value samples equal linear interpolation; the option checks refuse what a
+// file cannot give.
+#include "tsfsl/format/KdOrder.hpp"
+#include "tsfsl/mesh/MeshGenerators.hpp"
+#include "tsfsl/render/BrickTraversal.hpp"
+#include "tsfsl/render/CellSampling.hpp"
+#include "tsfsl/render/Renderer.hpp"
+#include "tsfsl/tsfsl/TsfslBuilder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <gtest/gtest.h>
+#include <map>
+#include <random>
+#include <tuple>
+
+namespace tsfsl::render {
+namespace {
+
+PolyMesh withFields(PolyMesh mesh) {
+    mesh.fields.clear();
+    Field one{"one", FieldCentring::Cell, 1, std::vector<double>(std::size_t(mesh.nCells), 1.0)};
+    Field q{"q", FieldCentring::Point, 1, {}};
+    for (const Vec3& p : mesh.points)
+        q.values.push_back(p.x * p.x + 0.5 * p.y - p.z * p.y);
+    mesh.fields.push_back(std::move(one));
+    mesh.fields.push_back(std::move(q));
+    return mesh;
+}
+
+format::TsfslFile build(const PolyMesh& mesh, std::int64_t maxBrickCells) {
+    TsfslBuildOptions o;
+    o.maxBrickCells = maxBrickCells;
+    return buildTsfslFile(mesh, o);
+}
+
+std::size_t fieldIndex(const format::TsfslFile& f, const std::string& name) {
+    for (std::size_t i = 0; i < f.fields.size(); ++i)
+        if (f.fields[i].name == name) return i;
+    ADD_FAILURE() << "no field " << name;
+    return 0;
+}
+
+// Kuhn's six tetrahedra per cube of an n^3 grid.
+PolyMesh tetBox(int n, double jitter) {
+    HexBoxOptions ho;
+    ho.nx = ho.ny = ho.nz = n;
+    ho.jitter = jitter;
+    const PolyMesh hex = makeHexBox(ho);
+    // Build tets from the hex grid's points (x fastest): each cube split along its main diagonal.
+    PolyMesh m;
+    m.points = hex.points;
+    auto pid = [&](int i, int j, int k) { return Label(i + (n + 1) * (j + (n + 1) * k)); };
+    std::vector<std::array<Label, 4>> tets;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const Label v0 = pid(i, j, k), v7 = pid(i + 1, j + 1, k + 1);
+                const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                         {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+                for (const auto& p : perms) {
+                    int c[3] = {i, j, k};
+                    std::array<Label, 4> t{v0, 0, 0, v7};
+                    c[p[0]]++;
+                    t[1] = pid(c[0], c[1], c[2]);
+                    c[p[1]]++;
+                    t[2] = pid(c[0], c[1], c[2]);
+                    tets.push_back(t);
+                }
+            }
+    // Faces: each tet's four triangles, matched by their sorted vertex triple.
+    std::map<std::array<Label, 3>, std::pair<Label, std::array<Label, 3>>> open;
+    struct F {
+        std::array<Label, 3> v;
+        Label owner, neighbour;
+    };
+    std::vector<F> internal, boundary;
+    for (Label c = 0; c < Label(tets.size()); ++c) {
+        const auto& t = tets[std::size_t(c)];
+        const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+        Vec3 centre{0, 0, 0};
+        for (Label v : t)
+            centre += m.points[std::size_t(v)] * 0.25;
+        for (const auto& f : fv) {
+            std::array<Label, 3> tri{t[std::size_t(f[0])], t[std::size_t(f[1])],
+                                     t[std::size_t(f[2])]};
+            // orient out of the tet
+            const Vec3 a = m.points[std::size_t(tri[0])], b = m.points[std::size_t(tri[1])],
+                       cc = m.points[std::size_t(tri[2])];
+            if (dot(cross(b - a, cc - a), a - centre) < 0) std::swap(tri[1], tri[2]);
+            std::array<Label, 3> key = tri;
+            std::sort(key.begin(), key.end());
+            auto it = open.find(key);
+            if (it == open.end()) {
+                open.emplace(key, std::make_pair(c, tri));
+            } else {
+                internal.push_back({it->second.second, it->second.first, c});
+                open.erase(it);
+            }
+        }
+    }
+    for (auto& [key, v] : open)
+        boundary.push_back({v.second, v.first, kNoCell});
+    std::sort(internal.begin(), internal.end(), [](const F& a, const F& b) {
+        return std::tie(a.owner, a.neighbour) < std::tie(b.owner, b.neighbour);
+    });
+    for (const auto* list : {&internal, &boundary})
+        for (const F& f : *list) {
+            for (Label v : f.v)
+                m.faceVertices.push_back(v);
+            m.faceOffsets.push_back(Offset(m.faceVertices.size()));
+            m.owner.push_back(f.owner);
+            m.neighbour.push_back(f.neighbour);
+        }
+    m.nInternalFaces = Label(internal.size());
+    m.nCells = Label(tets.size());
+    m.patches.push_back({"walls", "wall", m.nInternalFaces, Label(boundary.size())});
+    return m;
+}
+
+// A white, opacity-only transfer function: sigma = density wherever the value is in the window.
+TransferFunction opacityOnly(double density) {
+    return TransferFunction({{0, {1, 1, 1}}, {1, {1, 1, 1}}}, {{0, 1}, {1, 1}}, 0, 2, density);
+}
+
+struct Frame {
+    RenderResult color, thickness;
+};
+
+Frame renderBoth(const Scene& scene, RenderOptions o, Projection p) {
+    ViewSpec v;
+    v.width = 96, v.height = 72, v.projection = p, v.azimuth = 37, v.elevation = 23;
+    const Camera cam = makeCamera(v, scene.lo(), scene.hi());
+    Frame f;
+    f.color = renderFrame(scene, cam, o);
+    o.mode = RenderMode::Thickness;
+    f.thickness = renderFrame(scene, cam, o);
+    return f;
+}
+
+// Cell sampling of a constant field: per pixel 1 - exp(-sigma * thickness), exactly (the rule
+// integrates constant pieces exactly, and the product of the per-cell transmittances is the
+// transmittance of the sum) — on hexahedra, perturbed hexahedra, fan-split polyhedra, several
+// bricks, both projections.
+TEST(RenderSampling, ConstantFieldGivesTheAnalyticOpacity) {
+    HexBoxOptions ho;
+    ho.nx = 5, ho.ny = 4, ho.nz = 6;
+    ho.jitter = 0.2;
+    ho.hi = {2, 1, 1.5};
+    PolyMesh mesh = makeHexBox(ho);
+    std::vector<Label> split;
+    for (Label f = 0; f < mesh.nFaces(); f += 3)
+        split.push_back(f);
+    const PolyMesh poly = withFields(splitFacesIntoFans(mesh, split));
+    for (std::int64_t bricks : {std::int64_t(1) << 20, std::int64_t(25)}) {
+        const format::TsfslFile file = build(poly, bricks);
+        const Scene scene(file);
+        const double density = 1.3;
+        const TransferFunction tf = opacityOnly(density);
+        RenderOptions o;
+        o.sampling = Sampling::Cell;
+        o.field = fieldIndex(file, "one");
+        o.transfer = &tf;
+        o.terminationOpacity = 2; // no early termination: the closed form is for the whole ray
+        for (Projection p : {Projection::Orthographic, Projection::Perspective}) {
+            const Frame f = renderBoth(scene, o, p);
+            ASSERT_EQ(f.color.stats.raysLost, 0u);
+            int covered = 0;
+            double worst = 0;
+            for (std::size_t i = 0; i < f.thickness.image.pixels.size(); ++i) {
+                const double L = f.thickness.image.pixels[i];
+                const double expected = 1 - std::exp(-density * L);
+                covered += L > 0;
+                for (int c = 0; c < 3; ++c)
+                    worst = std::max(
+                        worst, std::fabs(f.color.image.pixels[3 * i + std::size_t(c)] - expected));
+            }
+            EXPECT_GT(covered, 500);
+            EXPECT_LT(worst, 2e-6) << "bricks " << bricks; // float32 pixels
+        }
+    }
+}
+
+// On tetrahedra a mean value sample is the barycentric interpolation, so at every segment the
+// midpoint sample equals the linear interpolation of the two face values.
+TEST(RenderSampling, MeanValueEqualsLinearOnTetrahedra) {
+    const PolyMesh mesh = withFields(tetBox(4, 0.2));
+    const format::TsfslFile file = build(mesh, 40);
+    ASSERT_GT(file.bricks.size(), 1u);
+    const Scene scene(file);
+    const std::size_t q = fieldIndex(file, "q");
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    CellBoundary cb;
+    std::size_t segments = 0;
+    double worst = 0;
+    for (int i = 0; i < 3000; ++i) {
+        Ray r;
+        const Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+        r.direction = d / norm(d);
+        r.origin = Vec3{u(rng), u(rng), u(rng)} - r.direction * 4;
+        const auto order =
+            format::bricksFrontToBack(file.nodes, {r.direction.x, r.direction.y, r.direction.z});
+        (void)traceRay(scene, r, order, [&](const Segment& s) {
+            const PreparedBrick& pb = scene.brick(s.brick);
+            const auto& field = pb.brick->fields[q];
+            auto faceValue = [&](const FaceHit& h) {
+                return h.weights[0] * field[h.vertices[0]] + h.weights[1] * field[h.vertices[1]] +
+                       h.weights[2] * field[h.vertices[2]];
+            };
+            const double tm = 0.5 * (s.entry.t + s.exit.t);
+            if (s.exit.t - s.entry.t < 1e-6) return true;
+            gatherCellBoundary(pb.walker, pb.positions, s.cell, cb);
+            EXPECT_EQ(cb.vertices.size(), 4u);
+            double mv = std::nan("");
+            EXPECT_TRUE(sampleMeanValue(cb, field, pb.local(r.origin) + r.direction * tm, mv));
+            const double lin = 0.5 * (faceValue(s.entry) + faceValue(s.exit));
+            worst = std::max(worst, std::fabs(mv - lin));
+            ++segments;
+            return true;
+        });
+    }
+    EXPECT_GT(segments, 10000u);
+    EXPECT_LT(worst, 1e-10);
+}
+
+// Adaptive sampling is linear below theta and mean-value above it: with theta larger than every
+// segment it renders the linear image, with theta 0 the one-sample mean-value image.
+TEST(RenderSampling, AdaptiveBetweenLinearAndMeanValue) {
+    HexBoxOptions ho;
+    ho.nx = ho.ny = ho.nz = 4;
+    ho.jitter = 0.15;
+    const PolyMesh mesh = withFields(makeHexBox(ho));
+    const format::TsfslFile file = build(mesh, 1 << 20);
+    const Scene scene(file);
+    const TransferFunction tf = TransferFunction::fromColormap("viridis", -0.5, 1.5, 3);
+    RenderOptions o;
+    o.field = fieldIndex(file, "q");
+    o.transfer = &tf;
+    ViewSpec v;
+    v.width = 64, v.height = 48;
+    const Camera cam = makeCamera(v, scene.lo(), scene.hi());
+    auto render = [&](Sampling s, double theta) {
+        o.sampling = s;
+        o.theta = theta;
+        return renderFrame(scene, cam, o).image.pixels;
+    };
+    const auto linear = render(Sampling::Linear, 0), mv = render(Sampling::MeanValue, 0);
+    EXPECT_EQ(render(Sampling::Adaptive, 1e9), linear);
+    EXPECT_EQ(render(Sampling::Adaptive, 0), mv);
+    EXPECT_NE(linear, mv); // hexahedra: mean value interpolation is not linear inside
+}
+
+TEST(RenderSampling, OptionsTheFileCannotSatisfyAreRefused) {
+    HexBoxOptions ho;
+    const PolyMesh mesh = withFields(makeHexBox(ho));
+    const format::TsfslFile file = build(mesh, 1 << 20);
+    const Scene scene(file);
+    const Camera cam = makeCamera(ViewSpec{}, scene.lo(), scene.hi());
+    const TransferFunction tf = opacityOnly(1);
+    RenderOptions o;
+    o.transfer = &tf;
+    o.field = fieldIndex(file, "q"); // point field
+    o.sampling = Sampling::Cell;
+    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+    o.field = fieldIndex(file, "one"); // cell field
+    o.sampling = Sampling::Linear;
+    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+    o.field = 99;
+    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+    o.field = fieldIndex(file, "q");
+    o.sampling = Sampling::MeanValue;
+    o.mvSamples = 0;
+    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+    o.mvSamples = 1;
+    o.transfer = nullptr;
+    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+}
+
+} // namespace
+} // namespace tsfsl::render

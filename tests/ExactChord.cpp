@@ -6,7 +6,6 @@
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Mpzf.h>
 #include <CGAL/Simple_cartesian.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -43,7 +42,7 @@ BoxTree::BoxTree(std::vector<Box3> boxes) : boxes_(std::move(boxes)) {
     items_.resize(boxes_.size());
     std::iota(items_.begin(), items_.end(), 0u);
     if (!boxes_.empty()) {
-        nodes_.reserve(2 * boxes_.size() / 2 + 1);
+        nodes_.reserve(2 * boxes_.size());
         build(0, static_cast<std::uint32_t>(boxes_.size()));
     }
 }
@@ -331,8 +330,8 @@ ChordResult ExactChord::chord(const Vec3& o, const Vec3& d, double tMin, double 
         i = j;
     }
     for (Crossing& x : xs)
-        x.value = x.exact ? CGAL::to_double(x.exact->first) / CGAL::to_double(x.exact->second)
-                          : mid(x.t);
+        x.value =
+            x.exact ? CGAL::to_double(x.exact->first) / CGAL::to_double(x.exact->second) : mid(x.t);
 
     int winding = 0;
     for (std::size_t i = 0; i < xs.size(); ++i) {

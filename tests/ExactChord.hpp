@@ -78,7 +78,7 @@ private:
 };
 
 struct ChordResult {
-    double length = 0; // |d| * measure{t in [tMin, tMax] : o + t d inside}
+    double length = 0;                         // |d| * measure{t in [tMin, tMax] : o + t d inside}
     std::vector<std::array<double, 2>> inside; // the inside parameter intervals, clipped, ascending
     bool ambiguous = false; // the line lies in the plane of a surface triangle and touches it
     int crossings = 0;      // surface crossings of the perturbed line (all t)

@@ -84,7 +84,9 @@ inline PolyMesh tetGrid(const std::vector<double>& xs, const std::vector<double>
     const int nx = static_cast<int>(xs.size()) - 1, ny = static_cast<int>(ys.size()) - 1,
               nz = static_cast<int>(zs.size()) - 1;
     std::vector<Vec3> points;
-    auto id = [&](int i, int j, int k) { return static_cast<Label>(i + (nx + 1) * (j + (ny + 1) * k)); };
+    auto id = [&](int i, int j, int k) {
+        return static_cast<Label>(i + (nx + 1) * (j + (ny + 1) * k));
+    };
     for (int k = 0; k <= nz; ++k)
         for (int j = 0; j <= ny; ++j)
             for (int i = 0; i <= nx; ++i)

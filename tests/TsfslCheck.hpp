@@ -46,8 +46,9 @@ inline Vec3 polygonArea(const PolyMesh& mesh, const std::vector<Label>& verts) {
 // Local vertex -> global point, found by the brick's float32 positions.
 inline std::vector<Label> mapVertices(const PolyMesh& mesh, const Brick& brick) {
     std::map<std::array<float, 3>, Label> byPosition;
+    const PositionGrid grid = tsfslPositionGrid(mesh);
     for (Label p = 0; p < mesh.nPoints(); ++p) {
-        const Vec3& x = mesh.points[static_cast<std::size_t>(p)];
+        const Vec3 x = grid.snap(mesh.points[static_cast<std::size_t>(p)]);
         byPosition[{static_cast<float>(x.x - brick.origin[0]),
                     static_cast<float>(x.y - brick.origin[1]),
                     static_cast<float>(x.z - brick.origin[2])}] = p;

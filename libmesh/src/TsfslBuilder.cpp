@@ -127,6 +127,17 @@ struct MeshTables {
     std::vector<std::uint32_t> recordWords; // per face: 1 + geometry words
     int indexBits = 16;
     const std::vector<Label>* inputCell = nullptr; // renumbered cell -> the input's cell id
+    // Positions are snapped to one grid for the whole mesh, spacing `grid` (a power of two,
+    // 2^-23 of the mesh's extent rounded up to a power of two) about `anchor` (on the grid), and
+    // brick origins lie on it too: every stored float32 offset is then an exact integer multiple
+    // of the spacing, so a vertex shared by two bricks comes back as the same double in both.
+    // Without this, bricks rounded their interface vertices differently and the renderer saw
+    // cracks and overlaps between bricks.
+    double grid = 0;
+    Vec3 anchor{};
+    [[nodiscard]] double snap(double x, int axis) const {
+        return anchor[axis] + grid * std::round((x - anchor[axis]) / grid);
+    }
 };
 
 struct BrickStats {
@@ -246,17 +257,26 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
     brick.nVertices = static_cast<std::uint32_t>(nPoints + nCentroids);
     const BoundingBox& box = kd.boxes[b];
     for (int a = 0; a < 3; ++a) {
-        brick.lo[static_cast<std::size_t>(a)] = box.lo[a];
-        brick.hi[static_cast<std::size_t>(a)] = box.hi[a];
-        brick.origin[static_cast<std::size_t>(a)] = 0.5 * (box.lo[a] + box.hi[a]);
+        // on the position grid like the split planes, so that a ray in a split plane lies
+        // where the stored vertices of that plane lie
+        brick.lo[static_cast<std::size_t>(a)] = t.snap(box.lo[a], a);
+        brick.hi[static_cast<std::size_t>(a)] = t.snap(box.hi[a], a);
+        // the grid point nearest the box's centre
+        brick.origin[static_cast<std::size_t>(a)] =
+            t.anchor[a] +
+            t.grid * std::round((0.5 * (box.lo[a] + box.hi[a]) - t.anchor[a]) / t.grid);
     }
-    const Vec3 origin{brick.origin[0], brick.origin[1], brick.origin[2]};
     brick.positions.resize(3 * static_cast<std::size_t>(brick.nVertices));
+    // (integer grid steps of the origin from the anchor, per axis)
+    const std::array<double, 3> originSteps = {(brick.origin[0] - t.anchor.x) / t.grid,
+                                               (brick.origin[1] - t.anchor.y) / t.grid,
+                                               (brick.origin[2] - t.anchor.z) / t.grid};
     auto setPosition = [&](std::size_t v, const Vec3& p) {
-        const Vec3 d = p - origin;
-        brick.positions[3 * v] = static_cast<float>(d.x);
-        brick.positions[3 * v + 1] = static_cast<float>(d.y);
-        brick.positions[3 * v + 2] = static_cast<float>(d.z);
+        for (int a = 0; a < 3; ++a) {
+            const double steps =
+                std::round((p[a] - t.anchor[a]) / t.grid) - originSteps[std::size_t(a)];
+            brick.positions[3 * v + std::size_t(a)] = static_cast<float>(steps * t.grid);
+        }
     };
     for (Label v = 0; v < nPoints; ++v)
         setPosition(
@@ -265,7 +285,9 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
     // float32 positions move by up to half an ulp of the brick's half size: widen each bounding
     // sphere by that (both the centre and a vertex move), so no vertex falls outside it
     const double halfSize = 0.5 * norm(box.size());
-    const double slack = 4.0 * halfSize * std::numeric_limits<float>::epsilon();
+    // (and the grid snapping moves each by up to half a grid step per axis)
+    const double slack =
+        std::max(4.0 * halfSize * std::numeric_limits<float>::epsilon(), 2.0 * t.grid);
 
     brick.words.assign(static_cast<std::size_t>(pos), 0);
     brick.cellIds.resize(cells.size());
@@ -543,6 +565,9 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                  hugeVector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces())),
                  options.indexBits,
                  options.renumber ? &renumbering.oldCell : nullptr};
+    const PositionGrid grid = tsfslPositionGrid(mesh);
+    t.grid = grid.spacing;
+    t.anchor = grid.anchor;
     struct FaceSums {
         std::int64_t tets = 0, refs = 0;
     };
@@ -649,7 +674,8 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     rep.cellOverhead = kd.cellOverhead(mesh.nCells);
     rep.kdDepth = kd.depth;
     for (const KdTreeNode& n : kd.nodes)
-        out.nodes.push_back({n.axis, n.split, n.low, n.high});
+        out.nodes.push_back(
+            {n.axis, n.axis < 3 ? t.snap(n.split, n.axis) : n.split, n.low, n.high});
 
     // Bricks in parallel, handed to the sink in brick order (a deterministic file).
     t0 = Clock::now();
@@ -699,6 +725,19 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     rep.bricksSeconds = secondsSince(t0);
     rep.totalSeconds = secondsSince(tStart);
     return out;
+}
+
+PositionGrid tsfslPositionGrid(const PolyMesh& mesh) {
+    Vec3 lo = mesh.points.empty() ? Vec3{} : mesh.points[0], hi = lo;
+    for (const Vec3& p : mesh.points)
+        lo = min(lo, p), hi = max(hi, p);
+    const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-300});
+    PositionGrid g;
+    g.spacing = std::ldexp(1.0, std::ilogb(extent) + 1 - 23); // 2^-23 of a power of 2 > extent
+    const Vec3 c = (lo + hi) * 0.5;
+    g.anchor = {g.spacing * std::round(c.x / g.spacing), g.spacing * std::round(c.y / g.spacing),
+                g.spacing * std::round(c.z / g.spacing)};
+    return g;
 }
 
 format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,

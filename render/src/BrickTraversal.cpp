@@ -16,14 +16,18 @@ namespace {
 
 using format::FaceSide;
 
-// The ray's parameter interval inside a box (slab test); empty when t0 > t1.
-std::pair<double, double> boxInterval(const Ray& ray, const Vec3& lo, const Vec3& hi) {
+// The ray's parameter interval inside a box (slab test); empty when t0 > t1. A ray lying in a
+// split plane (direction component exactly 0, origin on the plane) would be inside both boxes
+// beside the plane and counted twice: boxes are half-open, [lo, hi), except at the top of the
+// whole tree (`top`).
+std::pair<double, double> boxInterval(const Ray& ray, const Vec3& lo, const Vec3& hi,
+                                      const Vec3& top) {
     double t0 = ray.tMin, t1 = ray.tMax;
     for (int a = 0; a < 3; ++a) {
         const double o = ray.origin[a], d = ray.direction[a];
         const double l = lo[a], h = hi[a];
         if (d == 0) {
-            if (o < l || o > h) return {1, 0};
+            if (o < l || o > h || (o == h && h < top[a])) return {1, 0};
             continue;
         }
         double ta = (l - o) / d, tb = (h - o) / d;
@@ -90,6 +94,44 @@ bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray
         }
     };
 
+    // The cells crossed at one ray position by zero-length steps (see below).
+    struct ZeroLengthRun {
+        std::array<std::uint32_t, 64> cells{};
+        std::size_t n = 0;
+        double t = -std::numeric_limits<double>::infinity();
+        void add(std::uint32_t c) {
+            if (!has(c) && n < cells.size()) cells[n++] = c;
+        }
+        [[nodiscard]] bool has(std::uint32_t c) const {
+            return std::find(cells.begin(), cells.begin() + std::ptrdiff_t(n), c) !=
+                   cells.begin() + std::ptrdiff_t(n);
+        }
+    } run;
+    // Among the cell's exits at t >= tEntry - tol, the nearest one into a cell outside the run
+    // (or out of the submesh); `exit` is left as it is if there is none. The rare path: it walks
+    // the cycle again.
+    auto chooseOutOfRun = [&](FaceSide c, double tEntry, FaceHit& exit, bool& exitInFront) {
+        FaceHit best;
+        best.t = std::numeric_limits<double>::infinity();
+        bool bestInFront = false, found = false;
+        std::uint32_t f = c.face;
+        bool inFront = c.cellInFront;
+        std::size_t left = maxCellFaces;
+        do {
+            FaceHit h;
+            h.t = best.t;
+            if (detail::crossFace<ViewAligned>(b, frame, f, inFront, tEntry - tol, h)) {
+                const std::uint32_t back = format::linkOf(w[f]);
+                const bool leaves = inFront && (back == format::kLinkOutsideMesh ||
+                                                back == format::kLinkOutsideBrick);
+                if (leaves || !run.has(pb.walker.cellOf({f, !inFront})))
+                    best = h, bestInFront = inFront, found = true;
+            }
+            advance(f, inFront);
+        } while ((f != c.face || inFront != c.cellInFront) && --left > 0 && f < nWords);
+        if (found) exit = best, exitInFront = bestInFront;
+    };
+
     RecentEntries recent;
     double tFrom = ray.tMin;
     for (;;) {
@@ -121,7 +163,7 @@ bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray
                     found = false;
                     break;
                 }
-                if (detail::crossFace<ViewAligned>(b, frame, face, inFront, entry.t - tol, exit)) {
+                if (detail::crossFace<ViewAligned>(b, frame, face, inFront, entry.t, exit)) {
                     found = true;
                     exitInFront = inFront;
                 }
@@ -134,11 +176,14 @@ bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray
             } while (face != cell.face || inFront != cell.cellInFront);
 
             if (!found && face == cell.face) {
-                // No exit beyond the entry: the cell's triangulated boundary folds over itself
-                // here (a non-planar face's fan pokes through a neighbouring face, as checkMesh's
-                // "failed face pyramids" cells do), so the ray entered behind one of the cell's
-                // own exit faces. Step out through the exit-facing face crossed last before the
-                // entry, at the entry point: a zero-length step that keeps the walk going.
+                // No exit at or beyond the entry. Either the exit is at the entry point and its
+                // crossing was computed (from another triangle) a rounding error before it — a
+                // ray through an edge or a vertex — or the cell's triangulated boundary folds over
+                // itself there (a non-planar face's fan poking through a neighbouring face, as
+                // checkMesh's "failed face pyramids" cells do). Either way, step out through the
+                // exit crossed last before the entry, at the entry point: a zero-length step.
+                // (Preferring exits at or after the entry over those a rounding error before it
+                // is what keeps the walk moving forward around vertices.)
                 constexpr double inf = std::numeric_limits<double>::infinity();
                 double best = -inf;
                 bool inFront2 = cell.cellInFront;
@@ -157,13 +202,29 @@ bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray
                     advance(f2, inFront2);
                 } while ((f2 != cell.face || inFront2 != cell.cellInFront) && --left > 0 &&
                          f2 < nWords);
-                if (found) ++stats.foldedCells;
+                if (found && exit.t < entry.t - tol) ++stats.foldedCells;
             }
             if (!found) { // no way out of the cell at all: a lost ray
                 ++stats.lostEvents;
                 stats.steps += steps;
                 tFrom = entry.t + tol;
                 break;
+            }
+            // Zero-length steps: a ray through a vertex (or along an edge) crosses the cells around
+            // it at one point, and with non-planar faces the nearest-exit rule can lead back to a
+            // cell already passed at that point, round and round. The cells of such a run are
+            // remembered; a step back into one of them is replaced by the nearest exit into a
+            // cell not in the run, or else by the nearest exit beyond the point.
+            if (exit.t <= entry.t + tol) {
+                if (entry.t > run.t + tol) run.n = 0, run.t = entry.t;
+                run.add(cellWord);
+                const std::uint32_t back = format::linkOf(w[exit.face]);
+                const bool leaves = exitInFront && (back == format::kLinkOutsideMesh ||
+                                                    back == format::kLinkOutsideBrick);
+                if (!leaves && run.has(pb.walker.cellOf({exit.face, !exitInFront})))
+                    chooseOutOfRun(cell, entry.t, exit, exitInFront);
+            } else {
+                run.n = 0;
             }
             exit.t = std::max(exit.t, entry.t);
             Segment s;
@@ -226,7 +287,7 @@ RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint3
     const SegmentVisitor* visitor = onSegment ? &onSegment : nullptr;
     for (const std::uint32_t i : order) {
         const PreparedBrick& pb = scene.brick(i);
-        const auto [tb0, tb1] = boxInterval(ray, pb.lo, pb.hi);
+        const auto [tb0, tb1] = boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
         if (!(tb0 < tb1) || !pb.boundary->scene) continue;
         const Vec3 local = pb.local(ray.origin);
         const detail::RayFrame setup(local, ray.direction);

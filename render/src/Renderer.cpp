@@ -85,15 +85,21 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
         compositePiece(acc, tf(v0), tf(v1), len);
         return;
     }
-    gatherCellBoundary(pb.walker, pb.positions, s.cell, scratch.cell);
+    // In a purely tetrahedral brick mean value interpolation is the barycentric one, linear along
+    // the segment (§4.3.3: "barycentric interpolation in purely tetrahedral cells"): the samples
+    // are taken, the weights not computed.
+    const bool tetrahedral = pb.brick->kind == format::GeometryKind::Triangles;
+    if (!tetrahedral) gatherCellBoundary(pb.walker, pb.positions, s.cell, scratch.cell);
     const Vec3 localOrigin = pb.local(ray.origin);
     TransferSample prev = tf(v0);
     double tPrev = s.t0;
     for (int k = 1; k <= samples; ++k) {
         const double t = s.t0 + len * (double(k) / (samples + 1));
         double v = linearAt(t); // kept where the weights cannot be formed
-        sampleMeanValue(scratch.cell, field, localOrigin + ray.direction * t, v);
-        ++scratch.stats.meanValueSamples;
+        if (!tetrahedral) {
+            sampleMeanValue(scratch.cell, field, localOrigin + ray.direction * t, v);
+            ++scratch.stats.meanValueSamples;
+        }
         const TransferSample cur = tf(v);
         compositePiece(acc, prev, cur, t - tPrev);
         prev = cur;

@@ -214,8 +214,10 @@ Scene::Scene(const format::TsfslFile& file) : file_(&file) {
     bricks_.reserve(prepared.size());
     constexpr double inf = std::numeric_limits<double>::infinity();
     lo_ = {inf, inf, inf}, hi_ = {-inf, -inf, -inf};
+    boxTop_ = {-inf, -inf, -inf};
     for (auto& p : prepared) {
         const PreparedBrick& b = *p;
+        boxTop_ = max(boxTop_, b.hi);
         for (std::size_t i = 0; i + 2 < b.positions.size(); i += 3) {
             const Vec3 w = b.origin + Vec3{b.positions[i], b.positions[i + 1], b.positions[i + 2]};
             lo_ = min(lo_, w), hi_ = max(hi_, w);

@@ -13,6 +13,7 @@
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -89,6 +90,20 @@ TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink);
 
 // The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
+// The grid every stored position is snapped to: spacing 2^-23 of the mesh's extent rounded up to
+// a power of two, about an anchor on the grid near the mesh's centre; brick origins lie on it
+// too. Every stored float32 offset is then exact, so a vertex shared by bricks is the same point
+// in each of them (no cracks between bricks), at a precision of 2^-24 of the mesh's extent.
+struct PositionGrid {
+    double spacing = 1;
+    Vec3 anchor;
+    [[nodiscard]] Vec3 snap(const Vec3& p) const {
+        auto s = [&](double x, double a) { return a + spacing * std::round((x - a) / spacing); };
+        return {s(p.x, anchor.x), s(p.y, anchor.y), s(p.z, anchor.z)};
+    }
+};
+[[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);
+
 format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,
                                  TsfslBuildReport* report = nullptr, std::string metadata = "{}");
 

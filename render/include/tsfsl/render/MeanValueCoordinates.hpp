@@ -1,8 +1,7 @@
 // Mean value coordinates of a point with respect to a closed triangle mesh: the interpolation
-// §4.3.3 of the TSFSL paper uses inside general polyhedra (its ref. [32]), computed by the
-// numerically robust formulation of Ju, Schaefer and Warren, "Mean value coordinates for closed
-// triangular meshes" (SIGGRAPH 2005): per triangle, angles from unit vectors, the special cases of
-// a point on a triangle's plane and on the triangle itself.
+// §4.3.3 of the TSFSL paper uses inside general polyhedra, after Ju, Schaefer and Warren, "Mean
+// value coordinates for closed triangular meshes" (SIGGRAPH 2005), in a reformulation that keeps
+// full precision near faces, edges and vertices (see MeanValueCoordinates.cpp).
 //
 // Properties (tested): the weights sum to 1, reproduce linear functions exactly for any closed
 // polyhedron, convex or not, and are non-negative inside a convex one; on a tetrahedron they are

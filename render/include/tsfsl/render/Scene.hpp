@@ -50,13 +50,15 @@ public:
     // The bounds of the mesh's vertices (world), for framing the view.
     [[nodiscard]] Vec3 lo() const { return lo_; }
     [[nodiscard]] Vec3 hi() const { return hi_; }
+    // The upper corner of the union of the brick boxes (the kD tree's root box).
+    [[nodiscard]] Vec3 boxTop() const { return boxTop_; }
     // Bytes held by the prepared data (positions, BVHs), not counting the file itself.
     [[nodiscard]] std::size_t preparedBytes() const { return preparedBytes_; }
 
 private:
     const format::TsfslFile* file_;
     std::vector<PreparedBrick> bricks_;
-    Vec3 lo_, hi_;
+    Vec3 lo_, hi_, boxTop_;
     std::size_t preparedBytes_ = 0;
 };
 

@@ -504,14 +504,6 @@ private:
 
 // ---- file variants and checks ------------------------------------------------------------------
 
-// Rays per file variant whose traversal length is known to be wrong today (an open defect: rays
-// exactly through a vertex of non-planar polygon faces, where the inclusive tests offer several
-// entry faces and the walk takes one that leaves the mesh again at once).
-std::int64_t knownTraversalFailures(const std::string& caseName) {
-    if (caseName == "polygon-faces" || caseName == "translated-1e6") return 2;
-    return 0;
-}
-
 struct Variant {
     std::string name;
     TsfslBuildOptions options;
@@ -965,12 +957,6 @@ void runCase(const HardCase& c, std::uint64_t seed) {
                 // geometry, and rounding to float32 moves a near-tangent chord by more than
                 // 1e-6 D. Bounded, not excused: at most 0.5% of the rays.
                 EXPECT_LE(n, static_cast<std::int64_t>(rays.size() / 200))
-                    << c.name << " " << v.name << ": " << kCheckNames[k];
-            } else if (k == kLength) {
-                // Open defect (docs/rendering.md, "Known failures"): a few rays exactly through a
-                // vertex where non-planar polygon faces meet get a wrong length. The budget is
-                // what the suite measures today; any other case, or more rays, fails.
-                EXPECT_LE(n, knownTraversalFailures(c.name))
                     << c.name << " " << v.name << ": " << kCheckNames[k];
             } else {
                 EXPECT_EQ(n, 0) << c.name << " " << v.name << ": " << kCheckNames[k];

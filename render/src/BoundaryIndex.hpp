@@ -32,9 +32,9 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
                         std::span<const std::uint32_t> faces, double pad);
 
 // The first face of the index the ray enters the submesh by (a crossing with the face's normal
-// along the ray: into the cell in front) at t in [tMin, tMax], skipping the faces in `exclude`.
-// False if there is none.
+// along the ray: into the cell in front) at t in [tMin, tMax]; the faces in `exclude` count only
+// where they are crossed beyond excludeBefore. False if there is none.
 bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
-                std::span<const std::uint32_t> exclude, FaceHit& hit);
+                std::span<const std::uint32_t> exclude, double excludeBefore, FaceHit& hit);
 
 } // namespace tsfsl::render

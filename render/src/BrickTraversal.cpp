@@ -38,8 +38,9 @@ std::pair<double, double> boxInterval(const Ray& ray, const Vec3& lo, const Vec3
     return {t0, t1};
 }
 
-// A face side a walk has already entered the submesh by at the current ray position: the setup
-// must not start there again (a ray that only touches the mesh would otherwise re-enter forever).
+// The faces a walk has already entered the submesh by at the current ray position: the setup
+// must not start there again (a ray that only touches the mesh would otherwise re-enter forever),
+// though it may enter by them again further on.
 struct RecentEntries {
     static constexpr std::size_t kMax = 16;
     std::array<std::uint32_t, kMax> faces{};
@@ -136,7 +137,8 @@ bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray
     double tFrom = ray.tMin;
     for (;;) {
         FaceHit entry;
-        if (!firstEntry(index, setupFrame, tFrom - tol, tb1, recent.list(tFrom, tol), entry))
+        if (!firstEntry(index, setupFrame, tFrom - tol, tb1, recent.list(tFrom, tol),
+                        recent.t + tol, entry))
             return true;
         recent.note(entry.face, entry.t, tol);
         entry.t = std::max(entry.t, tFrom);

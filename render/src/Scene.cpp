@@ -66,6 +66,7 @@ struct EntryQuery {
     const detail::RayFrame* ray;
     double tMin;
     std::span<const std::uint32_t> exclude;
+    double excludeBefore; // excluded faces count only for crossings beyond this
     FaceHit hit;
     bool found;
     double tOffset; // the Embree ray starts at t = tOffset of ours
@@ -76,9 +77,10 @@ void intersectEntry(const RTCIntersectFunctionNArguments* args) {
     auto* q = reinterpret_cast<EntryQuery*>(args->context);
     const auto* index = static_cast<const BoundaryIndex*>(args->geometryUserPtr);
     const std::uint32_t face = index->faces[args->primID];
-    if (std::find(q->exclude.begin(), q->exclude.end(), face) != q->exclude.end()) return;
+    const bool excluded = std::find(q->exclude.begin(), q->exclude.end(), face) != q->exclude.end();
     // Entering the cell in front: the same test as leaving the (absent) cell behind.
-    if (!detail::crossFace(index->arrays, *q->ray, face, /*frontCell=*/false, q->tMin, q->hit))
+    if (!detail::crossFace(index->arrays, *q->ray, face, /*frontCell=*/false,
+                           excluded ? std::max(q->tMin, q->excludeBefore) : q->tMin, q->hit))
         return;
     q->found = true;
     auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
@@ -137,7 +139,7 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
 }
 
 bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
-                std::span<const std::uint32_t> exclude, FaceHit& hit) {
+                std::span<const std::uint32_t> exclude, double excludeBefore, FaceHit& hit) {
     if (!index.scene || !(tMin <= tMax)) return false;
     // Clip to the boxes of all boundary faces first, so that the float ray Embree sees starts
     // near the brick (its rounding error then scales with the brick, not with the ray origin).
@@ -156,6 +158,7 @@ bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double 
     q.ray = &ray;
     q.tMin = tMin;
     q.exclude = exclude;
+    q.excludeBefore = excludeBefore;
     q.hit.t = tMax; // crossFace keeps t < hit.t: tMax itself is excluded, harmless
     q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity());
     q.found = false;

@@ -159,8 +159,7 @@ bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double 
     q.tMin = tMin;
     q.exclude = exclude;
     q.excludeBefore = excludeBefore;
-    q.hit.t = tMax; // crossFace keeps t < hit.t: tMax itself is excluded, harmless
-    q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity());
+    q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity()); // (t < hit.t kept)
     q.found = false;
     q.tOffset = t0;
     RTCRayHit rh{};

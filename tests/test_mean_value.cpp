@@ -4,6 +4,7 @@
 // non-convex cells: an L-shaped prism, a star prism, a cube with dimpled faces, random star-shaped
 // polyhedra) at interior points, on faces, at vertices and at every distance from the surface;
 // then on every cell of bricks built by TsfslBuilder, gathered through the TSFSL links alone.
+#include "HardCaseMeshes.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
 #include "tsfsl/render/CellSampling.hpp"
@@ -754,103 +755,19 @@ TEST(MeanValue, DegenerateInputFailsWithoutNaN) {
 
 // ---- real bricks -----------------------------------------------------------------------------
 
-PolyMesh hexBox(int nx, int ny, int nz, double jitter, std::uint64_t seed) {
-    HexBoxOptions o;
-    o.nx = nx, o.ny = ny, o.nz = nz;
-    o.jitter = jitter;
-    o.seed = seed;
-    return makeHexBox(o);
-}
+// The shared generators of the hard-case suite (HardCaseMeshes.hpp).
+using test::hard::hexBox;
+using test::hard::subdivideEdges;
 
-// Kuhn's six tetrahedra per cube of a regular grid (as in test_tsfsl_builder.cpp).
+// Kuhn's six tetrahedra per cube of a regular n^3 grid.
 PolyMesh tetBox(int n) {
-    std::vector<Vec3> points;
-    auto id = [n](int i, int j, int k) {
-        return static_cast<Label>(i + (n + 1) * (j + (n + 1) * k));
-    };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i)
-                points.push_back({i / double(n), j / double(n), k / double(n)});
-    CellFaceLoops loops;
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    Label v[4];
-                    v[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        ++c[p[s]];
-                        v[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const Label faces[4][3] = {{v[0], v[2], v[1]},
-                                               {v[0], v[1], v[3]},
-                                               {v[0], v[3], v[2]},
-                                               {v[1], v[2], v[3]}};
-                    for (const auto& f : faces)
-                        loops.addLoop(f);
-                    loops.endCell();
-                }
-    return matchCellFaces(std::move(points), loops);
-}
-
-// Points inserted into a random subset of edges and displaced: faces of 5..8 vertices,
-// non-planar, some not star-shaped (triangulated records). As in test_tsfsl_builder.cpp.
-PolyMesh subdivideEdges(const PolyMesh& mesh, double fraction, double dent, std::uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    std::map<std::pair<Label, Label>, Label> mid;
-    PolyMesh out = mesh;
-    out.faceVertices.clear();
-    out.faceOffsets.assign(1, 0);
-    for (Label f = 0; f < mesh.nFaces(); ++f) {
-        const auto face = mesh.face(f);
-        for (std::size_t k = 0; k < face.size(); ++k) {
-            const Label a = face[k], b = face[(k + 1) % face.size()];
-            out.faceVertices.push_back(a);
-            const auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it == mid.end()) {
-                Label m = -1;
-                if (u(rng) < fraction) {
-                    const Vec3 pa = mesh.points[static_cast<std::size_t>(a)],
-                               pb = mesh.points[static_cast<std::size_t>(b)];
-                    const Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-                    m = out.nPoints();
-                    out.points.push_back(0.5 * (pa + pb) + dent * norm(pb - pa) * d);
-                }
-                it = mid.emplace(key, m).first;
-            }
-            if (it->second >= 0) out.faceVertices.push_back(it->second);
-        }
-        out.faceOffsets.push_back(static_cast<Offset>(out.faceVertices.size()));
-    }
-    out.fields.clear();
-    return out;
+    const std::vector<double> c = test::hard::uniformCoords(n);
+    return test::hard::tetGrid(c, c, c);
 }
 
 // 2x2x1 blocks of hexahedra, three of each merged into an L (non-convex), the fourth alone.
 PolyMesh lCells(int n) {
-    const PolyMesh box = hexBox(2 * n, 2 * n, n, 0.1, 7);
-    std::vector<Label> map(static_cast<std::size_t>(box.nCells));
-    Label next = 0;
-    std::map<std::array<int, 3>, Label> block;
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < 2 * n; ++j)
-            for (int i = 0; i < 2 * n; ++i) {
-                const auto c = static_cast<std::size_t>(i + 2 * n * (j + 2 * n * k));
-                if (i % 2 == 1 && j % 2 == 1) {
-                    map[c] = next++;
-                } else {
-                    auto it = block.find({i / 2, j / 2, k});
-                    if (it == block.end())
-                        it = block.emplace(std::array{i / 2, j / 2, k}, next++).first;
-                    map[c] = it->second;
-                }
-            }
-    return agglomerateCells(box, map, next);
+    return test::hard::lCells(n, 0, 1);
 }
 
 // A point field linear in position, "lin" = a + b · p, replacing any other point field.

@@ -2,6 +2,7 @@
 // with an opacity-only transfer function gives 1 - exp(-sigma * thickness) per pixel; on
 // tetrahedra the mean value samples equal linear interpolation; the option checks refuse what a
 // file cannot give.
+#include "HardCaseMeshes.hpp"
 #include "tsfsl/format/KdOrder.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
@@ -12,9 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
-#include <map>
 #include <random>
-#include <tuple>
 
 namespace tsfsl::render {
 namespace {
@@ -43,81 +42,11 @@ std::size_t fieldIndex(const format::TsfslFile& f, const std::string& name) {
     return 0;
 }
 
-// Kuhn's six tetrahedra per cube of an n^3 grid.
-PolyMesh tetBox(int n, double jitter) {
-    HexBoxOptions ho;
-    ho.nx = ho.ny = ho.nz = n;
-    ho.jitter = jitter;
-    const PolyMesh hex = makeHexBox(ho);
-    // Build tets from the hex grid's points (x fastest): each cube split along its main diagonal.
-    PolyMesh m;
-    m.points = hex.points;
-    auto pid = [&](int i, int j, int k) { return Label(i + (n + 1) * (j + (n + 1) * k)); };
-    std::vector<std::array<Label, 4>> tets;
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i) {
-                const Label v0 = pid(i, j, k), v7 = pid(i + 1, j + 1, k + 1);
-                const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                                         {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    std::array<Label, 4> t{v0, 0, 0, v7};
-                    c[p[0]]++;
-                    t[1] = pid(c[0], c[1], c[2]);
-                    c[p[1]]++;
-                    t[2] = pid(c[0], c[1], c[2]);
-                    tets.push_back(t);
-                }
-            }
-    // Faces: each tet's four triangles, matched by their sorted vertex triple.
-    std::map<std::array<Label, 3>, std::pair<Label, std::array<Label, 3>>> open;
-    struct F {
-        std::array<Label, 3> v;
-        Label owner, neighbour;
-    };
-    std::vector<F> internal, boundary;
-    for (Label c = 0; c < Label(tets.size()); ++c) {
-        const auto& t = tets[std::size_t(c)];
-        const int fv[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-        Vec3 centre{0, 0, 0};
-        for (Label v : t)
-            centre += m.points[std::size_t(v)] * 0.25;
-        for (const auto& f : fv) {
-            std::array<Label, 3> tri{t[std::size_t(f[0])], t[std::size_t(f[1])],
-                                     t[std::size_t(f[2])]};
-            // orient out of the tet
-            const Vec3 a = m.points[std::size_t(tri[0])], b = m.points[std::size_t(tri[1])],
-                       cc = m.points[std::size_t(tri[2])];
-            if (dot(cross(b - a, cc - a), a - centre) < 0) std::swap(tri[1], tri[2]);
-            std::array<Label, 3> key = tri;
-            std::sort(key.begin(), key.end());
-            auto it = open.find(key);
-            if (it == open.end()) {
-                open.emplace(key, std::make_pair(c, tri));
-            } else {
-                internal.push_back({it->second.second, it->second.first, c});
-                open.erase(it);
-            }
-        }
-    }
-    for (auto& [key, v] : open)
-        boundary.push_back({v.second, v.first, kNoCell});
-    std::sort(internal.begin(), internal.end(), [](const F& a, const F& b) {
-        return std::tie(a.owner, a.neighbour) < std::tie(b.owner, b.neighbour);
-    });
-    for (const auto* list : {&internal, &boundary})
-        for (const F& f : *list) {
-            for (Label v : f.v)
-                m.faceVertices.push_back(v);
-            m.faceOffsets.push_back(Offset(m.faceVertices.size()));
-            m.owner.push_back(f.owner);
-            m.neighbour.push_back(f.neighbour);
-        }
-    m.nInternalFaces = Label(internal.size());
-    m.nCells = Label(tets.size());
-    m.patches.push_back({"walls", "wall", m.nInternalFaces, Label(boundary.size())});
-    return m;
+// Kuhn's six tetrahedra per cube of an n^3 grid (HardCaseMeshes.hpp), graded so that the
+// tetrahedra differ in shape.
+PolyMesh tetBox(int n) {
+    const std::vector<double> c = test::hard::gradedCoords(n, 3);
+    return test::hard::tetGrid(c, c, c);
 }
 
 // A white, opacity-only transfer function: sigma = density wherever the value is in the window.
@@ -186,7 +115,7 @@ TEST(RenderSampling, ConstantFieldGivesTheAnalyticOpacity) {
 // On tetrahedra a mean value sample is the barycentric interpolation, so at every segment the
 // midpoint sample equals the linear interpolation of the two face values.
 TEST(RenderSampling, MeanValueEqualsLinearOnTetrahedra) {
-    const PolyMesh mesh = withFields(tetBox(4, 0.2));
+    const PolyMesh mesh = withFields(tetBox(4));
     const format::TsfslFile file = build(mesh, 40);
     ASSERT_GT(file.bricks.size(), 1u);
     const Scene scene(file);

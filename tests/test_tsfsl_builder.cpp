@@ -1,6 +1,7 @@
 // TsfslBuilder: property tests on many generated meshes (regular, perturbed and tetrahedral
 // grids, fan-split and polygon-faced polyhedra with non-planar and non-star faces, non-convex
 // cells, concave and disconnected domains), each checked brick by brick by checkTsfsl.
+#include "HardCaseMeshes.hpp"
 #include "TsfslCheck.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
@@ -16,13 +17,10 @@ using test::expectSameFile;
 
 // ---- meshes ----------------------------------------------------------------------------------
 
-PolyMesh hexBox(int nx, int ny, int nz, double jitter = 0, std::uint64_t seed = 1) {
-    HexBoxOptions o;
-    o.nx = nx, o.ny = ny, o.nz = nz;
-    o.jitter = jitter;
-    o.seed = seed;
-    return makeHexBox(o);
-}
+// The shared generators (HardCaseMeshes.hpp).
+using test::hard::hexBox;
+using test::hard::lCells;
+using test::hard::subdivideEdges;
 
 // Kuhn's six tetrahedra per hexahedron of a regular grid (conforming across cells).
 PolyMesh tetBox(int n) {
@@ -56,67 +54,6 @@ PolyMesh tetBox(int n) {
                     loops.endCell(); // orientation is repaired by the matcher
                 }
     return matchCellFaces(std::move(points), loops);
-}
-
-// Inserts a point into a random subset of edges, displaced by `dent` times the edge length toward
-// a random direction: faces get 5..8 vertices, non-planar, some not star-shaped.
-PolyMesh subdivideEdges(const PolyMesh& mesh, double fraction, double dent, std::uint64_t seed) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    std::map<std::pair<Label, Label>, Label> mid;
-    PolyMesh out = mesh;
-    out.faceVertices.clear();
-    out.faceOffsets.assign(1, 0);
-    for (Label f = 0; f < mesh.nFaces(); ++f) {
-        const auto face = mesh.face(f);
-        for (std::size_t k = 0; k < face.size(); ++k) {
-            const Label a = face[k], b = face[(k + 1) % face.size()];
-            out.faceVertices.push_back(a);
-            const auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it == mid.end()) {
-                Label m = -1;
-                if (u(rng) < fraction) {
-                    const Vec3 pa = mesh.points[static_cast<std::size_t>(a)],
-                               pb = mesh.points[static_cast<std::size_t>(b)];
-                    const Vec3 d{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
-                    m = out.nPoints();
-                    out.points.push_back(0.5 * (pa + pb) + dent * norm(pb - pa) * d);
-                }
-                it = mid.emplace(key, m).first;
-            }
-            if (it->second >= 0) out.faceVertices.push_back(it->second);
-        }
-        out.faceOffsets.push_back(static_cast<Offset>(out.faceVertices.size()));
-    }
-    for (Field& fl : out.fields)
-        if (fl.centring == FieldCentring::Point)
-            fl.values.resize(out.points.size() * static_cast<std::size_t>(fl.components), 0.5);
-    return out;
-}
-
-// 2x2x1 blocks of hexahedra: three cells of each block merged into an L (non-convex), the fourth
-// kept on its own.
-PolyMesh lCells(int n) {
-    const PolyMesh box = hexBox(2 * n, 2 * n, n, 0.1, 7);
-    std::vector<Label> map(static_cast<std::size_t>(box.nCells));
-    Label next = 0;
-    std::map<std::array<int, 3>, Label> block;
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < 2 * n; ++j)
-            for (int i = 0; i < 2 * n; ++i) {
-                const Label c = i + 2 * n * (j + 2 * n * k);
-                const std::array<int, 3> b{i / 2, j / 2, k};
-                const bool single = i % 2 == 1 && j % 2 == 1;
-                if (single) {
-                    map[static_cast<std::size_t>(c)] = next++;
-                } else {
-                    auto it = block.find(b);
-                    if (it == block.end()) it = block.emplace(b, next++).first;
-                    map[static_cast<std::size_t>(c)] = it->second;
-                }
-            }
-    return agglomerateCells(box, map, next);
 }
 
 // An L-shaped (concave) domain: a box without one quarter column.
@@ -201,8 +138,8 @@ TEST(TsfslBuilder, PolygonFacesNonPlanarAndNonStar) {
 }
 
 TEST(TsfslBuilder, NonConvexCells) {
-    checkTsfsl(lCells(3));
-    checkTsfsl(lCells(3), {12});
+    checkTsfsl(lCells(3, 0, 1));
+    checkTsfsl(lCells(3, 0, 1), {12});
 }
 
 TEST(TsfslBuilder, ConcaveAndDisconnectedDomains) {

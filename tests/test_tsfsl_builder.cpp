@@ -24,36 +24,8 @@ using test::hard::subdivideEdges;
 
 // Kuhn's six tetrahedra per hexahedron of a regular grid (conforming across cells).
 PolyMesh tetBox(int n) {
-    std::vector<Vec3> points;
-    auto id = [n](int i, int j, int k) {
-        return static_cast<Label>(i + (n + 1) * (j + (n + 1) * k));
-    };
-    for (int k = 0; k <= n; ++k)
-        for (int j = 0; j <= n; ++j)
-            for (int i = 0; i <= n; ++i)
-                points.push_back({i / double(n), j / double(n), k / double(n)});
-    CellFaceLoops loops;
-    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j)
-            for (int i = 0; i < n; ++i)
-                for (const auto& p : perms) {
-                    int c[3] = {i, j, k};
-                    Label v[4];
-                    v[0] = id(c[0], c[1], c[2]);
-                    for (int s = 0; s < 3; ++s) {
-                        ++c[p[s]];
-                        v[s + 1] = id(c[0], c[1], c[2]);
-                    }
-                    const Label faces[4][3] = {{v[0], v[2], v[1]},
-                                               {v[0], v[1], v[3]},
-                                               {v[0], v[3], v[2]},
-                                               {v[1], v[2], v[3]}};
-                    for (const auto& f : faces)
-                        loops.addLoop(f);
-                    loops.endCell(); // orientation is repaired by the matcher
-                }
-    return matchCellFaces(std::move(points), loops);
+    const std::vector<double> c = test::hard::uniformCoords(n);
+    return test::hard::tetGrid(c, c, c);
 }
 
 // An L-shaped (concave) domain: a box without one quarter column.

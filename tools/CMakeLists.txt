@@ -1,6 +1,22 @@
 # Thin command-line programs; tools/common holds the little they share.
-add_library(tsfsl_tools_common INTERFACE)
-target_include_directories(tsfsl_tools_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+
+# The commit each build is made from, for --version (regenerated on every build, rewritten only
+# when it changed).
+set(tsfsl_build_info_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(tsfsl_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT_DIR=${tsfsl_build_info_dir}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/common/BuildInfo.cmake
+  BYPRODUCTS ${tsfsl_build_info_dir}/BuildInfo.hpp
+  COMMENT "" VERBATIM)
+
+add_library(tsfsl_tools_common STATIC common/Version.cpp)
+add_dependencies(tsfsl_tools_common tsfsl_build_info)
+target_include_directories(tsfsl_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common
+                                              PRIVATE ${tsfsl_build_info_dir})
+target_compile_definitions(tsfsl_tools_common PRIVATE TSFSL_VERSION="${PROJECT_VERSION}")
+# (the libraries only for their version headers; the tools link them anyway)
+target_link_libraries(tsfsl_tools_common PUBLIC CLI11::CLI11 fmt::fmt
+                      PRIVATE VTK::CommonCore CGAL::CGAL embree TBB::tbb tsfsl_warnings)
 
 add_subdirectory(tsfsl-stats)
 add_subdirectory(tsfsl-convert)

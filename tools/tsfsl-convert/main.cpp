@@ -11,6 +11,7 @@
 // sampling uses NAME, linear and mean-value sampling NAME_point.
 //
 // Exit codes: 0 written; 2 bad input or bad arguments; 3 the output could not be written.
+#include "CommandLine.hpp"
 #include "InputOptions.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/io/MeshReader.hpp"
@@ -176,12 +177,7 @@ int main(int argc, char** argv) {
     app.add_flag("--binary", foam.binary, "OpenFOAM output: binary instead of ASCII");
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : 2;
-    }
+    if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
     if (to.empty()) {
         const auto ext = std::filesystem::path(output).extension();
         to = ext == ".tsfsl" ? "tsfsl" : (ext == ".vtu" ? "vtu" : "openfoam");

@@ -4,6 +4,7 @@
 //
 // Exit codes: 0 rendered; 2 bad input or bad arguments; 3 the output could not be written;
 // 4 rendered, but some rays were lost (the image is written; the JSON says how many).
+#include "CommandLine.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/render/Camera.hpp"
@@ -87,6 +88,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
     CLI::App app{"tsfsl-render: ray cast a .tsfsl file (paper §4) to an image"};
+    tools::addVersionFlag(app, "tsfsl-render");
     std::string input, output, fieldName, samplingText = "auto", modeText = "color",
                                           projectionText = "orthographic", colormap = "viridis",
                                           transferPath, pfmPath;
@@ -139,7 +141,7 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, 1024));
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
 
     std::unique_ptr<tbb::global_control> threadLimit;
     if (threads > 0)

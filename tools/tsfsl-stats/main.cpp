@@ -3,6 +3,7 @@
 //
 // Exit codes: 0 report written; 1 the mesh has fatal check findings (report still written);
 // 2 bad input or bad arguments (message on stderr names file, line or byte, and what was expected).
+#include "CommandLine.hpp"
 #include "InputOptions.hpp"
 #include "StatsReport.hpp"
 #include "Stopwatch.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
     CLI::App app{"Import a CFD mesh and report its statistics and mesh-check findings."};
+    tools::addVersionFlag(app, "tsfsl-stats");
     std::string input;
     bool json = false;
     MeshReadOptions readOptions;
@@ -31,12 +33,7 @@ int main(int argc, char** argv) {
     MeshCheckOptions checkOptions;
     app.add_flag("--all-checks", checkOptions.allChecks,
                  "also check warped faces and concave cells (as checkMesh -allGeometry)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : 2;
-    }
+    if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
 
     try {
         if (isTsfslFile(input) || std::filesystem::path(input).extension() == ".tsfsl") {

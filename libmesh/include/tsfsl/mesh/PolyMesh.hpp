@@ -32,12 +32,30 @@ using Offset = std::int64_t;
 inline constexpr Label kNoCell = -1;
 inline constexpr std::int64_t kMaxLabel = std::numeric_limits<Label>::max();
 
+// One entry of an OpenFOAM dictionary, kept as read so that a writer can give it back unchanged:
+// the keyword and the text of its value, verbatim (`cyclicAMI`, `(0 0 1)`, `List<word> 1(wall)`,
+// or a `{ ... }` sub-dictionary with its braces). Where the source file was binary, list values
+// hold the file's raw bytes: `FoamFormat` says how to read them.
+struct DictionaryEntry {
+    std::string keyword;
+    std::string value;
+};
+
+// The binary layout of an OpenFOAM file that DictionaryEntry values were taken from.
+struct FoamFormat {
+    bool binary = false;
+    int labelBits = 32, scalarBits = 64;
+};
+
 // A named boundary patch: the face range [start, start + size).
 struct Patch {
     std::string name;
-    std::string type; // OpenFOAM patch type: wall, patch, empty, symmetryPlane, ...
+    std::string type; // OpenFOAM patch type: wall, patch, empty, symmetryPlane, cyclicAMI, ...
     Label start = 0;
     Label size = 0;
+    // Every other entry of the patch's dictionary in the source (inGroups, neighbourPatch,
+    // transform, ...), in file order; nFaces and startFace are not kept (start and size are).
+    std::vector<DictionaryEntry> entries;
 };
 
 enum class FieldCentring : std::uint8_t { Cell, Point };
@@ -48,6 +66,12 @@ struct Field {
     FieldCentring centring = FieldCentring::Cell;
     int components = 1;
     std::vector<double> values; // size = components * (nCells or nPoints)
+    // OpenFOAM: the field file's top-level entries in file order (dimensions, boundaryField and
+    // any others), with `internalField` as a placeholder of empty value where the values go.
+    // Empty for fields from other formats. `foamFormat` is the source file's layout (binary
+    // boundary values are kept as raw bytes).
+    std::vector<DictionaryEntry> foamEntries;
+    FoamFormat foamFormat;
 
     [[nodiscard]] std::size_t count() const {
         return components > 0 ? values.size() / static_cast<std::size_t>(components) : 0;
@@ -64,6 +88,9 @@ struct PolyMesh {
     Label nCells = 0;
     std::vector<Patch> patches;
     std::vector<Field> fields;
+    // The time the fields hold values at, named as the source names it (OpenFOAM: the time
+    // directory, "0.5", "150"); empty where the source has no times.
+    std::string time;
 
     [[nodiscard]] Label nPoints() const { return static_cast<Label>(points.size()); }
     [[nodiscard]] Label nFaces() const { return static_cast<Label>(owner.size()); }
@@ -90,7 +117,7 @@ struct PolyMesh {
 };
 
 // Cell -> faces adjacency (CSR), derived from owner/neighbour. Faces of a cell are listed in
-// increasing face order; `ownedBy(c, i)` tells whether the cell owns its i-th face.
+// increasing face order; whether the cell owns one is `mesh.owner[f] == c`.
 struct CellFaces {
     std::vector<Offset> offsets; // size nCells + 1
     std::vector<Label> faces;

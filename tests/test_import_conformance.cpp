@@ -599,7 +599,7 @@ std::string shellQuote(const std::string& s) {
 CheckMeshLog writeAndCheck(const PolyMesh& mesh, const fs::path& dir, std::string& problem) {
     fs::remove_all(dir);
     tsfsl::OpenFoamWriteOptions o;
-    o.time = ""; // no fields: checkMesh judges the mesh only
+    o.time = "none"; // no fields: checkMesh judges the mesh only
     try {
         tsfsl::writeOpenFoam(mesh, dir, o);
     } catch (const std::exception& e) {

@@ -470,14 +470,47 @@ TEST_F(TimeDirs, MissingTimeOrFieldIsAnError) {
         (void)readOpenFoam(dir_.path(), {.time = "", .fields = {"p"}});
         FAIL() << "no ImportError";
     } catch (const ImportError& e) {
-        EXPECT_NE(std::string(e.what()).find("10/p"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("no time directory holds the requested field 'p'"),
+                  std::string::npos)
+            << e.what();
+    }
+    try {
+        (void)readOpenFoam(dir_.path(), {.time = "2", .fields = {"p"}});
+        FAIL() << "no ImportError";
+    } catch (const ImportError& e) {
+        EXPECT_NE(std::string(e.what()).find("2/p"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("requested field 'p' not found"), std::string::npos);
     }
 }
 
+// A field that lives in constant/ is never taken for a time's values, but the error says where
+// it is (it used to be dropped without a word when no time directory had fields).
+TEST_F(TimeDirs, FieldOnlyInConstantIsNamed) {
+    writeText(dir_.path() / "constant" / "p", "FoamFile { class volScalarField; }\n");
+    try {
+        (void)readOpenFoam(dir_.path(), {.time = "", .fields = {"p"}});
+        FAIL() << "no ImportError";
+    } catch (const ImportError& e) {
+        EXPECT_NE(std::string(e.what()).find("constant/p exists"), std::string::npos) << e.what();
+    }
+}
+
+// --field without --time: the latest time that holds the field, not the latest time.
+TEST_F(TimeDirs, FieldSelectionTakesTheLatestTimeHoldingIt) {
+    PolyMesh m = mesh_;
+    m.fields[0].name = "q";
+    writeOpenFoam(m, dir_.path(), {.time = "5"});
+    OpenFoamCaseInfo info;
+    const PolyMesh r = readOpenFoam(dir_.path(), {.time = "", .fields = {"q"}}, &info);
+    EXPECT_EQ(info.timeDir.filename(), "5");
+    EXPECT_EQ(r.time, "5");
+    ASSERT_EQ(r.fields.size(), 1u);
+    EXPECT_EQ(r.fields[0].name, "q");
+}
+
 TEST(OpenFoamReader, NoTimeDirectoryMeansNoFields) {
     ScratchDir dir("tmp-ofreader");
-    writeOpenFoam(hexBox(1, 1, 2), dir.path(), {.time = ""});
+    writeOpenFoam(hexBox(1, 1, 2), dir.path(), {.time = "none"});
     OpenFoamCaseInfo info;
     const PolyMesh m = readOpenFoam(dir.path(), {}, &info);
     EXPECT_TRUE(m.fields.empty());
@@ -490,10 +523,39 @@ TEST(OpenFoamReader, PolyMeshOutsideACaseReadsNoFields) {
     writeOpenFoam(hexBox(1, 1, 2), dir.path() / "case");
     fs::rename(dir.path() / "case" / "constant" / "polyMesh", dir.path() / "loose");
     EXPECT_TRUE(isOpenFoamPath(dir.path() / "loose"));
-    EXPECT_FALSE(isOpenFoamPath(dir.path() / "case"));
     const PolyMesh m = readOpenFoam(dir.path() / "loose");
     EXPECT_EQ(m.nCells, 2);
     EXPECT_TRUE(m.fields.empty());
+}
+
+// A case whose mesh is missing is still a case: its reader says what is missing, not "unknown
+// format" (issue 11: an empty constant/polyMesh was told it had none).
+TEST(OpenFoamReader, CaseWithoutAMeshSaysWhatIsMissing) {
+    ScratchDir dir("tmp-ofreader");
+    writeOpenFoam(hexBox(1, 1, 2), dir.path() / "case");
+    const fs::path polyMesh = dir.path() / "case" / "constant" / "polyMesh";
+    for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
+        fs::remove(polyMesh / f);
+    std::ofstream(dir.path() / "case" / "case.foam").close(); // what ParaView users make
+    for (const fs::path& input : {dir.path() / "case", dir.path() / "case" / "case.foam"}) {
+        EXPECT_TRUE(isOpenFoamPath(input)) << input;
+        try {
+            (void)readOpenFoam(input);
+            FAIL() << "no ImportError";
+        } catch (const ImportError& e) {
+            EXPECT_NE(std::string(e.what()).find("constant/polyMesh: holds no mesh (no faces file)"),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+    fs::remove_all(polyMesh);
+    try {
+        (void)readOpenFoam(dir.path() / "case");
+        FAIL() << "no ImportError";
+    } catch (const ImportError& e) {
+        EXPECT_NE(std::string(e.what()).find("an OpenFOAM case without a mesh"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(OpenFoamReader, DetectsCaseAndPolyMeshPaths) {

@@ -5,7 +5,9 @@
 #include "tsfsl/io/OpenFoamReader.hpp"
 #include "tsfsl/io/VtkReader.hpp"
 
+#include <cmath>
 #include <fmt/core.h>
+#include <fstream>
 #include <system_error>
 
 namespace tsfsl {
@@ -29,12 +31,41 @@ std::optional<MeshFormat> parseFormatName(std::string_view name) {
     return std::nullopt;
 }
 
+namespace {
+
+// Gmsh's .msh (ASCII and binary alike) opens with "$MeshFormat"; Fluent's .msh with '(' .
+bool looksGmsh(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    char head[64] = {};
+    in.read(head, sizeof head);
+    const std::string_view text(head, static_cast<std::size_t>(in.gcount()));
+    const std::size_t start = text.find_first_not_of(" \t\r\n");
+    return start != std::string_view::npos && text.substr(start).starts_with("$MeshFormat");
+}
+
+// Coordinates must be finite: a NaN makes every volume, check and ray test NaN downstream.
+void requireFinitePoints(const PolyMesh& mesh, const std::filesystem::path& file) {
+    for (std::size_t i = 0; i < mesh.points.size(); ++i) {
+        const Vec3& p = mesh.points[i];
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) continue;
+        throw ImportError::inFile(file, fmt::format("point {} is ({} {} {}): coordinates must be "
+                                                    "finite numbers",
+                                                    i, p.x, p.y, p.z));
+    }
+}
+
+} // namespace
+
 MeshFormat detectFormat(const std::filesystem::path& path) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec))
         throw ImportError::inFile(path, "no such file or directory");
     if (isOpenFoamPath(path)) return MeshFormat::OpenFoam;
     if (std::filesystem::is_regular_file(path, ec)) {
+        if (looksGmsh(path))
+            throw ImportError::inFile(path, "a Gmsh mesh (it starts with $MeshFormat): Gmsh "
+                                            "meshes are not supported; convert it with "
+                                            "OpenFOAM's gmshToFoam and read the case");
         if (isVtkPath(path)) return MeshFormat::Vtk;
         if (isFluentPath(path)) return MeshFormat::Fluent;
     }
@@ -44,8 +75,11 @@ MeshFormat detectFormat(const std::filesystem::path& path) {
               "Fluent mesh or case (.msh, .cas, optionally .gz)");
 }
 
-PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& options,
-                  MeshSource* source) {
+namespace {
+
+PolyMesh readAnyFormat(const std::filesystem::path& path, const MeshReadOptions& options,
+                       MeshSource* source, std::filesystem::path& pointsFile) {
+    pointsFile = path;
     const MeshFormat format = options.format ? *options.format : detectFormat(path);
     if (source) source->path = path, source->format = format;
     switch (format) {
@@ -55,6 +89,8 @@ PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& opti
         o.fields = options.fields;
         OpenFoamCaseInfo info;
         PolyMesh mesh = readOpenFoam(path, o, &info);
+        pointsFile = info.polyMeshDir / "points";
+        if (source) source->caseDir = info.caseDir;
         if (source) {
             source->detail =
                 fmt::format("{}, label={}, scalar={}", info.binary ? "binary" : "ascii",
@@ -94,6 +130,16 @@ PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& opti
     }
     }
     throw ImportError::inFile(path, "unsupported format");
+}
+
+} // namespace
+
+PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& options,
+                  MeshSource* source) {
+    std::filesystem::path pointsFile;
+    PolyMesh mesh = readAnyFormat(path, options, source, pointsFile);
+    requireFinitePoints(mesh, pointsFile);
+    return mesh;
 }
 
 } // namespace tsfsl

@@ -608,6 +608,17 @@ void readFaceCompactList(Source& s, const ListStart& ls, std::int64_t nPoints, F
     if (n == 0) f.offsets.assign(1, 0);
 }
 
+// The text of the entry value that starts at byte `from` and that the tokenizer has just passed
+// (skipEntryValue or a read and its ';'): a `{ ... }` block with its braces, anything else
+// without the ';' that ended it and without the blanks around it.
+std::string entryText(const Source& s, std::size_t from) {
+    std::string_view v(s.buf.data() + from, s.tok.pos() - from);
+    if (!v.empty() && v.back() == ';') v.remove_suffix(1);
+    while (!v.empty() && detail::kFoamSpace[static_cast<unsigned char>(v.back())])
+        v.remove_suffix(1);
+    return std::string(v);
+}
+
 struct PatchEntry {
     Patch patch;
     std::size_t pos = 0; // of its name in the boundary file
@@ -639,6 +650,7 @@ std::vector<PatchEntry> readBoundary(Source& s, std::size_t& countPos) {
             if (key.empty()) tok.failExpected("a keyword or '}' in the dictionary of " + what);
             if (key == "type") {
                 e.patch.type = std::string(tok.readWord("the type of " + what));
+                e.patch.entries.push_back({"type", e.patch.type});
                 haveType = true;
             } else if (key == "nFaces" || key == "startFace") {
                 tok.skipSpace();
@@ -651,7 +663,13 @@ std::vector<PatchEntry> readBoundary(Source& s, std::size_t& countPos) {
                 (key == "nFaces" ? e.patch.size : e.patch.start) = static_cast<Label>(v);
                 (key == "nFaces" ? haveSize : haveStart) = true;
             } else {
+                // Kept verbatim (neighbourPatch, transform, inGroups, ...): a writer gives
+                // the patch back as it was.
+                std::string keyword(key);
+                tok.skipSpace();
+                const std::size_t from = tok.pos();
                 tok.skipEntryValue(s.hdr);
+                e.patch.entries.push_back({std::move(keyword), entryText(s, from)});
                 continue;
             }
             tok.expectChar(';', "';' after " + std::string(key) + " of " + what);
@@ -750,6 +768,17 @@ std::vector<FieldFile> volFieldsIn(const fs::path& dir) {
     return out;
 }
 
+// For a requested field that is missing: a hint if it lies in constant/, where OpenFOAM keeps
+// no time's values (a field there is never read as one).
+std::string fieldInConstantHint(const fs::path& caseDir, const std::vector<std::string>& names) {
+    for (const std::string& name : names)
+        if (fileOrGz(caseDir / "constant" / name))
+            return " (constant/" + name +
+                   " exists, but fields are read from time directories such as 0/: move or copy "
+                   "it there)";
+    return {};
+}
+
 // The time directory to read fields from, or empty.
 fs::path chooseTimeDir(const fs::path& caseDir, const OpenFoamReadOptions& options) {
     if (options.time == "none" || caseDir.empty()) return {};
@@ -777,8 +806,22 @@ fs::path chooseTimeDir(const fs::path& caseDir, const OpenFoamReadOptions& optio
     }
     std::sort(times.begin(), times.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
+    // The latest time that has fields; with --field, the latest that has every one named.
+    auto holdsAll = [&](const fs::path& dir) {
+        return std::all_of(options.fields.begin(), options.fields.end(),
+                           [&](const std::string& name) { return fileOrGz(dir / name); });
+    };
     for (const auto& [t, dir] : times)
-        if (!volFieldsIn(dir).empty()) return dir;
+        if (options.fields.empty() ? !volFieldsIn(dir).empty() : holdsAll(dir)) return dir;
+    if (!options.fields.empty()) {
+        std::string names;
+        for (const std::string& name : options.fields)
+            names += (names.empty() ? "'" : ", '") + name + "'";
+        throw ImportError::inFile(caseDir, "no time directory holds the requested field" +
+                                               std::string(options.fields.size() > 1 ? "s " : " ") +
+                                               names +
+                                               fieldInConstantHint(caseDir, options.fields));
+    }
     return {};
 }
 
@@ -796,8 +839,15 @@ Field readField(const FieldFile& ff, Label nCells) {
     field.centring = FieldCentring::Cell;
     field.components = vector ? 3 : 1;
     const auto n = static_cast<std::size_t>(nCells);
+    // Raw binary bytes of another byte order could not be written back as they are.
+    const bool keepEntries = !(s.hdr.binary && s.hdr.swapBytes);
+    field.foamFormat = {s.hdr.binary, s.hdr.labelBits, s.hdr.scalarBits};
+    bool haveInternal = false;
     for (;;) {
-        if (tok.atEnd()) tok.failHere("no internalField entry in the field file");
+        if (tok.atEnd()) {
+            if (haveInternal) return field;
+            tok.failHere("no internalField entry in the field file");
+        }
         const std::size_t keyAt = tok.pos();
         const std::string_view key =
             tok.peek() == '"' ? tok.readString("a keyword") : tok.tryWord();
@@ -806,9 +856,18 @@ Field readField(const FieldFile& ff, Label nCells) {
             tok.fail(keyAt, "directive " + std::string(key) +
                                 " is not supported (expected plain entries)");
         if (key != "internalField") {
+            // dimensions, boundaryField and the rest: kept verbatim for a writer (binary
+            // lists as the file's bytes; foamFormat says how to read them)
+            std::string keyword(key);
+            tok.skipSpace();
+            const std::size_t from = tok.pos();
             tok.skipEntryValue(s.hdr);
+            if (keepEntries) field.foamEntries.push_back({std::move(keyword), entryText(s, from)});
             continue;
         }
+        if (haveInternal) tok.fail(keyAt, "a second internalField entry");
+        haveInternal = true;
+        if (keepEntries) field.foamEntries.push_back({"internalField", {}});
         const std::string_view kind = tok.readWord("uniform or nonuniform after internalField");
         if (kind == "uniform") {
             if (vector) {
@@ -863,8 +922,6 @@ Field readField(const FieldFile& ff, Label nCells) {
                          std::string(kind) + "'");
         }
         tok.expectChar(';', "';' ending the internalField entry");
-        // boundaryField is not needed: values live at cell centres.
-        return field;
     }
 }
 
@@ -901,8 +958,16 @@ struct Paths {
     fs::path caseDir; // empty if the polyMesh directory is not inside CASE/constant/
 };
 
+// ParaView opens a case through an empty marker file in it, CASE/case.foam (or .OpenFOAM):
+// such a file stands for its directory.
+bool isCaseMarker(const fs::path& p) {
+    const fs::path ext = p.extension();
+    return (ext == ".foam" || ext == ".OpenFOAM") && isFile(p);
+}
+
 std::optional<Paths> resolvePaths(fs::path p) {
     if (!p.has_filename() && p.has_parent_path()) p = p.parent_path();
+    if (isCaseMarker(p)) p = p.has_parent_path() ? p.parent_path() : fs::path(".");
     if (isDir(p / "constant" / "polyMesh") && fileOrGz(p / "constant" / "polyMesh" / "faces"))
         return Paths{p / "constant" / "polyMesh", p};
     if (isDir(p) && fileOrGz(p / "faces")) {
@@ -927,8 +992,15 @@ std::optional<Paths> resolvePaths(fs::path p) {
 
 } // namespace
 
+// A directory with constant/ or system/ (a case without a mesh yet, say) is OpenFOAM's too, so
+// that its reader, not format detection, says what is missing.
+bool looksLikeCase(fs::path p) {
+    if (isCaseMarker(p)) p = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    return isDir(p / "constant") || isDir(p / "system");
+}
+
 bool isOpenFoamPath(const fs::path& path) {
-    return resolvePaths(path).has_value();
+    return resolvePaths(path).has_value() || looksLikeCase(path);
 }
 
 PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
@@ -937,6 +1009,15 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
     if (!paths) {
         std::error_code ec;
         if (!fs::exists(path, ec)) throw ImportError::inFile(path, "no such file or directory");
+        fs::path c = path;
+        if (isCaseMarker(c)) c = c.has_parent_path() ? c.parent_path() : fs::path(".");
+        if (isDir(c / "constant" / "polyMesh"))
+            throw ImportError::inFile(c / "constant" / "polyMesh",
+                                      "holds no mesh (no faces file): make one first (blockMesh, "
+                                      "snappyHexMesh, or a converter such as fluentMeshToFoam)");
+        if (looksLikeCase(c))
+            throw ImportError::inFile(c, "an OpenFOAM case without a mesh (no constant/polyMesh): "
+                                         "make one first (blockMesh, snappyHexMesh, ...)");
         throw ImportError::inFile(path, "not an OpenFOAM case (no constant/polyMesh/faces) or "
                                         "polyMesh directory (no faces file)");
     }
@@ -1110,7 +1191,8 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
             for (const std::string& name : options.fields) {
                 if (!fileOrGz(timeDir / name))
                     throw ImportError::inFile(timeDir / name,
-                                              "requested field '" + name + "' not found");
+                                              "requested field '" + name + "' not found" +
+                                                  fieldInConstantHint(paths->caseDir, {name}));
                 files.push_back({name, timeDir / name});
             }
         }
@@ -1123,10 +1205,12 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
                files.size() > 1 &&
                    static_cast<std::size_t>(mesh.nCells) * files.size() * 16 >= kParallelBytes);
         mesh.fields = std::move(fields);
+        mesh.time = timeDir.filename().string();
     }
 
     if (info) {
         info->polyMeshDir = dir;
+        info->caseDir = paths->caseDir;
         info->timeDir = timeDir;
         info->binary = binaryFaces;
         info->labelBits = labelBits;

@@ -416,6 +416,18 @@ bool isConstraintPatchType(std::string_view t) {
     return t == "empty" || t == "symmetry" || t == "symmetryPlane" || t == "wedge";
 }
 
+// `keyword value;` as OpenFOAM lays entries out (keyword padded to 16 columns), or for a
+// sub-dictionary value `keyword` and the `{ ... }` block on the next line.
+void writeEntry(Out& out, std::string_view keyword, std::string_view value, int indent) {
+    const std::string pad(static_cast<std::size_t>(indent), ' ');
+    out << pad << keyword;
+    if (!value.empty() && value.front() == '{') {
+        out << "\n" << pad << value << "\n";
+        return;
+    }
+    out << std::string(keyword.size() < 16 ? 16 - keyword.size() : 1, ' ') << value << ";\n";
+}
+
 void writeBoundary(const fs::path& dir, const PolyMesh& mesh, const Format& f) {
     Format text = f;
     text.binary = false; // like OpenFOAM: the boundary dictionary is text in either format
@@ -423,13 +435,21 @@ void writeBoundary(const fs::path& dir, const PolyMesh& mesh, const Format& f) {
     out.label(static_cast<std::int64_t>(mesh.patches.size()));
     out << "\n(\n";
     for (const Patch& p : mesh.patches) {
-        const bool known = isPlainPatchType(p.type) || isConstraintPatchType(p.type);
-        out << "    " << p.name << "\n    {\n        type            "
-            << (known ? std::string_view(p.type) : std::string_view("patch")) << ";\n";
-        // Other types (a Fluent zone type, say) keep their name as OpenFOAM's physicalType.
-        if (!known && !p.type.empty()) out << "        physicalType    " << p.type << ";\n";
-        if (p.type == "wall" || isConstraintPatchType(p.type))
-            out << "        inGroups        1(" << p.type << ");\n";
+        out << "    " << p.name << "\n    {\n";
+        if (!p.entries.empty()) {
+            // A patch read from OpenFOAM: every entry as it was (cyclicAMI's neighbourPatch and
+            // transform, inGroups, ...), its type as the model has it now.
+            for (const DictionaryEntry& e : p.entries)
+                writeEntry(out, e.keyword, e.keyword == "type" ? p.type : e.value, 8);
+        } else {
+            const bool known = isPlainPatchType(p.type) || isConstraintPatchType(p.type);
+            out << "        type            "
+                << (known ? std::string_view(p.type) : std::string_view("patch")) << ";\n";
+            // Other types (a Fluent zone type, say) keep their name as OpenFOAM's physicalType.
+            if (!known && !p.type.empty()) out << "        physicalType    " << p.type << ";\n";
+            if (p.type == "wall" || isConstraintPatchType(p.type))
+                out << "        inGroups        1(" << p.type << ");\n";
+        }
         out << "        nFaces          ";
         out.label(p.size);
         out << ";\n        startFace       ";
@@ -440,15 +460,30 @@ void writeBoundary(const fs::path& dir, const PolyMesh& mesh, const Format& f) {
     out.commit();
 }
 
-void writeField(const fs::path& dir, const PolyMesh& mesh, const Field& field, const Format& f,
-                const std::string& time) {
+// `internalField uniform v;` where every cell has the same value (as OpenFOAM writes it, and
+// what a boundary entry `value $internalField;` needs), else the nonuniform list.
+void writeInternalField(Out& out, const Field& field, const Format& f) {
     const bool vector = field.components == 3;
-    FoamOut out(dir, field.name, f, vector ? "volVectorField" : "volScalarField", time);
-    const std::string_view zero = vector ? "(0 0 0)" : "0";
-    out << "dimensions      [0 0 0 0 0 0 0];\n\ninternalField   nonuniform "
-        << (vector ? "List<vector>" : "List<scalar>") << ' ';
     const std::size_t n = field.count();
     const double* v = field.values.data();
+    const auto k = static_cast<std::size_t>(field.components);
+    const bool uniform =
+        n > 0 && std::all_of(v, v + n * k, [&, i = std::size_t{0}](double x) mutable {
+            return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(v[i++ % k]);
+        });
+    out << "internalField   ";
+    if (uniform) {
+        out << "uniform ";
+        if (vector) out << "(";
+        for (std::size_t c = 0; c < k; ++c) {
+            if (c) out << " ";
+            out.scalar(v[c]);
+        }
+        if (vector) out << ")";
+        out << ";\n";
+        return;
+    }
+    out << "nonuniform " << (vector ? "List<vector>" : "List<scalar>") << ' ';
     if (vector)
         writeVectorList(
             out, n, f,
@@ -457,8 +492,40 @@ void writeField(const fs::path& dir, const PolyMesh& mesh, const Field& field, c
             },
             v);
     else
-        writeScalarList(out, field.values.data(), n, f);
-    out << "\n;\n\nboundaryField\n{\n"
+        writeScalarList(out, v, n, f);
+    out << "\n;\n";
+}
+
+// A field read from OpenFOAM is written with its own entries (dimensions, boundary conditions,
+// anything else) in their order and in its own file format, since binary boundary values are
+// kept as the file's bytes. Other fields get dimensionless `calculated` boundaries.
+void writeField(const fs::path& dir, const PolyMesh& mesh, const Field& field, const Format& f,
+                const std::string& time) {
+    const bool vector = field.components == 3;
+    const bool asRead = !field.foamEntries.empty();
+    Format ff = f;
+    if (asRead) {
+        ff.binary = field.foamFormat.binary;
+        ff.labelBits = field.foamFormat.labelBits;
+        ff.scalarBits = field.foamFormat.scalarBits;
+    }
+    FoamOut out(dir, field.name, ff, vector ? "volVectorField" : "volScalarField", time);
+    if (asRead) {
+        for (const DictionaryEntry& e : field.foamEntries) {
+            if (e.keyword == "internalField")
+                writeInternalField(out, field, ff);
+            else
+                writeEntry(out, e.keyword, e.value, 0);
+            out << "\n";
+        }
+        out << kFooter;
+        out.commit();
+        return;
+    }
+    const std::string_view zero = vector ? "(0 0 0)" : "0";
+    out << "dimensions      [0 0 0 0 0 0 0];\n\n";
+    writeInternalField(out, field, ff);
+    out << "\nboundaryField\n{\n"
         << "    \".*\"\n    {\n        type            calculated;\n        value           "
            "uniform "
         << zero << ";\n    }\n";
@@ -484,12 +551,50 @@ void writeTextFile(const fs::path& path, std::string_view foamClass, std::string
     out.commit();
 }
 
-void writeSystem(const fs::path& caseDir, const OpenFoamWriteOptions& o) {
+// Copies `from` to `to` (a new file) through a temporary name, so that no half file is left.
+void copyFileAtomically(const fs::path& from, const fs::path& to) {
+    fs::path tmp = to;
+    tmp += ".tsfsl-tmp." + std::to_string(::getpid());
+    std::error_code ec;
+    fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(tmp, to, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        throw std::system_error(ec, "cannot copy " + from.string() + " to " + to.string());
+    }
+}
+
+// Copies the files of `from` (recursively) that `to` lacks; files already there are the case's
+// own and are never replaced. `skip` (a directory under `from`) is left out.
+void copyMissing(const fs::path& from, const fs::path& to, const fs::path& skip) {
+    std::error_code ec;
+    if (!fs::is_directory(from, ec)) return;
+    fs::create_directories(to);
+    for (const fs::directory_entry& e : fs::directory_iterator(from)) {
+        const fs::path target = to / e.path().filename();
+        if (e.path() == skip) continue;
+        if (e.is_directory()) {
+            copyMissing(e.path(), target, skip);
+        } else if (e.is_regular_file() && !fs::exists(fs::symlink_status(target))) {
+            copyFileAtomically(e.path(), target);
+        }
+    }
+}
+
+void writeTextFileIfMissing(const fs::path& path, std::string_view foamClass,
+                            std::string_view object, std::string_view body) {
+    if (fs::exists(fs::symlink_status(path))) return;
+    writeTextFile(path, foamClass, object, body);
+}
+
+void writeSystem(const fs::path& caseDir, const OpenFoamWriteOptions& o, const std::string& time) {
     const fs::path dir = caseDir / "system";
     fs::create_directories(dir);
-    const std::string start = o.time.empty() ? "0" : o.time;
-    // Just enough for utilities (checkMesh, foamToVTK, postProcess) to run on the case.
-    writeTextFile(
+    const std::string start = time.empty() ? "0" : time;
+    // Just enough for utilities (checkMesh, foamToVTK, postProcess) to run on the case; a
+    // case's own files are kept.
+    writeTextFileIfMissing(
         dir / "controlDict", "dictionary", "controlDict",
         "application     none;\n\nstartFrom       latestTime;\n\nstartTime       " + start +
             ";\n\nstopAt          endTime;\n\nendTime         " + start +
@@ -500,14 +605,20 @@ void writeSystem(const fs::path& caseDir, const OpenFoamWriteOptions& o) {
             (o.compress ? "on" : "off") +
             ";\n\ntimeFormat      general;\n\ntimePrecision   6;\n\n"
             "runTimeModifiable false;\n");
-    writeTextFile(dir / "fvSchemes", "dictionary", "fvSchemes",
-                  "ddtSchemes\n{\n    default         steadyState;\n}\n\n"
-                  "gradSchemes\n{\n    default         Gauss linear;\n}\n\n"
-                  "divSchemes\n{\n    default         none;\n}\n\n"
-                  "laplacianSchemes\n{\n    default         Gauss linear corrected;\n}\n\n"
-                  "interpolationSchemes\n{\n    default         linear;\n}\n\n"
-                  "snGradSchemes\n{\n    default         corrected;\n}\n");
-    writeTextFile(dir / "fvSolution", "dictionary", "fvSolution", "solvers\n{\n}\n");
+    writeTextFileIfMissing(dir / "fvSchemes", "dictionary", "fvSchemes",
+                           "ddtSchemes\n{\n    default         steadyState;\n}\n\n"
+                           "gradSchemes\n{\n    default         Gauss linear;\n}\n\n"
+                           "divSchemes\n{\n    default         none;\n}\n\n"
+                           "laplacianSchemes\n{\n    default         Gauss linear corrected;\n}\n\n"
+                           "interpolationSchemes\n{\n    default         linear;\n}\n\n"
+                           "snGradSchemes\n{\n    default         corrected;\n}\n");
+    writeTextFileIfMissing(dir / "fvSolution", "dictionary", "fvSolution", "solvers\n{\n}\n");
+}
+
+// The time directory the fields go to (see OpenFoamWriteOptions::time).
+std::string fieldTime(const PolyMesh& mesh, const OpenFoamWriteOptions& o) {
+    if (!o.time.empty()) return o.time;
+    return mesh.time.empty() ? "0" : mesh.time;
 }
 
 void validate(const PolyMesh& mesh, const OpenFoamWriteOptions& o) {
@@ -528,7 +639,7 @@ void validate(const PolyMesh& mesh, const OpenFoamWriteOptions& o) {
         bad("more than 2^31-1 face vertices cannot be written with label=32");
     for (const Patch& p : mesh.patches)
         if (!isValidWord(p.name)) bad("patch name '" + p.name + "' is not a valid OpenFOAM word");
-    if (!o.time.empty()) {
+    if (o.time != "none") {
         for (const Field& fl : mesh.fields) {
             if (fl.centring != FieldCentring::Cell) continue;
             if (!isValidWord(fl.name))
@@ -540,8 +651,10 @@ void validate(const PolyMesh& mesh, const OpenFoamWriteOptions& o) {
                                         static_cast<std::size_t>(std::max(mesh.nCells, 0)))
                 bad("field '" + fl.name + "' does not have one value per cell");
         }
-        if (o.time.find('/') != std::string::npos || o.time == "constant" || o.time == "system")
-            bad("time '" + o.time + "' is not a time directory name");
+        const std::string time = fieldTime(mesh, o);
+        if (time.empty() || time.find('/') != std::string::npos || time == "constant" ||
+            time == "system" || time == "." || time == "..")
+            bad("time '" + time + "' is not a time directory name");
     }
 }
 
@@ -595,13 +708,19 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
         out.commit();
     }
     writeBoundary(dir, mesh, f);
-    writeSystem(caseDir, o);
+    const std::string time = o.time == "none" ? std::string() : fieldTime(mesh, o);
+    if (!o.settingsFrom.empty()) {
+        copyMissing(o.settingsFrom / "system", caseDir / "system", {});
+        copyMissing(o.settingsFrom / "constant", caseDir / "constant",
+                    o.settingsFrom / "constant" / "polyMesh");
+    }
+    writeSystem(caseDir, o, time);
 
-    if (!o.time.empty()) {
-        const fs::path timeDir = caseDir / o.time;
+    if (!time.empty()) {
+        const fs::path timeDir = caseDir / time;
         fs::create_directories(timeDir);
         for (const Field& field : mesh.fields)
-            if (field.centring == FieldCentring::Cell) writeField(timeDir, mesh, field, f, o.time);
+            if (field.centring == FieldCentring::Cell) writeField(timeDir, mesh, field, f, time);
     }
 }
 

@@ -60,8 +60,11 @@ struct TsfslWriter::Impl {
         cleanup();
         throw std::runtime_error(path + ": " + what);
     }
+    // I/O failures are std::system_error (a runtime_error), so that callers can tell a full
+    // disk from a mesh the format cannot hold.
     [[noreturn]] void ioFail(const std::string& what, int err) {
-        fail(what + ": " + (err ? std::strerror(err) : "I/O error"));
+        cleanup();
+        throw std::system_error(err ? err : EIO, std::generic_category(), path + ": " + what);
     }
     void requireOpen(const char* call) const {
         if (state != State::Open)
@@ -149,8 +152,8 @@ TsfslWriter::TsfslWriter(std::string path, bool validateBricks) : impl_(std::mak
         if (err != EEXIST || attempt == 15) {
             m.temp.clear(); // nothing of ours to remove
             m.state = Impl::State::Failed;
-            throw std::runtime_error(m.path + ": cannot create a temporary file next to it: " +
-                                     (err ? std::strerror(err) : "unknown error"));
+            throw std::system_error(err ? err : EIO, std::generic_category(),
+                                    m.path + ": cannot create a temporary file next to it");
         }
     }
     std::setvbuf(m.file, nullptr, _IOFBF, std::size_t{1} << 20);
@@ -293,7 +296,10 @@ void TsfslWriter::finish(const std::vector<KdNode>& nodes, const std::string& me
     if (std::fclose(f) != 0) m.ioFail("cannot close " + m.temp, errno);
     std::error_code ec;
     std::filesystem::rename(m.temp, m.path, ec);
-    if (ec) m.fail("cannot rename " + m.temp + " over it: " + ec.message());
+    if (ec) {
+        m.cleanup();
+        throw std::system_error(ec, m.path + ": cannot rename " + m.temp + " over it");
+    }
     m.state = Impl::State::Finished;
 }
 

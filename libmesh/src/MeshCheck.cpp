@@ -584,7 +584,7 @@ MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options,
 
     // Geometry needs every label in range, faces that span an area and cells that can close.
     if (findings[kIndexRange].count > 0 || findings[kSmallFaces].count > 0 ||
-        findings[kFewFaceCells].count > 0) {
+        findings[kFewFaceCells].count > 0 || !options.geometry) {
         skipFrom(kOpenCells);
         return report;
     }

@@ -1,24 +1,30 @@
 // tsfsl-convert INPUT -o OUTPUT: import a mesh in any supported format and write it out again.
 //
-// Outputs, chosen by OUTPUT's name (or --to): `NAME.tsfsl` the bricked TSFSL representation for
-// ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured grid of polyhedra with
-// all fields (for a look in ParaView); anything else an OpenFOAM case directory (constant/polyMesh,
-// fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so that OpenFOAM's
-// checkMesh can judge what was read.
+// Outputs, chosen by OUTPUT's name (or --to; OutputTarget.hpp): `NAME.tsfsl` the bricked TSFSL
+// representation for ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured
+// grid with all fields (for a look in ParaView); a name without extension an OpenFOAM case
+// directory (constant/polyMesh, fields in the time they were read at, with their dimensions and
+// boundary conditions), faces renumbered into OpenFOAM's upper-triangular order. A new case made
+// from an OpenFOAM case takes that case's settings (system/, constant/ but the mesh), so that
+// the solver runs on it. An existing output is never replaced without --overwrite.
 //
 // --cell-to-point (.tsfsl, .vtu): each cell-centred field NAME also becomes a point-centred copy
 // NAME_point, the average of the cells around each point (as VTK's vtkCellDataToPointData): cell
 // sampling uses NAME, linear and mean-value sampling NAME_point.
 //
-// Exit codes: 0 written; 2 bad input or bad arguments; 3 the output could not be written.
+// Exit codes (ExitCodes.hpp): 0 written; 2 bad input (including a mesh that fails the checks no
+// output can hold: labels out of range, faces under 3 vertices, cells under 4 faces) or bad
+// arguments, or an existing output without --overwrite; 3 the output could not be written.
 #include "CommandLine.hpp"
 #include "InputOptions.hpp"
+#include "OutputTarget.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/io/OpenFoamWriter.hpp"
 #include "tsfsl/io/TsfslExporter.hpp"
 #include "tsfsl/io/VtuWriter.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
+#include "tsfsl/mesh/MeshCheck.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -27,7 +33,9 @@
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
+#include <new>
 #include <string>
+#include <system_error>
 #include <unistd.h>
 #include <vector>
 
@@ -67,6 +75,51 @@ std::vector<std::string> addPointCopies(tsfsl::PolyMesh& mesh, bool quiet) {
     return covered;
 }
 
+// Runs a write and maps what it throws to the exit convention: an I/O failure (std::system_error)
+// is a write failure (3); anything else means the mesh or the options cannot be written as asked
+// (a field that is missing, bricks too small for a cell, ...): bad input (2), named after the
+// input, since that is what the user has to look at.
+template <class Write>
+int reportingErrors(const std::filesystem::path& input, const std::string& output, Write&& write,
+                    bool afterProgress = false) {
+    const char* nl = afterProgress ? "\n" : ""; // end the progress line first
+    try {
+        write();
+        return tsfsl::tools::kExitOk;
+    } catch (const std::system_error& e) {
+        fmt::print(stderr, "{}tsfsl-convert: error writing {}: {}\n", nl, output, e.what());
+        return tsfsl::tools::kExitWriteFailed;
+    } catch (const std::bad_alloc&) {
+        fmt::print(stderr, "{}tsfsl-convert: error writing {}: out of memory\n", nl, output);
+        return tsfsl::tools::kExitWriteFailed;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "{}tsfsl-convert: error: {}: {}\n", nl, input.string(), e.what());
+        return tsfsl::tools::kExitBadInput;
+    }
+}
+
+// The checks without which no output can hold the mesh (labels in range, faces of 3 or more
+// vertices, cells of 4 or more faces), before anything is written. Returns the message, or "".
+std::string unwritableMesh(const tsfsl::PolyMesh& mesh) {
+    using namespace tsfsl;
+    MeshCheckOptions o;
+    o.geometry = false;
+    const MeshCheckReport report = checkMesh(mesh, o);
+    std::string why;
+    for (const CheckFinding& f : report.findings) {
+        if (f.severity != CheckSeverity::Fatal || f.count == 0) continue;
+        std::string ids;
+        for (const std::int64_t id : f.firstIds)
+            ids += (ids.empty() ? "" : " ") + std::to_string(id);
+        why += fmt::format(
+            "{}{} {}{} ({}){}", why.empty() ? "" : "; ", f.count, f.description,
+            ids.empty() ? "" : ": " + f.entity + " " + ids, f.name,
+            f.count > static_cast<std::int64_t>(f.firstIds.size()) && !f.firstIds.empty() ? " ..."
+                                                                                          : "");
+    }
+    return why;
+}
+
 // Progress on the terminal only (a log file gets the summary alone).
 void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
     static std::string lastStage;
@@ -90,18 +143,11 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
     }
     if (!quiet && ::isatty(2)) options.progress = showProgress;
     TsfslExportResult r;
-    try {
-        r = exportTsfsl(mesh, source, output, options);
-    } catch (const std::invalid_argument& e) { // a field or option the mesh cannot satisfy
-        if (options.progress) std::fputc('\n', stderr);
-        fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        if (options.progress) std::fputc('\n', stderr);
-        fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", output, e.what());
-        return 3;
-    }
-    if (options.progress) std::fputc('\n', stderr);
+    const bool progress = static_cast<bool>(options.progress);
+    const int rc = reportingErrors(
+        source.path, output, [&] { r = exportTsfsl(mesh, source, output, options); }, progress);
+    if (rc != tools::kExitOk) return rc;
+    if (progress) std::fputc('\n', stderr);
     if (!reportPath.empty()) {
         // temporary file + rename, as every output; a failed write leaves nothing behind
         const std::string tmp = reportPath + ".tmp-" + std::to_string(::getpid());
@@ -114,10 +160,10 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
             const std::string why = out ? ec.message() : "cannot write the file";
             std::filesystem::remove(tmp, ec);
             fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, why);
-            return 3;
+            return tools::kExitWriteFailed;
         }
     }
-    if (quiet) return 0;
+    if (quiet) return tools::kExitOk;
     const TsfslBuildReport& b = r.build;
     std::string names;
     for (const std::string& n : r.fieldNames)
@@ -139,7 +185,7 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
                b.equivalentTetrahedra > 0
                    ? static_cast<double>(r.fileBytes) / static_cast<double>(b.equivalentTetrahedra)
                    : 0.0);
-    return 0;
+    return tools::kExitOk;
 }
 
 } // namespace
@@ -158,6 +204,10 @@ int main(int argc, char** argv) {
         ->required();
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "openfoam"}));
+    bool overwrite = false;
+    app.add_flag("--overwrite", overwrite,
+                 "write into an existing output: replace a file, or the mesh and fields of an "
+                 "OpenFOAM case (its system/ files and all it holds besides are kept)");
     TsfslBuildOptions tsfsl;
     std::string reportPath;
     app.add_option("--max-brick-cells", tsfsl.maxBrickCells,
@@ -178,15 +228,19 @@ int main(int argc, char** argv) {
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
-    if (to.empty()) {
-        const auto ext = std::filesystem::path(output).extension();
-        to = ext == ".tsfsl" ? "tsfsl" : (ext == ".vtu" ? "vtu" : "openfoam");
+    tools::OutputKind kind{};
+    try {
+        kind = tools::outputKind(output, to);
+        tools::checkOutputTarget(output, kind, overwrite);
+    } catch (const tools::OutputRefused& e) {
+        fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
+        return e.code;
     }
 
-    if (cellToPoint && to == "openfoam") {
+    if (cellToPoint && kind == tools::OutputKind::OpenFoam) {
         fmt::print(stderr, "tsfsl-convert: error: --cell-to-point needs .tsfsl or .vtu output (an "
                            "OpenFOAM case holds cell fields only)\n");
-        return 2;
+        return tools::kExitBadInput;
     }
 
     PolyMesh mesh;
@@ -196,39 +250,44 @@ int main(int argc, char** argv) {
         mesh = readMesh(input, readOptions, &source);
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
-        return 2;
+        return tools::kExitBadInput;
     }
     const double readSeconds = secondsSince(t0);
+    if (const std::string why = unwritableMesh(mesh); !why.empty()) {
+        fmt::print(stderr, "tsfsl-convert: error: {}: the mesh cannot be converted: {}\n", input,
+                   why);
+        return tools::kExitBadInput;
+    }
     std::vector<std::string> withPoint;
     if (cellToPoint) {
         try {
             withPoint = addPointCopies(mesh, quiet);
         } catch (const std::invalid_argument& e) {
             fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
-            return 2;
+            return tools::kExitBadInput;
         }
     }
     t0 = std::chrono::steady_clock::now();
-    if (to == "tsfsl")
+    if (kind == tools::OutputKind::Tsfsl)
         return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, withPoint, reportPath,
                                 quiet, readSeconds);
-    try {
-        if (to == "vtu") {
+    // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.
+    if (source.format == MeshFormat::OpenFoam) foam.settingsFrom = source.caseDir;
+    const int rc = reportingErrors(source.path, output, [&] {
+        if (kind == tools::OutputKind::Vtu) {
             VtuWriteOptions o;
             o.ascii = ascii;
             writeVtu(mesh, output, o);
         } else {
             writeOpenFoam(mesh, output, foam);
         }
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", output, e.what());
-        return 3;
-    }
+    });
+    if (rc != tools::kExitOk) return rc;
     if (!quiet)
         fmt::print("{} ({}, {}): {} cells, {} faces, {} points, {} patches, {} fields\n"
                    "  read {:.3f} s, wrote {} ({}) in {:.3f} s\n",
                    input, formatName(source.format), source.detail, mesh.nCells, mesh.nFaces(),
                    mesh.nPoints(), mesh.patches.size(), mesh.fields.size(), readSeconds, output, to,
                    secondsSince(t0));
-    return 0;
+    return tools::kExitOk;
 }

@@ -27,7 +27,8 @@ struct MeshReadOptions {
 struct MeshSource {
     std::filesystem::path path;
     MeshFormat format = MeshFormat::OpenFoam;
-    std::string detail; // e.g. "ascii, label=32, scalar=64, fields from 0.5"
+    std::string detail;            // e.g. "ascii, label=32, scalar=64, fields from 0.5"
+    std::filesystem::path caseDir; // OpenFOAM: the case directory (empty for a bare polyMesh)
 };
 
 // Detects the format of `path` by name and content; throws ImportError naming the path when

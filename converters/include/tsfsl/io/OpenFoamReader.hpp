@@ -28,6 +28,7 @@ struct OpenFoamReadOptions {
 
 struct OpenFoamCaseInfo {
     std::filesystem::path polyMeshDir; // the polyMesh directory that was read
+    std::filesystem::path caseDir;     // the case it belongs to (empty if not inside one)
     std::filesystem::path timeDir;     // the time directory fields came from (empty if none)
     bool binary = false;               // format of the `faces` file
     int labelBits = 32, scalarBits = 64;

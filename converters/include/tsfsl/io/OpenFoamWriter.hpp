@@ -5,11 +5,21 @@
 // (boundary faces stay grouped by patch; points and cells keep their numbers). Each file is
 // written atomically.
 //
-// Also written: system/{controlDict,fvSchemes,fvSolution} (just enough for OpenFOAM utilities to
-// run on the case) and, if `time` is set, each cell-centred scalar or vector field as a
-// volScalarField / volVectorField with a `calculated` boundaryField (point fields are skipped).
-// Patch types other than patch, wall, empty, symmetry, symmetryPlane and wedge are written as
-// `type patch; physicalType <type>;`, since OpenFOAM refuses types it does not know.
+// Fields: each cell-centred scalar or vector field goes into the time directory it was read at
+// (PolyMesh::time; "0" for a mesh without one) as a volScalarField / volVectorField (point
+// fields are skipped). A field read from OpenFOAM keeps its entries (dimensions, boundary
+// conditions, anything else) and its file format (binary boundary values are kept as bytes);
+// other fields are dimensionless with `calculated` boundaries. A field with one value
+// everywhere is written `uniform`, as OpenFOAM writes it (and `value $internalField;` needs).
+//
+// Patches: one read from OpenFOAM is written with every entry it had (cyclicAMI's
+// neighbourPatch and transform, inGroups, ...). Others: types other than patch, wall, empty,
+// symmetry, symmetryPlane and wedge are written as `type patch; physicalType <type>;`, since
+// OpenFOAM refuses types it does not know.
+//
+// The case's own settings are never replaced: system/{controlDict,fvSchemes,fvSolution} are
+// written (just enough for OpenFOAM utilities to run on the case) only where missing, after
+// copying what the output lacks from `settingsFrom`.
 // Throws std::invalid_argument for a mesh or options it cannot write (inconsistent sizes, names
 // that are not OpenFOAM words) and std::system_error for I/O failures.
 #pragma once
@@ -28,10 +38,15 @@ struct OpenFoamWriteOptions {
     bool compress = false;    // write NAME.gz files
     bool compactFaces = true; // binary faces as faceCompactList (as OpenFOAM does); else faceList
     bool compactAsciiFaces = false; // ASCII faces as faceCompactList too (OpenFOAM: faceList)
-    std::string time = "0";         // time directory for the fields ("" = write no fields)
+    // Time directory for the fields: "" = the time they were read at (PolyMesh::time, "0" for
+    // a mesh without one); "none" = write no fields.
+    std::string time{};
     bool renumber = true; // faces into upper-triangular order if they are not (else as given)
     int precision = 17;   // ASCII significant digits (17 round-trips doubles; <= 0: shortest
                           // round-trip form; 32-bit scalars use at most 9)
+    // An OpenFOAM case whose settings a new case takes: the files of its system/ and constant/
+    // (constant/polyMesh apart) that the output lacks are copied, so that a solver runs on it.
+    std::filesystem::path settingsFrom{};
 };
 
 void writeOpenFoam(const PolyMesh& mesh, const std::filesystem::path& caseDir,

@@ -75,6 +75,9 @@ struct MeshCheckOptions {
     // Also run warpedFaces and concaveCells, the checks checkMesh runs only with -allGeometry
     // (costly on large meshes; reported as skipped otherwise).
     bool allChecks = false;
+    // false: only the checks of labels and counts, which need no geometry (fast; what a
+    // converter asks before it writes); the geometric checks are reported as skipped.
+    bool geometry = true;
 };
 
 struct MeshCheckReport {

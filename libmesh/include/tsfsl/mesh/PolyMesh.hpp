@@ -55,7 +55,7 @@ struct Patch {
     Label size = 0;
     // Every other entry of the patch's dictionary in the source (inGroups, neighbourPatch,
     // transform, ...), in file order; nFaces and startFace are not kept (start and size are).
-    std::vector<DictionaryEntry> entries;
+    std::vector<DictionaryEntry> entries{};
 };
 
 enum class FieldCentring : std::uint8_t { Cell, Point };
@@ -70,8 +70,8 @@ struct Field {
     // any others), with `internalField` as a placeholder of empty value where the values go.
     // Empty for fields from other formats. `foamFormat` is the source file's layout (binary
     // boundary values are kept as raw bytes).
-    std::vector<DictionaryEntry> foamEntries;
-    FoamFormat foamFormat;
+    std::vector<DictionaryEntry> foamEntries{};
+    FoamFormat foamFormat{};
 
     [[nodiscard]] std::size_t count() const {
         return components > 0 ? values.size() / static_cast<std::size_t>(components) : 0;

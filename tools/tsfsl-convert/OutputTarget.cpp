@@ -1,0 +1,53 @@
+#include "OutputTarget.hpp"
+
+#include "ExitCodes.hpp"
+
+namespace tsfsl::tools {
+
+namespace fs = std::filesystem;
+
+OutputKind outputKind(const fs::path& output, const std::string& to) {
+    if (to == "tsfsl") return OutputKind::Tsfsl;
+    if (to == "vtu") return OutputKind::Vtu;
+    if (to == "openfoam") return OutputKind::OpenFoam;
+    const fs::path ext = output.extension();
+    if (ext == ".tsfsl") return OutputKind::Tsfsl;
+    if (ext == ".vtu") return OutputKind::Vtu;
+    std::error_code ec;
+    if (ext.empty() || fs::is_directory(output, ec)) return OutputKind::OpenFoam;
+    throw OutputRefused(kExitBadInput,
+                        output.string() + ": unknown output type '" + ext.string() +
+                            "': expected NAME.tsfsl, NAME.vtu or an OpenFOAM case directory (a "
+                            "name without extension; --to openfoam for any other name)");
+}
+
+void checkOutputTarget(const fs::path& output, OutputKind kind, bool overwrite) {
+    std::error_code ec;
+    fs::path parent = output.parent_path();
+    if (parent.empty()) parent = ".";
+    if (!fs::is_directory(parent, ec))
+        throw OutputRefused(kExitWriteFailed, output.string() +
+                                                  ": cannot write it: the directory " +
+                                                  parent.string() + " does not exist");
+    const fs::file_status st = fs::status(output, ec);
+    if (!fs::exists(st)) return;
+    const bool dir = fs::is_directory(st);
+    if (kind == OutputKind::OpenFoam) {
+        if (!dir)
+            throw OutputRefused(kExitBadInput, output.string() +
+                                                   " exists and is not a directory: an OpenFOAM "
+                                                   "case is a directory");
+        if (fs::is_empty(output, ec) || overwrite) return;
+        throw OutputRefused(kExitBadInput,
+                            output.string() +
+                                " exists and is not empty: give --overwrite to write the mesh "
+                                "and fields into it (its system/ files and any file not written "
+                                "are kept), or choose a new directory");
+    }
+    if (dir) throw OutputRefused(kExitBadInput, output.string() + " is a directory, not a file");
+    if (!overwrite)
+        throw OutputRefused(kExitBadInput,
+                            output.string() + " exists: give --overwrite to replace it");
+}
+
+} // namespace tsfsl::tools

@@ -9,6 +9,8 @@ add_library(tsfsl_render
   src/CellSampling.cpp
   src/TransferFunction.cpp
   src/ImageIO.cpp
+  src/BitmapFont.cpp
+  src/ColorLegend.cpp
   src/Renderer.cpp
 )
 add_library(tsfsl::render ALIAS tsfsl_render)

@@ -35,10 +35,19 @@ tsfsl_add_test(test_ray_traversal test_ray_traversal.cpp LIBS tsfsl::render tsfs
 tsfsl_add_test(test_mean_value test_mean_value.cpp LIBS tsfsl::render tsfsl::mesh)
 tsfsl_add_test(test_transfer_function test_transfer_function.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_image_io test_image_io.cpp LIBS tsfsl::render)
+tsfsl_add_test(test_color_legend test_color_legend.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::mesh)
 # the numerical stability suite: >= 1e5 rays per hard case against exact chord lengths (CGAL)
 tsfsl_add_test(test_render_hard_cases test_render_hard_cases.cpp ExactChord.cpp
                LIBS tsfsl::render tsfsl::mesh CGAL::CGAL)
+
+# tsfsl-render's command line: exit codes, legend, scale, warnings (inputs written by the test)
+add_executable(test_render_cli test_render_cli.cpp)
+target_link_libraries(test_render_cli PRIVATE tsfsl::converters tsfsl::render GTest::gtest
+                                              nlohmann_json::nlohmann_json tsfsl_warnings)
+target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME tools.render-cli COMMAND test_render_cli $<TARGET_FILE:tsfsl-render>)
+set_tests_properties(tools.render-cli PROPERTIES TIMEOUT 300)
 
 # converters
 tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::converters)

@@ -181,8 +181,9 @@ PfmHeader parsePfmHeader(const fs::path& file, std::string_view h, bool complete
 
 } // namespace
 
-void writePng(const fs::path& file, int width, int height, int channels,
-              std::span<const float> pixels) {
+std::vector<unsigned char> encodePng(int width, int height, int channels,
+                                     std::span<const float> pixels) {
+    const fs::path file("PNG");
     checkShape(file, width, height, channels, pixels.size());
     std::vector<unsigned char> bytes(pixels.size());
     std::transform(pixels.begin(), pixels.end(), bytes.begin(), toByte);
@@ -204,7 +205,13 @@ void writePng(const fs::path& file, int width, int height, int channels,
     if (!png_image_write_to_memory(&image, png.data(), &size, 0, bytes.data(), 0, nullptr))
         fail(file, std::string("cannot encode the PNG: ") + image.message);
     png.resize(size);
-    writeAtomically(file, png);
+    return png;
+}
+
+void writePng(const fs::path& file, int width, int height, int channels,
+              std::span<const float> pixels) {
+    checkShape(file, width, height, channels, pixels.size());
+    writeAtomically(file, encodePng(width, height, channels, pixels));
 }
 
 FloatImage readPng(const fs::path& file) {
@@ -243,8 +250,8 @@ FloatImage readPng(const fs::path& file) {
     return out;
 }
 
-void writePfm(const fs::path& file, const FloatImage& image) {
-    checkShape(file, image.width, image.height, image.channels, image.pixels.size());
+std::vector<unsigned char> encodePfm(const FloatImage& image) {
+    checkShape("PFM", image.width, image.height, image.channels, image.pixels.size());
     const std::string header = fmt::format("{}\n{} {}\n-1.0\n", image.channels == 3 ? "PF" : "Pf",
                                            image.width, image.height);
     const std::size_t rowValues =
@@ -256,7 +263,12 @@ void writePfm(const fs::path& file, const FloatImage& image) {
     std::vector<unsigned char> bytes(header.size() + data.size() * sizeof(float));
     std::memcpy(bytes.data(), header.data(), header.size());
     std::memcpy(bytes.data() + header.size(), data.data(), data.size() * sizeof(float));
-    writeAtomically(file, bytes);
+    return bytes;
+}
+
+void writePfm(const fs::path& file, const FloatImage& image) {
+    checkShape(file, image.width, image.height, image.channels, image.pixels.size());
+    writeAtomically(file, encodePfm(image));
 }
 
 FloatImage readPfm(const fs::path& file) {

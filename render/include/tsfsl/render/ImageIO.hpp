@@ -27,6 +27,13 @@ void writePng(const std::filesystem::path& file, int width, int height, int chan
 // as the format requires.
 void writePfm(const std::filesystem::path& file, const FloatImage& image);
 
+// The bytes writePng and writePfm write, for callers that write several files together
+// (tsfsl-render: the image and its JSON, both or neither). The same shape checks, naming "PNG"
+// or "PFM" instead of a file.
+[[nodiscard]] std::vector<unsigned char> encodePng(int width, int height, int channels,
+                                                   std::span<const float> pixels);
+[[nodiscard]] std::vector<unsigned char> encodePfm(const FloatImage& image);
+
 // Reads a PFM of either endianness (the sign of the scale; its magnitude is ignored); throws
 // std::runtime_error with the file and byte offset for malformed input, and for pixel data that
 // does not fill the rest of the file exactly (checked before allocating, so a huge declared size

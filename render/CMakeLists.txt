@@ -8,6 +8,7 @@ add_library(tsfsl_render
   src/MeanValueCoordinates.cpp
   src/CellSampling.cpp
   src/TransferFunction.cpp
+  src/AtomicFileSet.cpp
   src/ImageIO.cpp
   src/BitmapFont.cpp
   src/ColorLegend.cpp

@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -80,6 +83,16 @@ bool overlap(const PixelRect& a, const PixelRect& b) {
     return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
 }
 
+// The smallest size a refusal names ("... needs at least W x H pixels").
+std::pair<int, int> sizeNamed(const std::string& message) {
+    int w = 0, h = 0;
+    const auto at = message.find("needs at least ");
+    if (at == std::string::npos ||
+        std::sscanf(message.c_str() + at, "needs at least %d x %d", &w, &h) != 2)
+        ADD_FAILURE() << "no size in: " << message;
+    return {w, h};
+}
+
 TEST(ColorLegend, LayoutFitsTheImageAtEverySizeAndPlacement) {
     LegendSpec spec;
     spec.title = "pressure";
@@ -87,17 +100,20 @@ TEST(ColorLegend, LayoutFitsTheImageAtEverySizeAndPlacement) {
     spec.lo = -1.25e5, spec.hi = 3.5;
     for (LegendPlacement p : {LegendPlacement::Right, LegendPlacement::Left,
                               LegendPlacement::Bottom, LegendPlacement::Top})
-        for (int w : {90, 160, 299, 300, 641, 1024, 4000})
-            for (int h : {70, 120, 300, 768, 3000}) {
+        for (int w : {20, 50, 90, 160, 299, 300, 641, 1024, 4000})
+            for (int h : {15, 40, 70, 120, 300, 768, 3000}) {
                 SCOPED_TRACE(std::string(placementName(p)) + " " + std::to_string(w) + "x" +
                              std::to_string(h));
+                spec.placement = p;
                 LegendLayout l;
                 try {
                     l = layoutLegend(w, h, spec);
                 } catch (const std::invalid_argument& e) {
-                    // refused only when small, saying what would do
+                    // refused only when small, naming a size that does take the legend
                     EXPECT_LT(std::min(w, h), 200) << e.what();
-                    EXPECT_NE(std::string(e.what()).find("needs at least"), std::string::npos);
+                    const auto [needW, needH] = sizeNamed(e.what());
+                    EXPECT_TRUE(needW > w || needH > h) << e.what();
+                    EXPECT_NO_THROW((void)layoutLegend(needW, needH, spec)) << e.what();
                     continue;
                 }
                 EXPECT_EQ(l.scale, 1 + std::min(w, h) / 300);
@@ -113,11 +129,29 @@ TEST(ColorLegend, LayoutFitsTheImageAtEverySizeAndPlacement) {
                 EXPECT_EQ(l.loLabel.text, "-1.25e+05");
                 EXPECT_EQ(l.hiLabel.text, "3.5");
                 EXPECT_EQ(l.vertical, p == LegendPlacement::Right || p == LegendPlacement::Left);
-                // at the side asked for
-                if (p == LegendPlacement::Right) EXPECT_GT(l.panel.x0, w / 2);
-                if (p == LegendPlacement::Left) EXPECT_LT(l.panel.x1, w / 2 + 1);
-                if (p == LegendPlacement::Bottom) EXPECT_GT(l.panel.y0, h / 2);
-                if (p == LegendPlacement::Top) EXPECT_LT(l.panel.y1, h / 2 + 1);
+                // at the side asked for (no farther from it than from the opposite side), and
+                // centred along it
+                const int left = l.panel.x0, right = w - l.panel.x1;
+                const int top = l.panel.y0, bottom = h - l.panel.y1;
+                switch (p) {
+                case LegendPlacement::Right:
+                    EXPECT_LE(right, left);
+                    break;
+                case LegendPlacement::Left:
+                    EXPECT_LE(left, right);
+                    break;
+                case LegendPlacement::Bottom:
+                    EXPECT_LE(bottom, top);
+                    break;
+                case LegendPlacement::Top:
+                    EXPECT_LE(top, bottom);
+                    break;
+                }
+                EXPECT_LE(l.vertical ? std::abs(top - bottom) : std::abs(left - right), 1);
+                // the bar runs along the side: longer than it is thick
+                const int along = l.vertical ? l.bar.y1 - l.bar.y0 : l.bar.x1 - l.bar.x0;
+                const int across = l.vertical ? l.bar.x1 - l.bar.x0 : l.bar.y1 - l.bar.y0;
+                EXPECT_GT(along, across);
             }
 }
 
@@ -130,7 +164,7 @@ TEST(ColorLegend, LongTitleIsCutTooSmallImageIsRefused) {
     EXPECT_LE(textBox(l.title, l.scale).x1, l.panel.x1);
     EXPECT_THROW((void)layoutLegend(20, 15, LegendSpec{}), std::invalid_argument);
     spec.placement = LegendPlacement::Bottom;
-    EXPECT_THROW((void)layoutLegend(30, 200, spec), std::invalid_argument);
+    EXPECT_THROW((void)layoutLegend(20, 200, spec), std::invalid_argument);
 }
 
 TEST(ColorLegend, DrawsTheRampTextAndNothingOutsideThePanel) {
@@ -155,13 +189,28 @@ TEST(ColorLegend, DrawsTheRampTextAndNothingOutsideThePanel) {
         auto same = [](Rgb a, Rgb b) { return a.r == b.r && a.g == b.g && a.b == b.b; };
         for (int y = 0; y < img.height; ++y)
             for (int x = 0; x < img.width; ++x)
-                if (!l.panel.contains(x, y)) ASSERT_TRUE(same(at(x, y), {0.5f, 0.5f, 0.5f}));
+                if (!l.panel.contains(x, y)) {
+                    ASSERT_TRUE(same(at(x, y), {0.5f, 0.5f, 0.5f})) << x << "," << y;
+                }
         const PixelRect& b = l.bar;
         // exactly the ramp's ends
         const Rgb lo = l.vertical ? at(b.x0, b.y1 - 1) : at(b.x0, b.y0);
         const Rgb hi = l.vertical ? at(b.x1 - 1, b.y0) : at(b.x1 - 1, b.y1 - 1);
         EXPECT_TRUE(same(lo, ramp.front()));
         EXPECT_TRUE(same(hi, ramp.back()));
+        // in between, the ramp interpolated linearly: pixel i of n at ramp position 63 i / (n - 1)
+        const int n = l.vertical ? b.y1 - b.y0 : b.x1 - b.x0;
+        for (int i = 0; i < n; ++i) {
+            const double u = 63.0 * i / (n - 1);
+            const int k = std::min(static_cast<int>(u), 62);
+            const auto f = static_cast<float>(u - k);
+            const Rgb& a = ramp[static_cast<std::size_t>(k)];
+            const Rgb& c = ramp[static_cast<std::size_t>(k + 1)];
+            const Rgb got = l.vertical ? at(b.x0, b.y1 - 1 - i) : at(b.x0 + i, b.y0);
+            EXPECT_NEAR(got.r, a.r + f * (c.r - a.r), 1e-5) << i;
+            EXPECT_NEAR(got.g, a.g + f * (c.g - a.g), 1e-5) << i;
+            EXPECT_NEAR(got.b, a.b + f * (c.b - a.b), 1e-5) << i;
+        }
         // the title's glyphs, pixel for pixel: ink white on the dark panel
         const Rgb ink{1, 1, 1}, paper{0.08f, 0.08f, 0.08f};
         ASSERT_EQ(l.title.text, "T [K]");

@@ -1,9 +1,10 @@
 // PNG through libpng's simplified API (no setjmp/longjmp across C++ frames), PFM by hand (a text
-// header and raw floats). Both are encoded in memory and written by writeAtomically.
+// header and raw floats). Both are encoded in memory and written by AtomicFileSet.
 #include "tsfsl/render/ImageIO.hpp"
 
+#include "tsfsl/render/AtomicFileSet.hpp"
+
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -17,7 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unistd.h>
+#include <utility>
 
 namespace tsfsl::render {
 
@@ -41,40 +42,10 @@ void checkShape(const fs::path& file, int width, int height, int channels, std::
                                                 values, width, height, channels));
 }
 
-// To a temporary file next to `file` (rename cannot cross file systems), then renamed over it:
-// readers never see half an image. "x" (exclusive create) makes sure the temporary is ours; the
-// pid and a counter make it unique. No fsync: atomic, not durable across a power failure.
-void writeAtomically(const fs::path& file, const std::vector<unsigned char>& bytes) {
-    static std::atomic<unsigned> counter{0};
-    std::string tmp;
-    std::FILE* f = nullptr;
-    for (int attempt = 0;; ++attempt) {
-        tmp = fmt::format("{}.tmp-{}-{}", file.string(), ::getpid(), counter++);
-        errno = 0;
-        f = std::fopen(tmp.c_str(), "wbx");
-        if (f) break;
-        const int err = errno;
-        if (err != EEXIST || attempt == 15)
-            fail(file, std::string("cannot create a temporary file next to it: ") +
-                           (err ? std::strerror(err) : "unknown error"));
-    }
-    bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    int err = ok ? 0 : errno;
-    if (std::fclose(f) != 0 && ok) { // a full disk may only show here
-        ok = false;
-        err = errno;
-    }
-    std::error_code ec;
-    if (!ok) {
-        fs::remove(tmp, ec);
-        fail(file, std::string("cannot write: ") + (err ? std::strerror(err) : "unknown error"));
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        fail(file, "cannot rename the temporary file over it: " + ec.message());
-    }
+void writeAlone(const fs::path& file, std::vector<unsigned char> bytes) {
+    AtomicFileSet files;
+    files.add(file, std::move(bytes));
+    files.write();
 }
 
 struct FileCloser {
@@ -211,7 +182,7 @@ std::vector<unsigned char> encodePng(int width, int height, int channels,
 void writePng(const fs::path& file, int width, int height, int channels,
               std::span<const float> pixels) {
     checkShape(file, width, height, channels, pixels.size());
-    writeAtomically(file, encodePng(width, height, channels, pixels));
+    writeAlone(file, encodePng(width, height, channels, pixels));
 }
 
 FloatImage readPng(const fs::path& file) {
@@ -268,7 +239,7 @@ std::vector<unsigned char> encodePfm(const FloatImage& image) {
 
 void writePfm(const fs::path& file, const FloatImage& image) {
     checkShape(file, image.width, image.height, image.channels, image.pixels.size());
-    writeAtomically(file, encodePfm(image));
+    writeAlone(file, encodePfm(image));
 }
 
 FloatImage readPfm(const fs::path& file) {

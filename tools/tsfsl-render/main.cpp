@@ -8,9 +8,9 @@
 // anything is written); 3 the output could not be written (nothing is left behind); 4 rendered,
 // but some rays were lost (the image is written; the JSON says how many).
 #include "CommandLine.hpp"
-#include "OutputFiles.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
+#include "tsfsl/render/AtomicFileSet.hpp"
 #include "tsfsl/render/Camera.hpp"
 #include "tsfsl/render/ColorLegend.hpp"
 #include "tsfsl/render/ImageIO.hpp"
@@ -20,14 +20,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/core.h>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -238,9 +236,9 @@ int main(int argc, char** argv) {
     }
     // Where the results go must take a file, before the (possibly long) render.
     try {
-        tools::OutputFiles::probe(outPath);
-        tools::OutputFiles::probe(jsonPath);
-        if (!pfmPath.empty()) tools::OutputFiles::probe(pfmPath);
+        AtomicFileSet::checkWritable(outPath);
+        AtomicFileSet::checkWritable(jsonPath);
+        if (!pfmPath.empty()) AtomicFileSet::checkWritable(pfmPath);
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-render: {}\n", e.what());
         return tools::kExitWriteFailed;
@@ -449,7 +447,7 @@ int main(int argc, char** argv) {
     // ---- the image, its scale and legend ------------------------------------------------------
     const FloatImage& img = result.image;
     json scaleJson = nullptr, legendJson = nullptr;
-    tools::OutputFiles outputs;
+    AtomicFileSet outputs;
     try {
         FloatImage png; // what goes into a PNG: colours, or values over their maximum as gray
         if (img.channels == 3) {

@@ -3,6 +3,7 @@
 
 #include "tsfsl/mesh/PolyMesh.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
@@ -56,5 +57,14 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+// The names in a directory, sorted (to show what a tool left behind).
+inline std::vector<std::string> fileNames(const std::filesystem::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
 
 } // namespace tsfsl::test

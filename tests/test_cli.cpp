@@ -3,6 +3,7 @@
 // Usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR TSFSL_RENDER_EXE
 // (registered by tests/CMakeLists.txt)
 #include "TestSupport.hpp"
+#include "ToolRun.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
@@ -18,51 +19,23 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace {
 
 std::string gExe, gConvert, gRender;
 std::filesystem::path gCase;
 
-struct RunResult {
-    int exitCode = -1;
-    std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using tsfsl::test::quoted;
+using tsfsl::test::RunResult;
+using tsfsl::test::slurp;
 
 RunResult runExe(const std::string& exe, const std::string& args) {
-    const auto errFile =
-        std::filesystem::temp_directory_path() / ("tsfsl-cli-err-" + std::to_string(::getpid()));
-    const std::string cmd = "'" + exe + "' " + args + " 2>'" + errFile.string() + "'";
-    RunResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
-        r.out.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(errFile);
-    std::filesystem::remove(errFile);
-    return r;
+    return tsfsl::test::runTool(exe, args);
 }
 
 RunResult run(const std::string& args) {
     return runExe(gExe, args);
-}
-
-std::string quoted(const std::filesystem::path& p) {
-    return "'" + p.string() + "'";
 }
 
 double totalVolume(const tsfsl::PolyMesh& m) {

@@ -103,15 +103,6 @@ bool contains(const std::string& s, const std::string& part) {
     return s.find(part) != std::string::npos;
 }
 
-// Names in a directory (to show that no temporary file is left behind).
-std::vector<std::string> listDir(const fs::path& dir) {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(dir))
-        out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
 FloatImage gradient(int w, int h, int c) {
     FloatImage img{w, h, c, {}};
     for (int y = 0; y < h; ++y)
@@ -373,7 +364,7 @@ TEST(ImageIO, WritesAreAtomicAndLeaveNoTemporaryFiles) {
     writePfm(dir.path() / "a.pfm", b);
     EXPECT_EQ(readPng(dir.path() / "a.png").width, 3);
     EXPECT_EQ(readPfm(dir.path() / "a.pfm").pixels, b.pixels);
-    EXPECT_EQ(listDir(dir.path()), (std::vector<std::string>{"a.pfm", "a.png"}));
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()), (std::vector<std::string>{"a.pfm", "a.png"}));
 
     // a target that is a directory: the rename fails, the temporary file is removed
     fs::create_directory(dir.path() / "taken.png");
@@ -381,7 +372,8 @@ TEST(ImageIO, WritesAreAtomicAndLeaveNoTemporaryFiles) {
     EXPECT_TRUE(contains(m, "taken.png") && contains(m, "rename")) << m;
     m = errorOf([&] { writePfm(dir.path() / "taken.png", b); });
     EXPECT_TRUE(contains(m, "taken.png")) << m;
-    EXPECT_EQ(listDir(dir.path()), (std::vector<std::string>{"a.pfm", "a.png", "taken.png"}));
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()),
+              (std::vector<std::string>{"a.pfm", "a.png", "taken.png"}));
     EXPECT_TRUE(fs::is_empty(dir.path() / "taken.png"));
 
     // a directory that does not exist, and a "directory" that is a file

@@ -5,6 +5,7 @@
 // outside the build tree.
 // Usage: test_render_cli TSFSL_RENDER_EXE (registered by tests/CMakeLists.txt)
 #include "TestSupport.hpp"
+#include "ToolRun.hpp"
 #include "tsfsl/io/TsfslExporter.hpp"
 #include "tsfsl/mesh/MeshGenerators.hpp"
 #include "tsfsl/render/ImageIO.hpp"
@@ -18,9 +19,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <vector>
 
 namespace {
@@ -31,53 +30,16 @@ using tsfsl::render::FloatImage;
 
 std::string gRender;
 
-struct RunResult {
-    int exitCode = -1;
-    std::string out, err;
-};
+using tsfsl::test::quoted;
+using tsfsl::test::RunResult;
+using tsfsl::test::slurp;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string quoted(const fs::path& p) {
-    return "'" + p.string() + "'";
-}
-
-// Runs tsfsl-render with `args` through the shell; `prefix` goes before the command (e.g. a
-// ulimit). stderr is captured through a file.
-RunResult render(const std::string& args, const std::string& prefix = "") {
-    const fs::path errFile =
-        fs::temp_directory_path() / ("tsfsl-render-cli-err-" + std::to_string(::getpid()));
-    const std::string cmd = prefix + "'" + gRender + "' " + args + " 2>'" + errFile.string() + "'";
-    RunResult r;
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0)
-        r.out.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.err = slurp(errFile);
-    fs::remove(errFile);
-    return r;
+RunResult render(const std::string& args, const std::string& shellPrefix = "") {
+    return tsfsl::test::runTool(gRender, args, shellPrefix);
 }
 
 bool contains(const std::string& s, const std::string& part) {
     return s.find(part) != std::string::npos;
-}
-
-// The names in a directory, sorted.
-std::vector<std::string> listing(const fs::path& dir) {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(dir))
-        names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
 }
 
 // A 6 x 5 x 4 hexahedral box with the cell fields cellId (0 .. 119) and "constant" (2.5 in every
@@ -167,7 +129,7 @@ TEST_F(RenderCli, BadOptionsExitWith2WithAMessageAndWriteNothing) {
         const RunResult r = render(c.args);
         EXPECT_EQ(r.exitCode, 2) << r.err;
         EXPECT_TRUE(contains(r.err, c.message)) << r.err;
-        EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"box.tsfsl"});
+        EXPECT_EQ(tsfsl::test::fileNames(dir.path()), std::vector<std::string>{"box.tsfsl"});
     }
     // --help and --version are not errors
     EXPECT_EQ(render("--help").exitCode, 0);
@@ -199,14 +161,15 @@ TEST_F(RenderCli, UnwritableOutputExitsWith3NamingThePathAndTheReason) {
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_TRUE(contains(r.err, out("x.json").string())) << r.err;
     EXPECT_TRUE(contains(r.err, "Is a directory")) << r.err;
-    EXPECT_EQ(listing(dir.path()), (std::vector<std::string>{"box.tsfsl", "x.json"}));
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()),
+              (std::vector<std::string>{"box.tsfsl", "x.json"}));
     fs::remove(out("x.json"));
     // and the image's
     fs::create_directory(out("y.png"));
     r = render(boxArg + " -o " + quoted(out("y.png")) + " --width 8 --height 8");
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_TRUE(contains(r.err, out("y.png").string())) << r.err;
-    EXPECT_EQ(listing(dir.path()), (std::vector<std::string>{"box.tsfsl", "y.png"}));
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()), (std::vector<std::string>{"box.tsfsl", "y.png"}));
 }
 
 TEST_F(RenderCli, JsonThatCannotBeWrittenTakesTheImageWithIt) {
@@ -224,7 +187,7 @@ TEST_F(RenderCli, JsonThatCannotBeWrittenTakesTheImageWithIt) {
     EXPECT_TRUE(contains(r.err, out("x.json").string())) << r.err;
     EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
     EXPECT_FALSE(contains(r.err, "Success")) << r.err;
-    EXPECT_EQ(listing(dir.path()), std::vector<std::string>{"box.tsfsl"});
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()), std::vector<std::string>{"box.tsfsl"});
 }
 
 TEST_F(RenderCli, RendersWithExit0AndNoWarnings) {
@@ -238,7 +201,8 @@ TEST_F(RenderCli, RendersWithExit0AndNoWarnings) {
     EXPECT_TRUE(j["scale"].is_null());
     EXPECT_TRUE(j["legend"].is_null());
     EXPECT_FALSE(contains(r.err, "warning")) << r.err;
-    EXPECT_EQ(listing(dir.path()), (std::vector<std::string>{"box.tsfsl", "x.json", "x.png"}));
+    EXPECT_EQ(tsfsl::test::fileNames(dir.path()),
+              (std::vector<std::string>{"box.tsfsl", "x.json", "x.png"}));
 }
 
 // --- the legend -------------------------------------------------------------------------------

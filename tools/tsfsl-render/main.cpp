@@ -175,6 +175,12 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, 1024));
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+    app.footer("Writes OUT.json beside the image: camera, options, field, transfer function, the "
+               "scale of thickness and cell images (scale.max is the PNG's white), the legend's "
+               "place, warnings (a constant field, an empty image, a window outside the field), "
+               "times and ray counts.\nExit codes: 0 rendered; 2 bad input or options (nothing "
+               "written); 3 the output could not be written (nothing left behind); 4 rendered, "
+               "but rays were lost. Details: docs/rendering.md");
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
     legend = legend || legendSideOpt->count() > 0;
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,17 @@ TEST(BitmapFont, PrintableTakesEachUtf8CharacterAsOne) {
     EXPECT_EQ(BitmapFont::textWidth("abc"), 3 * BitmapFont::kAdvance - 1);
 }
 
+TEST(ColorLegend, PlacementNamesRoundTrip) {
+    std::set<std::string_view> names;
+    for (LegendPlacement p : kLegendPlacements) {
+        EXPECT_EQ(placementFromName(placementName(p)), p);
+        names.insert(placementName(p));
+    }
+    EXPECT_EQ(names, (std::set<std::string_view>{"right", "left", "bottom", "top"}));
+    EXPECT_FALSE(placementFromName("Right").has_value());
+    EXPECT_FALSE(placementFromName("").has_value());
+}
+
 TEST(ColorLegend, NumbersAreShort) {
     EXPECT_EQ(legendNumber(0), "0");
     EXPECT_EQ(legendNumber(-0.0), "0");
@@ -98,8 +110,7 @@ TEST(ColorLegend, LayoutFitsTheImageAtEverySizeAndPlacement) {
     spec.title = "pressure";
     spec.units = "Pa";
     spec.lo = -1.25e5, spec.hi = 3.5;
-    for (LegendPlacement p : {LegendPlacement::Right, LegendPlacement::Left,
-                              LegendPlacement::Bottom, LegendPlacement::Top})
+    for (LegendPlacement p : kLegendPlacements)
         for (int w : {20, 50, 90, 160, 299, 300, 641, 1024, 4000})
             for (int h : {15, 40, 70, 120, 300, 768, 3000}) {
                 SCOPED_TRACE(std::string(placementName(p)) + " " + std::to_string(w) + "x" +

@@ -26,6 +26,12 @@ std::string_view placementName(LegendPlacement p) {
     return "?";
 }
 
+std::optional<LegendPlacement> placementFromName(std::string_view name) {
+    for (LegendPlacement p : kLegendPlacements)
+        if (placementName(p) == name) return p;
+    return std::nullopt;
+}
+
 std::string legendNumber(double v) {
     if (v == 0) return "0"; // not "-0"
     return fmt::format("{:.4g}", v);

@@ -94,11 +94,11 @@ std::string lengthUnit(const std::string& metadata) {
     return "";
 }
 
-LegendPlacement placementOf(const std::string& name) {
-    return name == "left"     ? LegendPlacement::Left
-           : name == "bottom" ? LegendPlacement::Bottom
-           : name == "top"    ? LegendPlacement::Top
-                              : LegendPlacement::Right;
+std::vector<std::string> legendPlacementNames() {
+    std::vector<std::string> names;
+    for (LegendPlacement p : kLegendPlacements)
+        names.emplace_back(placementName(p));
+    return names;
 }
 
 } // namespace
@@ -171,7 +171,7 @@ int main(int argc, char** argv) {
     auto* legendSideOpt =
         app.add_option("--legend-position", legendSide,
                        "right | left | bottom | top: where the legend goes (implies --legend)")
-            ->check(CLI::IsMember({"right", "left", "bottom", "top"}));
+            ->check(CLI::IsMember(legendPlacementNames()));
     app.add_option("--threads", threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, 1024));
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -283,7 +283,7 @@ int main(int argc, char** argv) {
     json fieldJson = nullptr;
     std::vector<std::string> warnings;
     LegendSpec legendSpec;
-    legendSpec.placement = placementOf(legendSide);
+    legendSpec.placement = *placementFromName(legendSide); // (checked by CLI11)
     Camera camera;
     try {
         options.mode = modeText == "color"       ? RenderMode::Color

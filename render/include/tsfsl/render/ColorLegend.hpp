@@ -10,6 +10,7 @@
 #include "tsfsl/render/TransferFunction.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,7 +20,12 @@ namespace tsfsl::render {
 
 enum class LegendPlacement : std::uint8_t { Right, Left, Bottom, Top };
 
+inline constexpr LegendPlacement kLegendPlacements[] = {
+    LegendPlacement::Right, LegendPlacement::Left, LegendPlacement::Bottom, LegendPlacement::Top};
+
+// "right", "left", "bottom", "top"; placementFromName is the inverse (nullopt for other names).
 [[nodiscard]] std::string_view placementName(LegendPlacement p);
+[[nodiscard]] std::optional<LegendPlacement> placementFromName(std::string_view name);
 
 struct LegendSpec {
     std::string title;     // the field (or quantity) shown, e.g. "p" or "thickness"

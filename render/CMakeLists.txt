@@ -8,7 +8,10 @@ add_library(tsfsl_render
   src/MeanValueCoordinates.cpp
   src/CellSampling.cpp
   src/TransferFunction.cpp
+  src/AtomicFileSet.cpp
   src/ImageIO.cpp
+  src/BitmapFont.cpp
+  src/ColorLegend.cpp
   src/Renderer.cpp
 )
 add_library(tsfsl::render ALIAS tsfsl_render)

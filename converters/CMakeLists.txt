@@ -10,6 +10,7 @@ add_library(tsfsl_converters
   src/VtuWriter.cpp
   src/MeshReader.cpp
   src/TsfslExporter.cpp
+  src/TsfslImporter.cpp
 )
 add_library(tsfsl::converters ALIAS tsfsl_converters)
 target_compile_definitions(tsfsl_converters PRIVATE TSFSL_VERSION="${PROJECT_VERSION}")

@@ -3,6 +3,7 @@
 #include "tsfsl/io/FluentReader.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
+#include "tsfsl/io/TsfslImporter.hpp"
 #include "tsfsl/io/VtkReader.hpp"
 
 #include <fmt/core.h>
@@ -18,6 +19,8 @@ std::string_view formatName(MeshFormat format) {
         return "vtk";
     case MeshFormat::Fluent:
         return "fluent";
+    case MeshFormat::Tsfsl:
+        return "tsfsl";
     }
     return "unknown";
 }
@@ -26,6 +29,7 @@ std::optional<MeshFormat> parseFormatName(std::string_view name) {
     if (name == "openfoam" || name == "foam") return MeshFormat::OpenFoam;
     if (name == "vtk" || name == "vtu" || name == "vtm") return MeshFormat::Vtk;
     if (name == "fluent" || name == "msh" || name == "cas") return MeshFormat::Fluent;
+    if (name == "tsfsl") return MeshFormat::Tsfsl;
     return std::nullopt;
 }
 
@@ -37,11 +41,12 @@ MeshFormat detectFormat(const std::filesystem::path& path) {
     if (std::filesystem::is_regular_file(path, ec)) {
         if (isVtkPath(path)) return MeshFormat::Vtk;
         if (isFluentPath(path)) return MeshFormat::Fluent;
+        if (isTsfslPath(path)) return MeshFormat::Tsfsl;
     }
     throw ImportError::inFile(
         path, "not a mesh this tool can read: expected an OpenFOAM case directory (with "
               "constant/polyMesh) or polyMesh directory, a VTK file (.vtk, .vtu, .vtm) or a "
-              "Fluent mesh or case (.msh, .cas, optionally .gz)");
+              "Fluent mesh or case (.msh, .cas, optionally .gz) or a .tsfsl file");
 }
 
 PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& options,
@@ -89,6 +94,21 @@ PolyMesh readMesh(const std::filesystem::path& path, const MeshReadOptions& opti
                 fmt::format("{}, {}D", info.binary ? "binary" : "ascii", info.dimension);
             if (info.extruded) source->detail += fmt::format(", extruded by {}", *o.extrudeDepth);
             if (!info.header.empty()) source->detail += ", \"" + info.header + "\"";
+        }
+        return mesh;
+    }
+    case MeshFormat::Tsfsl: {
+        TsfslImportOptions o;
+        o.fields = options.fields;
+        TsfslImportInfo info;
+        PolyMesh mesh = readTsfslMesh(path, o, &info);
+        if (source) {
+            source->detail = fmt::format("{} bricks", info.bricks);
+            if (!info.sourceFormat.empty())
+                source->detail +=
+                    fmt::format(", from {} \"{}\"", info.sourceFormat, info.sourcePath);
+            if (info.missingCells > 0)
+                source->detail += fmt::format(", {} cell ids missing", info.missingCells);
         }
         return mesh;
     }

@@ -61,6 +61,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
@@ -780,7 +781,17 @@ std::optional<FileKind> kindOf(const fs::path& file) {
 struct PatchBlock {
     std::string name;
     vtkSmartPointer<vtkPolyData> data;
+    std::string type = "patch";
 };
+
+// The patch type our VTM writer stores in a patch block's field data (a one-value string array
+// "PatchType"), if the block has one.
+std::optional<std::string> storedPatchType(vtkPolyData* poly) {
+    vtkFieldData* fd = poly->GetFieldData();
+    auto* a = fd ? vtkStringArray::SafeDownCast(fd->GetAbstractArray("PatchType")) : nullptr;
+    if (!a || a->GetNumberOfValues() != 1 || a->GetValue(0).empty()) return std::nullopt;
+    return a->GetValue(0);
+}
 
 struct VtkInput {
     vtkSmartPointer<vtkUnstructuredGrid> grid;
@@ -869,10 +880,12 @@ VtkInput readMultiblock(const fs::path& file) {
             in.grid = grid;
             gridName = name;
         } else if (auto* poly = vtkPolyData::SafeDownCast(obj)) {
-            // Blocks without polygons (say lagrangian clouds) hold no boundary faces.
-            if (poly->GetNumberOfPolys() == 0) continue;
+            // Blocks without polygons (say lagrangian clouds) hold no boundary faces, unless a
+            // patch type says they are an empty patch (as our writer writes one).
+            const auto type = storedPatchType(poly);
+            if (poly->GetNumberOfPolys() == 0 && !type) continue;
             if (name.empty()) name = "patch" + str(static_cast<std::int64_t>(in.patches.size()));
-            in.patches.push_back({name, poly});
+            in.patches.push_back({name, poly, type.value_or("patch")});
         }
     }
     if (!in.grid)
@@ -1140,7 +1153,7 @@ void labelTwoDCells(const fs::path& file, const CellView<Id>& g, vtkDataArray* p
         if (is2dType(g.types[c])) patchOf.emplace(idOf(c), 0);
     for (auto& [id, index] : patchOf) {
         index = static_cast<Label>(labels.patches.size());
-        labels.patches.push_back({"patch" + str(id), "patch", 0, 0});
+        labels.patches.push_back({"patch" + str(id), "patch", 0, 0, {}});
     }
     for (vtkIdType c = 0; c < g.nCells; ++c) {
         const int type = g.types[c];
@@ -1295,7 +1308,7 @@ void addPatchLabels(const fs::path& file, const std::vector<PatchBlock>& blocks,
 
     for (std::size_t b = 0; b < blocks.size(); ++b) {
         const Label patch = static_cast<Label>(labels.patches.size());
-        labels.patches.push_back({blocks[b].name, "patch", 0, 0});
+        labels.patches.push_back({blocks[b].name, blocks[b].type, 0, 0, {}});
         vtkCellArray* polys = blocks[b].data->GetPolys();
         const vtkIdType nPolys = polys->GetNumberOfCells();
         const vtkIdType nPts = static_cast<vtkIdType>(blockPoints[b].size());

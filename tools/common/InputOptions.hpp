@@ -12,12 +12,14 @@ namespace tsfsl::tools {
 inline void addInputOptions(CLI::App& app, std::string& input, MeshReadOptions& read) {
     app.add_option("INPUT", input,
                    "mesh to read: an OpenFOAM case directory or its constant/polyMesh, a VTK "
-                   "file (.vtk, .vtu, .vtm) or a Fluent mesh or case (.msh, .cas, .gz)")
+                   "file (.vtk, .vtu, .vtm), a Fluent mesh or case (.msh, .cas, .gz) or a .tsfsl "
+                   "file (read "
+                   "back as far as it holds the mesh: one boundary patch, scalar fields)")
         ->required();
     app.add_option_function<std::string>(
            "--format", [&read](const std::string& f) { read.format = parseFormatName(f); },
            "force the input format instead of detecting it")
-        ->check(CLI::IsMember({"openfoam", "vtk", "fluent"}));
+        ->check(CLI::IsMember({"openfoam", "vtk", "fluent", "tsfsl"}));
     app.add_option("--time", read.time,
                    "OpenFOAM input: time directory to read fields from (default: latest; 'none')");
     app.add_option("--field", read.fields, "read only these fields (repeatable)");

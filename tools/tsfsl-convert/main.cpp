@@ -1,10 +1,12 @@
 // tsfsl-convert INPUT -o OUTPUT: import a mesh in any supported format and write it out again.
 //
 // Outputs, chosen by OUTPUT's name (or --to): `NAME.tsfsl` the bricked TSFSL representation for
-// ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured grid of polyhedra with
-// all fields (for a look in ParaView); anything else an OpenFOAM case directory (constant/polyMesh,
-// fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so that OpenFOAM's
-// checkMesh can judge what was read.
+// ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured grid (standard cells
+// as VTK's hexahedra, wedges, pyramids, tetrahedra, the others as polyhedra) with all fields (for
+// a look in ParaView); `NAME.vtm` the same with the boundary patches (a multiblock as foamToVTK
+// writes it: NAME/internal.vtu, NAME/boundary/PATCH.vtp); anything else an OpenFOAM case directory
+// (constant/polyMesh, fields in 0/), faces renumbered into OpenFOAM's upper-triangular order, so
+// that OpenFOAM's checkMesh can judge what was read.
 //
 // --cell-to-point (.tsfsl, .vtu): each cell-centred field NAME also becomes a point-centred copy
 // NAME_point, the average of the cells around each point (as VTK's vtkCellDataToPointData): cell
@@ -147,17 +149,18 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
 int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
-    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent in; TSFSL, VTU, "
-                 "OpenFOAM out)."};
+    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
+                 "VTU, VTM, OpenFOAM out)."};
     std::string input, output, to;
     MeshReadOptions readOptions;
     OpenFoamWriteOptions foam;
     bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
-    app.add_option("-o,--output", output, "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
+    app.add_option("-o,--output", output,
+                   "file (.tsfsl, .vtu, .vtm) or OpenFOAM case directory to write")
         ->required();
     app.add_option("--to", to, "output format (default: from the output name)")
-        ->check(CLI::IsMember({"tsfsl", "vtu", "openfoam"}));
+        ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     TsfslBuildOptions tsfsl;
     std::string reportPath;
     app.add_option("--max-brick-cells", tsfsl.maxBrickCells,
@@ -180,7 +183,7 @@ int main(int argc, char** argv) {
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
     if (to.empty()) {
         const auto ext = std::filesystem::path(output).extension();
-        to = ext == ".tsfsl" ? "tsfsl" : (ext == ".vtu" ? "vtu" : "openfoam");
+        to = ext == ".tsfsl" ? "tsfsl" : ext == ".vtu" ? "vtu" : ext == ".vtm" ? "vtm" : "openfoam";
     }
 
     if (cellToPoint && to == "openfoam") {
@@ -213,10 +216,13 @@ int main(int argc, char** argv) {
         return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, withPoint, reportPath,
                                 quiet, readSeconds);
     try {
-        if (to == "vtu") {
+        if (to == "vtu" || to == "vtm") {
             VtuWriteOptions o;
             o.ascii = ascii;
-            writeVtu(mesh, output, o);
+            VtuWriteReport report;
+            (to == "vtu" ? writeVtu : writeVtm)(mesh, output, o, &report);
+            for (const std::string& w : report.warnings)
+                if (!quiet) fmt::print(stderr, "tsfsl-convert: warning: {}\n", w);
         } else {
             writeOpenFoam(mesh, output, foam);
         }

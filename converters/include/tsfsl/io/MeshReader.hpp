@@ -11,9 +11,10 @@
 
 namespace tsfsl {
 
-enum class MeshFormat : std::uint8_t { OpenFoam, Vtk, Fluent };
+// Tsfsl: a .tsfsl file read back as a mesh, as far as it holds one (TsfslImporter.hpp).
+enum class MeshFormat : std::uint8_t { OpenFoam, Vtk, Fluent, Tsfsl };
 
-std::string_view formatName(MeshFormat format); // "openfoam", "vtk", "fluent"
+std::string_view formatName(MeshFormat format); // "openfoam", "vtk", "fluent", "tsfsl"
 std::optional<MeshFormat> parseFormatName(std::string_view name);
 
 struct MeshReadOptions {

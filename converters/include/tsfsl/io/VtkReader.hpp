@@ -17,14 +17,15 @@
 //    (vertices, lines, triangle strips), which are refused otherwise.
 // Shared faces are matched by CellFaceMatching.hpp (which also re-orients cells whose faces are
 // written inward). Boundary faces go into patches where the file says so: the polydata blocks of
-// a `.vtm` (named by the block, type "patch"; their points are matched to the internal mesh's by
-// exact coordinates; blocks without polygons are ignored), or 2D cells with a patch-id array; all
-// others into one patch "defaultFaces". Points and cells keep the file's numbering (unused points
-// stay; polyhedra are taken as the file writes them).
-// Cell-data and point-data arrays with 1 or 3 components become fields (doubles; cell data of the
-// 3D cells only; a cell and a point array may share a name, as foamToVTK writes them); arrays with
-// other component counts, non-numeric arrays and VTK's own vtkGhostType / vtkOriginal*Ids are
-// skipped. For a `.vtm`, fields come from the internal mesh.
+// a `.vtm` (named by the block; type "patch", or the block's field-data string "PatchType" as
+// writeVtm stores it; their points are matched to the internal mesh's by exact coordinates;
+// blocks without polygons are ignored, unless they have a PatchType: then an empty patch), or 2D
+// cells with a patch-id array; all others into one patch "defaultFaces". Points and cells keep the
+// file's numbering (unused points stay; polyhedra are taken as the file writes them). Cell-data and
+// point-data arrays with 1 or 3 components become fields (doubles; cell data of the 3D cells only;
+// a cell and a point array may share a name, as foamToVTK writes them); arrays with other component
+// counts, non-numeric arrays and VTK's own vtkGhostType / vtkOriginal*Ids are skipped. For a
+// `.vtm`, fields come from the internal mesh.
 #pragma once
 
 #include "tsfsl/mesh/PolyMesh.hpp"

@@ -48,6 +48,14 @@ tsfsl_add_test(test_fluent_reader test_fluent_reader.cpp LIBS tsfsl::converters)
 set(vtk_test_modules VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
 tsfsl_add_test(test_vtk_reader test_vtk_reader.cpp LIBS tsfsl::converters ${vtk_test_modules})
 vtk_module_autoinit(TARGETS test_vtk_reader MODULES ${vtk_test_modules})
+# the VTU/VTM writer and the .tsfsl importer as VTK sees their meshes (own main: with "foam CASE"
+# the comparison with foamToVTK, registered with the import cases below)
+add_executable(test_vtu_writer test_vtu_writer.cpp)
+target_link_libraries(test_vtu_writer PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings
+                                              ${vtk_test_modules} VTK::FiltersVerdict)
+target_include_directories(test_vtu_writer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(test_vtu_writer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+vtk_module_autoinit(TARGETS test_vtu_writer MODULES ${vtk_test_modules} VTK::FiltersVerdict)
 
 # Conformance with OpenFOAM: each case is generated at test time by OpenFOAM's own tools
 # (a fixture), then imported and compared with what checkMesh printed for it.
@@ -143,6 +151,13 @@ if(TSFSL_OPENFOAM_TESTS)
         set_tests_properties(import.${mode}.${name}.${input} PROPERTIES FIXTURES_REQUIRED import_${name} TIMEOUT 300)
       endforeach()
     endforeach()
+  endforeach()
+  # our .vtm of each case against foamToVTK's: VTK types per cell, volumes, patch blocks
+  foreach(entry IN LISTS import_cases)
+    string(REPLACE "|" ";" parts "${entry}")
+    list(GET parts 0 name)
+    add_test(NAME vtu.foamToVTK.${name} COMMAND test_vtu_writer foam ${import_root}/${name})
+    set_tests_properties(vtu.foamToVTK.${name} PROPERTIES FIXTURES_REQUIRED import_${name} TIMEOUT 300)
   endforeach()
   # the TSFSL core on each generated case (TsfslCheck.hpp: sequences, links, orientation,
   # triangles, closure, round trip), whole and bricked

@@ -116,6 +116,64 @@ inline PolyMesh tetGrid(const std::vector<double>& xs, const std::vector<double>
     return matchCellFaces(std::move(points), loops);
 }
 
+// Two prisms per hexahedron of a rectilinear grid, split along the xy diagonal from (i, j) to
+// (i+1, j+1) in every cell (conforming): triangles at the z planes, quads elsewhere.
+inline PolyMesh prismGrid(const std::vector<double>& xs, const std::vector<double>& ys,
+                          const std::vector<double>& zs) {
+    const PolyMesh hex = rectilinearHex(xs, ys, zs);
+    const int nx = static_cast<int>(xs.size()) - 1, ny = static_cast<int>(ys.size()) - 1,
+              nz = static_cast<int>(zs.size()) - 1;
+    auto id = [&](int i, int j, int k) {
+        return static_cast<Label>(i + (nx + 1) * (j + (ny + 1) * k));
+    };
+    CellFaceLoops loops;
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+                for (const auto& t : {std::array<int, 6>{0, 0, 1, 0, 1, 1},
+                                      std::array<int, 6>{0, 0, 1, 1, 0, 1}}) {
+                    Label lo[3], hi[3]; // the triangle (di, dj) pairs at z = k and k + 1
+                    for (int v = 0; v < 3; ++v) {
+                        lo[v] = id(i + t[2 * v], j + t[2 * v + 1], k);
+                        hi[v] = id(i + t[2 * v], j + t[2 * v + 1], k + 1);
+                    }
+                    loops.addLoop(std::array<Label, 3>{lo[0], lo[1], lo[2]});
+                    loops.addLoop(std::array<Label, 3>{hi[0], hi[1], hi[2]});
+                    for (int v = 0; v < 3; ++v) {
+                        const int w = (v + 1) % 3;
+                        loops.addLoop(std::array<Label, 4>{lo[v], lo[w], hi[w], hi[v]});
+                    }
+                    loops.endCell(); // orientation is repaired by the matcher
+                }
+    return matchCellFaces(hex.points, loops);
+}
+
+// Six pyramids per hexahedron of a rectilinear grid: each hex face the base of one, the cell
+// centre their common apex.
+inline PolyMesh pyramidGrid(const std::vector<double>& xs, const std::vector<double>& ys,
+                            const std::vector<double>& zs) {
+    const PolyMesh hex = rectilinearHex(xs, ys, zs);
+    const CellFaces cellFaces = buildCellFaces(hex);
+    std::vector<Vec3> points = hex.points;
+    CellFaceLoops loops;
+    for (Label c = 0; c < hex.nCells; ++c) {
+        Vec3 centre{0, 0, 0};
+        for (const Label f : cellFaces.of(c))
+            for (const Label v : hex.face(f))
+                centre = centre + hex.points[static_cast<std::size_t>(v)] * (1.0 / 24);
+        const auto apex = static_cast<Label>(points.size());
+        points.push_back(centre);
+        for (const Label f : cellFaces.of(c)) {
+            const auto base = hex.face(f);
+            loops.addLoop(base);
+            for (std::size_t v = 0; v < 4; ++v)
+                loops.addLoop(std::array<Label, 3>{base[v], base[(v + 1) % 4], apex});
+            loops.endCell();
+        }
+    }
+    return matchCellFaces(std::move(points), loops);
+}
+
 // Inserts a point into a random subset of edges, displaced by `dent` times the edge length toward
 // a random direction: faces get 5..8 vertices, non-planar, some not star-shaped (polyDualMesh-like
 // polygon faces). Boundary edges get points too, so the domain boundary is not planar either.

@@ -1,7 +1,9 @@
 // Cell volumes of a VTK unstructured grid as VTK itself sees the cells, for the VTU writer tests:
-//  * `quality`: vtkMeshQuality's volume measure (verdict) for tetrahedra, pyramids, wedges and
-//    hexahedra (VTK gives 0 for polyhedra), signed: an ordering VTK does not expect gives a
-//    negative or wrong volume;
+//  * `quality`: vtkMeshQuality's volume measure (verdict) for tetrahedra and hexahedra, 0 for the
+//    others (VTK 9.1 has no volume measure for pyramids and wedges, none for polyhedra); signed:
+//    a point order VTK does not expect gives a negative or wrong volume;
+//  * `size`: vtkCellSizeFilter's volume (tetrahedra directly, other cells through VTK's own
+//    triangulation of them into tetrahedra), signed as well;
 //  * `faces`: the divergence theorem over the faces VTK defines for the cell (vtkCell::GetFace: its
 //    face tables for standard cells, the face stream for polyhedra), each face as a fan about its
 //    vertex mean. Exact for planar faces; inside-out faces give a negative volume.
@@ -12,8 +14,10 @@
 #include <vector>
 #include <vtkCell.h>
 #include <vtkCellData.h>
+#include <vtkCellSizeFilter.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
+#include <vtkDataSet.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkMeshQuality.h>
@@ -46,7 +50,7 @@ inline double loopsVolume(vtkPoints* pts, const std::vector<std::vector<vtkIdTyp
 }
 
 struct VtkVolumes {
-    std::vector<double> quality, faces;
+    std::vector<double> quality, size, faces;
 };
 
 inline VtkVolumes vtkCellVolumes(vtkUnstructuredGrid* grid) {
@@ -55,14 +59,25 @@ inline VtkVolumes vtkCellVolumes(vtkUnstructuredGrid* grid) {
     vtkNew<vtkMeshQuality> q;
     q->SetInputData(grid);
     q->SetTetQualityMeasureToVolume();
-    q->SetPyramidQualityMeasureToVolume();
-    q->SetWedgeQualityMeasureToVolume();
     q->SetHexQualityMeasureToVolume();
     q->Update();
     vtkDataArray* quality = q->GetOutput()->GetCellData()->GetArray("Quality");
+    vtkNew<vtkCellSizeFilter> sizes;
+    sizes->SetInputData(grid);
+    sizes->ComputeVertexCountOff();
+    sizes->ComputeLengthOff();
+    sizes->ComputeAreaOff();
+    sizes->ComputeVolumeOn();
+    sizes->Update();
+    vtkDataArray* volume =
+        vtkDataSet::SafeDownCast(sizes->GetOutput())->GetCellData()->GetArray("Volume");
     vtkNew<vtkGenericCell> cell;
     for (vtkIdType c = 0; c < n; ++c) {
-        out.quality.push_back(quality ? quality->GetTuple1(c) : 0.0);
+        const int type = grid->GetCellType(c);
+        out.quality.push_back(quality && (type == VTK_TETRA || type == VTK_HEXAHEDRON)
+                                  ? quality->GetTuple1(c)
+                                  : 0.0);
+        out.size.push_back(volume ? volume->GetTuple1(c) : 0.0);
         grid->GetCell(c, cell);
         std::vector<std::vector<vtkIdType>> loops;
         for (int f = 0; f < cell->GetNumberOfFaces(); ++f) {

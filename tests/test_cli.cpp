@@ -253,6 +253,42 @@ TEST(ConvertCli, OpenFoamToTsfslAndStatsReadsIt) {
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "x.tsfsl"));
 }
 
+TEST(ConvertCli, VtmWithThePatchesAndTsfslBackToVtu) {
+    tsfsl::test::ScratchDir dir("tmp-cli");
+    const tsfsl::PolyMesh orig = tsfsl::readOpenFoam(gCase);
+    // the .vtm holds every patch (no warning that they are lost, as for a .vtu)
+    const auto vtm = dir.path() / "mesh.vtm";
+    RunResult r = runExe(gConvert, quoted(gCase) + " -o " + quoted(vtm));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err.find("patches not written"), std::string::npos) << r.err;
+    const tsfsl::PolyMesh fromVtm = tsfsl::readMesh(vtm);
+    ASSERT_EQ(fromVtm.patches.size(), orig.patches.size());
+    for (std::size_t i = 0; i < orig.patches.size(); ++i) {
+        EXPECT_EQ(fromVtm.patches[i].name, orig.patches[i].name);
+        EXPECT_EQ(fromVtm.patches[i].size, orig.patches[i].size);
+    }
+    r = runExe(gConvert, quoted(gCase) + " -o " + quoted(dir.path() / "mesh.vtu"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("tsfsl-convert: warning: patches not written"), std::string::npos)
+        << r.err;
+    r = runExe(gConvert, quoted(gCase) + " -o " + quoted(dir.path() / "mesh.vtu") + " --quiet");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+
+    // .tsfsl -> .vtu: the cells come back, the patches do not (said on stderr)
+    const auto tsfslFile = dir.path() / "mesh.tsfsl";
+    const auto vtu = dir.path() / "back.vtu";
+    ASSERT_EQ(runExe(gConvert, quoted(gCase) + " -o " + quoted(tsfslFile) + " --quiet").exitCode, 0);
+    r = runExe(gConvert, quoted(tsfslFile) + " -o " + quoted(vtu));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("(tsfsl"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("patches not written"), std::string::npos) << r.err;
+    const tsfsl::PolyMesh back = tsfsl::readMesh(vtu);
+    EXPECT_EQ(back.nCells, orig.nCells);
+    EXPECT_EQ(back.nFaces(), orig.nFaces());
+    EXPECT_NEAR(totalVolume(back), totalVolume(orig), 1e-5 * totalVolume(orig));
+}
+
 TEST(RenderCli, ThicknessCellsAndColorWithTheirJson) {
     tsfsl::test::ScratchDir dir("tmp-cli-render");
     // OpenFOAM's own postProcess gives the case cell-centred fields (written to constant/)

@@ -12,6 +12,7 @@
 //   test_vtu_writer foam CASE   CASE as written by us and by foamToVTK (CASE/VTK/CASE_0.vtm,
 //                               scripts/export-sample-case.sh): the same VTK type per cell,
 //                               volumes per cell and in total, patch blocks and their faces.
+#include "CheckMeshLog.hpp"
 #include "HardCaseMeshes.hpp"
 #include "TestSupport.hpp"
 #include "VtkCellVolumes.hpp"
@@ -29,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <iomanip>
 #include <iostream>
 #include <iterator>
 #include <map>
@@ -467,7 +469,15 @@ TEST(VtuFoam, AgreesWithFoamToVtk) {
         oTotal += o, tTotal += t;
     }
     EXPECT_NEAR(oTotal, tTotal, 1e-6 * tTotal);
-    std::cout << name << ": total volume " << oTotal << " (ours), " << tTotal << " (foamToVTK); "
+    // and the types are checkMesh's shapes
+    const test::CheckMeshLog log = test::parseCheckMeshLog(gCaseDir / "log.checkMesh");
+    EXPECT_EQ(types[VTK_HEXAHEDRON], log.cellTypes.at("hexahedra"));
+    EXPECT_EQ(types[VTK_WEDGE], log.cellTypes.at("prisms"));
+    EXPECT_EQ(types[VTK_PYRAMID], log.cellTypes.at("pyramids"));
+    EXPECT_EQ(types[VTK_TETRA], log.cellTypes.at("tetrahedra"));
+    EXPECT_EQ(types[VTK_POLYHEDRON], log.cellTypes.at("polyhedra") + log.cellTypes.at("wedges") +
+                                         log.cellTypes.at("tet wedges"));
+    std::cout << std::setprecision(9) << name << ": total volume " << oTotal << " (ours), " << tTotal << " (foamToVTK); "
               << types[VTK_HEXAHEDRON] << " hexahedra, " << types[VTK_WEDGE] << " wedges, "
               << types[VTK_PYRAMID] << " pyramids, " << types[VTK_TETRA] << " tetrahedra, "
               << types[VTK_POLYHEDRON] << " polyhedra\n";
@@ -479,6 +489,7 @@ TEST(VtuFoam, AgreesWithFoamToVtk) {
     ASSERT_TRUE(ob && tb);
     ASSERT_EQ(blockName(omb, 1), blockName(tmb, 1));
     ASSERT_EQ(ob->GetNumberOfBlocks(), mesh.patches.size());
+    ASSERT_LE(tb->GetNumberOfBlocks(), ob->GetNumberOfBlocks());
     std::map<std::string, vtkIdType> theirFaces;
     for (unsigned i = 0; i < tb->GetNumberOfBlocks(); ++i)
         if (auto* poly = vtkPolyData::SafeDownCast(tb->GetBlock(i)))
@@ -488,10 +499,11 @@ TEST(VtuFoam, AgreesWithFoamToVtk) {
         EXPECT_EQ(blockName(ob, i), p.name);
         const vtkIdType n = vtkPolyData::SafeDownCast(ob->GetBlock(i))->GetNumberOfPolys();
         EXPECT_EQ(n, p.size) << p.name;
-        // foamToVTK leaves empty patches out
-        if (p.size > 0) {
-            EXPECT_EQ(n, theirFaces[p.name]) << p.name;
-        }
+        // foamToVTK leaves out the patches of type empty (2D cases' front and back), we do not
+        if (const auto it = theirFaces.find(p.name); it != theirFaces.end())
+            EXPECT_EQ(n, it->second) << p.name;
+        else
+            EXPECT_TRUE(p.type == "empty" || p.size == 0) << p.name << " not in foamToVTK's file";
     }
     const PolyMesh back = readVtk(ours);
     ASSERT_EQ(back.patches.size(), mesh.patches.size());

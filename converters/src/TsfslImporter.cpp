@@ -6,6 +6,8 @@
 // share.
 #include "tsfsl/io/TsfslImporter.hpp"
 
+#include "CoordTable.hpp"
+
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/format/TsfslTraversal.hpp"
 #include "tsfsl/io/ImportError.hpp"
@@ -13,13 +15,11 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <system_error>
-#include <unordered_map>
 #include <vector>
 
 namespace tsfsl {
@@ -29,24 +29,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using format::Brick;
-
-// Exact coordinates as a hash key (-0 taken as +0): the file's grid makes a shared point
-// bit-identical in every brick.
-struct PointKey {
-    std::array<std::uint64_t, 3> bits{};
-    bool operator==(const PointKey&) const = default;
-};
-struct PointKeyHash {
-    std::size_t operator()(const PointKey& k) const {
-        std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-        for (const std::uint64_t b : k.bits) {
-            h ^= b + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-            h *= 0xff51afd7ed558ccdULL;
-            h ^= h >> 33;
-        }
-        return static_cast<std::size_t>(h);
-    }
-};
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
     throw ImportError::inFile(file, what);
@@ -126,7 +108,10 @@ PolyMesh readTsfslMesh(const fs::path& file, const TsfslImportOptions& options,
     // Points: every brick's mesh points (origin + offset), merged by exact coordinates.
     std::vector<Vec3> points;
     std::vector<std::vector<Label>> globalOf(tf.bricks.size()); // brick vertex -> point
-    std::unordered_map<PointKey, Label, PointKeyHash> pointOfKey;
+    std::size_t nBrickPoints = 0;
+    for (const Brick& b : tf.bricks)
+        nBrickPoints += b.nPoints;
+    detail::CoordTable table(nBrickPoints); // the file's grid makes a shared point bit-identical
     for (std::size_t bi = 0; bi < tf.bricks.size(); ++bi) {
         const Brick& b = tf.bricks[bi];
         globalOf[bi].resize(b.nPoints);
@@ -135,15 +120,11 @@ PolyMesh readTsfslMesh(const fs::path& file, const TsfslImportOptions& options,
             for (std::size_t a = 0; a < 3; ++a)
                 xyz[a] = b.origin[a] + static_cast<double>(b.positions[3 * std::size_t{v} + a]);
             const Vec3 p{xyz[0], xyz[1], xyz[2]};
-            const PointKey key{{std::bit_cast<std::uint64_t>(p.x + 0.0),
-                                std::bit_cast<std::uint64_t>(p.y + 0.0),
-                                std::bit_cast<std::uint64_t>(p.z + 0.0)}};
-            const auto [it, fresh] = pointOfKey.try_emplace(key, static_cast<Label>(points.size()));
-            if (fresh) points.push_back(p);
-            globalOf[bi][v] = it->second;
+            const Label id = table.insert(detail::keyOf(p)); // numbered in order of insertion
+            if (static_cast<std::size_t>(id) == points.size()) points.push_back(p);
+            globalOf[bi][v] = id;
         }
     }
-    pointOfKey = {};
 
     // Fields: cell values from the copy taken, point values from any brick (they agree).
     std::vector<std::vector<double>> values(keep.size());

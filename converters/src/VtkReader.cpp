@@ -14,6 +14,8 @@
 // polyhedron before handing the cells to the grid.
 #include "tsfsl/io/VtkReader.hpp"
 
+#include "CoordTable.hpp"
+
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -1227,60 +1229,10 @@ GridCells cellsOf(const fs::path& file, vtkUnstructuredGrid* grid, const VtkRead
     return out;
 }
 
-// Points of the patch blocks mapped to internal points by exact coordinates: foamToVTK writes
-// the same float values into both. Keys are the coordinates' bit patterns (-0 taken as +0).
-struct CoordKey {
-    std::array<std::uint64_t, 3> bits{};
-    bool operator==(const CoordKey&) const = default;
-};
-
-CoordKey keyOf(const Vec3& p) {
-    return {{std::bit_cast<std::uint64_t>(p.x + 0.0), std::bit_cast<std::uint64_t>(p.y + 0.0),
-             std::bit_cast<std::uint64_t>(p.z + 0.0)}};
-}
-
-std::uint64_t hashOf(const CoordKey& k) {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (std::uint64_t b : k.bits) {
-        h ^= b + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-        h *= 0xff51afd7ed558ccdULL;
-        h ^= h >> 33;
-    }
-    return h;
-}
-
-// Open-addressing set of coordinate keys, numbered in insertion order.
-class CoordTable {
-public:
-    explicit CoordTable(std::size_t expected) {
-        std::size_t n = 16;
-        while (n < 2 * expected)
-            n *= 2;
-        slots_.assign(n, -1);
-    }
-    // Index of the key, inserting it if new.
-    Label insert(const CoordKey& k) {
-        for (std::size_t s = hashOf(k) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
-            if (slots_[s] < 0) {
-                slots_[s] = static_cast<Label>(keys_.size());
-                keys_.push_back(k);
-                return slots_[s];
-            }
-            if (keys_[static_cast<std::size_t>(slots_[s])] == k) return slots_[s];
-        }
-    }
-    [[nodiscard]] Label find(const CoordKey& k) const {
-        for (std::size_t s = hashOf(k) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
-            if (slots_[s] < 0) return -1;
-            if (keys_[static_cast<std::size_t>(slots_[s])] == k) return slots_[s];
-        }
-    }
-    [[nodiscard]] std::size_t size() const { return keys_.size(); }
-
-private:
-    std::vector<Label> slots_;
-    std::vector<CoordKey> keys_;
-};
+// Points of the patch blocks are mapped to internal points by exact coordinates (CoordTable.hpp):
+// foamToVTK writes the same float values into both.
+using detail::CoordTable;
+using detail::keyOf;
 
 // Adds the polygons of the patch blocks to `labels`, their points mapped to internal points.
 void addPatchLabels(const fs::path& file, const std::vector<PatchBlock>& blocks,

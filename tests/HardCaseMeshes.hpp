@@ -130,8 +130,8 @@ inline PolyMesh prismGrid(const std::vector<double>& xs, const std::vector<doubl
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i)
-                for (const auto& t : {std::array<int, 6>{0, 0, 1, 0, 1, 1},
-                                      std::array<int, 6>{0, 0, 1, 1, 0, 1}}) {
+                for (const auto& t :
+                     {std::array<int, 6>{0, 0, 1, 0, 1, 1}, std::array<int, 6>{0, 0, 1, 1, 0, 1}}) {
                     Label lo[3], hi[3]; // the triangle (di, dj) pairs at z = k and k + 1
                     for (int v = 0; v < 3; ++v) {
                         lo[v] = id(i + t[2 * v], j + t[2 * v + 1], k);

@@ -74,9 +74,8 @@ inline VtkVolumes vtkCellVolumes(vtkUnstructuredGrid* grid) {
     vtkNew<vtkGenericCell> cell;
     for (vtkIdType c = 0; c < n; ++c) {
         const int type = grid->GetCellType(c);
-        out.quality.push_back(quality && (type == VTK_TETRA || type == VTK_HEXAHEDRON)
-                                  ? quality->GetTuple1(c)
-                                  : 0.0);
+        out.quality.push_back(
+            quality && (type == VTK_TETRA || type == VTK_HEXAHEDRON) ? quality->GetTuple1(c) : 0.0);
         out.size.push_back(volume ? volume->GetTuple1(c) : 0.0);
         grid->GetCell(c, cell);
         std::vector<std::vector<vtkIdType>> loops;

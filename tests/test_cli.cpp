@@ -278,7 +278,8 @@ TEST(ConvertCli, VtmWithThePatchesAndTsfslBackToVtu) {
     // .tsfsl -> .vtu: the cells come back, the patches do not (said on stderr)
     const auto tsfslFile = dir.path() / "mesh.tsfsl";
     const auto vtu = dir.path() / "back.vtu";
-    ASSERT_EQ(runExe(gConvert, quoted(gCase) + " -o " + quoted(tsfslFile) + " --quiet").exitCode, 0);
+    ASSERT_EQ(runExe(gConvert, quoted(gCase) + " -o " + quoted(tsfslFile) + " --quiet").exitCode,
+              0);
     r = runExe(gConvert, quoted(tsfslFile) + " -o " + quoted(vtu));
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("(tsfsl"), std::string::npos) << r.out;

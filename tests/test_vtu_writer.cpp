@@ -178,10 +178,8 @@ TEST(VtuCells, VtksVolumesSeeAMisorderedCell) {
     // the measures above can fail: each standard cell mirrored (two of its points swapped, as a
     // writer that got VTK's order wrong would give it) has a negative volume
     const auto graded = test::hard::gradedCoords(2, 2.0);
-    const std::map<int, std::pair<int, int>> swap = {{VTK_HEXAHEDRON, {1, 3}},
-                                                     {VTK_WEDGE, {1, 2}},
-                                                     {VTK_PYRAMID, {1, 3}},
-                                                     {VTK_TETRA, {1, 2}}};
+    const std::map<int, std::pair<int, int>> swap = {
+        {VTK_HEXAHEDRON, {1, 3}}, {VTK_WEDGE, {1, 2}}, {VTK_PYRAMID, {1, 3}}, {VTK_TETRA, {1, 2}}};
     for (const PolyMesh& m : {test::hard::rectilinearHex(graded, graded, graded),
                               test::hard::prismGrid(graded, graded, graded),
                               test::hard::pyramidGrid(graded, graded, graded),
@@ -236,7 +234,8 @@ TEST(VtuCells, VtuNamesThePatchesItCannotHold) {
     for (const Patch& p : box.patches)
         EXPECT_NE(report.warnings[0].find(p.name), std::string::npos) << p.name;
     const auto grid = readGrid(dir.path() / "box.vtu");
-    auto* names = vtkStringArray::SafeDownCast(grid->GetFieldData()->GetAbstractArray("PatchNames"));
+    auto* names =
+        vtkStringArray::SafeDownCast(grid->GetFieldData()->GetAbstractArray("PatchNames"));
     ASSERT_NE(names, nullptr);
     ASSERT_EQ(names->GetNumberOfValues(), static_cast<vtkIdType>(box.patches.size()));
     EXPECT_EQ(names->GetValue(0), box.patches[0].name);
@@ -424,6 +423,7 @@ TEST(TsfslImport, DamagedFilesGiveAnErrorNamingTheFile) {
             ADD_FAILURE() << name << ": no error";
         } catch (const ImportError& e) {
             const std::string msg = e.what();
+            EXPECT_EQ(e.where(), ImportError::Where::Byte) << msg;
             EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
             EXPECT_NE(msg.find(what), std::string::npos) << msg;
         }
@@ -477,10 +477,10 @@ TEST(VtuFoam, AgreesWithFoamToVtk) {
     EXPECT_EQ(types[VTK_TETRA], log.cellTypes.at("tetrahedra"));
     EXPECT_EQ(types[VTK_POLYHEDRON], log.cellTypes.at("polyhedra") + log.cellTypes.at("wedges") +
                                          log.cellTypes.at("tet wedges"));
-    std::cout << std::setprecision(9) << name << ": total volume " << oTotal << " (ours), " << tTotal << " (foamToVTK); "
-              << types[VTK_HEXAHEDRON] << " hexahedra, " << types[VTK_WEDGE] << " wedges, "
-              << types[VTK_PYRAMID] << " pyramids, " << types[VTK_TETRA] << " tetrahedra, "
-              << types[VTK_POLYHEDRON] << " polyhedra\n";
+    std::cout << std::setprecision(9) << name << ": total volume " << oTotal << " (ours), "
+              << tTotal << " (foamToVTK); " << types[VTK_HEXAHEDRON] << " hexahedra, "
+              << types[VTK_WEDGE] << " wedges, " << types[VTK_PYRAMID] << " pyramids, "
+              << types[VTK_TETRA] << " tetrahedra, " << types[VTK_POLYHEDRON] << " polyhedra\n";
 
     // the boundary blocks: the same names and faces as foamToVTK's
     const auto omb = readMultiblock(ours), tmb = readMultiblock(theirs);

@@ -7,7 +7,6 @@
 #include "tsfsl/io/TsfslImporter.hpp"
 
 #include "CoordTable.hpp"
-
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/format/TsfslTraversal.hpp"
 #include "tsfsl/io/ImportError.hpp"
@@ -56,12 +55,14 @@ PolyMesh readTsfslMesh(const fs::path& file, const TsfslImportOptions& options,
     format::TsfslFile tf;
     try {
         tf = format::readTsfsl(file.string());
-    } catch (const std::exception& e) {
-        // The reader's message starts with the file name already.
+    } catch (const format::FormatError& e) {
+        // The reader's message starts with the file name and the byte offset already.
         std::string what = e.what();
-        const std::string prefix = file.string() + ": ";
+        const std::string prefix = file.string() + ": byte " + std::to_string(e.offset()) + ": ";
         if (what.starts_with(prefix)) what.erase(0, prefix.size());
-        fail(file, what);
+        throw ImportError::atByte(file, static_cast<std::int64_t>(e.offset()), what);
+    } catch (const std::exception& e) { // cannot be read at all (the OS's reason)
+        fail(file, e.what());
     }
 
     // Fields kept: all, or those named (each must be there).

@@ -15,7 +15,6 @@
 #include "tsfsl/io/VtkReader.hpp"
 
 #include "CoordTable.hpp"
-
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/HugePages.hpp"

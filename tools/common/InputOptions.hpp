@@ -13,8 +13,8 @@ inline void addInputOptions(CLI::App& app, std::string& input, MeshReadOptions& 
     app.add_option("INPUT", input,
                    "mesh to read: an OpenFOAM case directory or its constant/polyMesh, a VTK "
                    "file (.vtk, .vtu, .vtm), a Fluent mesh or case (.msh, .cas, .gz) or a .tsfsl "
-                   "file (read "
-                   "back as far as it holds the mesh: one boundary patch, scalar fields)")
+                   "file (read back as far as it holds the mesh: one boundary patch, scalar "
+                   "fields)")
         ->required();
     app.add_option_function<std::string>(
            "--format", [&read](const std::string& f) { read.format = parseFormatName(f); },

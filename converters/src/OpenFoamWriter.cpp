@@ -721,6 +721,11 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
         fs::create_directories(timeDir);
         for (const Field& field : mesh.fields)
             if (field.centring == FieldCentring::Cell) writeField(timeDir, mesh, field, f, time);
+        // What else the source's time directory holds (surface fields such as phi, uniform/)
+        // is valid here only while the faces keep their numbering; with it the solver goes on
+        // exactly as it would in the source case, without it phi is recomputed from U.
+        if (!o.settingsFrom.empty() && !ordered && time == input.time)
+            copyMissing(o.settingsFrom / time, timeDir, o.settingsFrom / time / "polyMesh");
     }
 }
 

@@ -14,6 +14,7 @@
 // polyhedron before handing the cells to the grid.
 #include "tsfsl/io/VtkReader.hpp"
 
+#include "CoordTable.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -61,6 +62,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
@@ -780,7 +782,17 @@ std::optional<FileKind> kindOf(const fs::path& file) {
 struct PatchBlock {
     std::string name;
     vtkSmartPointer<vtkPolyData> data;
+    std::string type = "patch";
 };
+
+// The patch type our VTM writer stores in a patch block's field data (a one-value string array
+// "PatchType"), if the block has one.
+std::optional<std::string> storedPatchType(vtkPolyData* poly) {
+    vtkFieldData* fd = poly->GetFieldData();
+    auto* a = fd ? vtkStringArray::SafeDownCast(fd->GetAbstractArray("PatchType")) : nullptr;
+    if (!a || a->GetNumberOfValues() != 1 || a->GetValue(0).empty()) return std::nullopt;
+    return a->GetValue(0);
+}
 
 struct VtkInput {
     vtkSmartPointer<vtkUnstructuredGrid> grid;
@@ -869,10 +881,12 @@ VtkInput readMultiblock(const fs::path& file) {
             in.grid = grid;
             gridName = name;
         } else if (auto* poly = vtkPolyData::SafeDownCast(obj)) {
-            // Blocks without polygons (say lagrangian clouds) hold no boundary faces.
-            if (poly->GetNumberOfPolys() == 0) continue;
+            // Blocks without polygons (say lagrangian clouds) hold no boundary faces, unless a
+            // patch type says they are an empty patch (as our writer writes one).
+            const auto type = storedPatchType(poly);
+            if (poly->GetNumberOfPolys() == 0 && !type) continue;
             if (name.empty()) name = "patch" + str(static_cast<std::int64_t>(in.patches.size()));
-            in.patches.push_back({name, poly});
+            in.patches.push_back({name, poly, type.value_or("patch")});
         }
     }
     if (!in.grid)
@@ -1140,7 +1154,7 @@ void labelTwoDCells(const fs::path& file, const CellView<Id>& g, vtkDataArray* p
         if (is2dType(g.types[c])) patchOf.emplace(idOf(c), 0);
     for (auto& [id, index] : patchOf) {
         index = static_cast<Label>(labels.patches.size());
-        labels.patches.push_back({"patch" + str(id), "patch", 0, 0});
+        labels.patches.push_back({"patch" + str(id), "patch", 0, 0, {}});
     }
     for (vtkIdType c = 0; c < g.nCells; ++c) {
         const int type = g.types[c];
@@ -1214,60 +1228,10 @@ GridCells cellsOf(const fs::path& file, vtkUnstructuredGrid* grid, const VtkRead
     return out;
 }
 
-// Points of the patch blocks mapped to internal points by exact coordinates: foamToVTK writes
-// the same float values into both. Keys are the coordinates' bit patterns (-0 taken as +0).
-struct CoordKey {
-    std::array<std::uint64_t, 3> bits{};
-    bool operator==(const CoordKey&) const = default;
-};
-
-CoordKey keyOf(const Vec3& p) {
-    return {{std::bit_cast<std::uint64_t>(p.x + 0.0), std::bit_cast<std::uint64_t>(p.y + 0.0),
-             std::bit_cast<std::uint64_t>(p.z + 0.0)}};
-}
-
-std::uint64_t hashOf(const CoordKey& k) {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (std::uint64_t b : k.bits) {
-        h ^= b + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-        h *= 0xff51afd7ed558ccdULL;
-        h ^= h >> 33;
-    }
-    return h;
-}
-
-// Open-addressing set of coordinate keys, numbered in insertion order.
-class CoordTable {
-public:
-    explicit CoordTable(std::size_t expected) {
-        std::size_t n = 16;
-        while (n < 2 * expected)
-            n *= 2;
-        slots_.assign(n, -1);
-    }
-    // Index of the key, inserting it if new.
-    Label insert(const CoordKey& k) {
-        for (std::size_t s = hashOf(k) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
-            if (slots_[s] < 0) {
-                slots_[s] = static_cast<Label>(keys_.size());
-                keys_.push_back(k);
-                return slots_[s];
-            }
-            if (keys_[static_cast<std::size_t>(slots_[s])] == k) return slots_[s];
-        }
-    }
-    [[nodiscard]] Label find(const CoordKey& k) const {
-        for (std::size_t s = hashOf(k) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
-            if (slots_[s] < 0) return -1;
-            if (keys_[static_cast<std::size_t>(slots_[s])] == k) return slots_[s];
-        }
-    }
-    [[nodiscard]] std::size_t size() const { return keys_.size(); }
-
-private:
-    std::vector<Label> slots_;
-    std::vector<CoordKey> keys_;
-};
+// Points of the patch blocks are mapped to internal points by exact coordinates (CoordTable.hpp):
+// foamToVTK writes the same float values into both.
+using detail::CoordTable;
+using detail::keyOf;
 
 // Adds the polygons of the patch blocks to `labels`, their points mapped to internal points.
 void addPatchLabels(const fs::path& file, const std::vector<PatchBlock>& blocks,
@@ -1295,7 +1259,7 @@ void addPatchLabels(const fs::path& file, const std::vector<PatchBlock>& blocks,
 
     for (std::size_t b = 0; b < blocks.size(); ++b) {
         const Label patch = static_cast<Label>(labels.patches.size());
-        labels.patches.push_back({blocks[b].name, "patch", 0, 0});
+        labels.patches.push_back({blocks[b].name, blocks[b].type, 0, 0, {}});
         vtkCellArray* polys = blocks[b].data->GetPolys();
         const vtkIdType nPolys = polys->GetNumberOfCells();
         const vtkIdType nPts = static_cast<vtkIdType>(blockPoints[b].size());

@@ -11,7 +11,7 @@
 
 namespace tsfsl::tools {
 
-enum class OutputKind { Tsfsl, Vtu, OpenFoam };
+enum class OutputKind { Tsfsl, Vtu, Vtm, OpenFoam };
 
 // Thrown for an output that is refused; `code` is the exit code to return (ExitCodes.hpp).
 struct OutputRefused : std::runtime_error {
@@ -19,15 +19,19 @@ struct OutputRefused : std::runtime_error {
     int code;
 };
 
-// The output kind: `to` ("tsfsl", "vtu", "openfoam") if given, else from the name: .tsfsl,
-// .vtu; an existing directory or a name without an extension is an OpenFOAM case. Any other
+// The output kind: `to` ("tsfsl", "vtu", "vtm", "openfoam") if given, else from the name: .tsfsl,
+// .vtu, .vtm; an existing directory or a name without an extension is an OpenFOAM case. Any other
 // extension is refused (an OpenFOAM case named "out.txt" is rarely what was meant; --to
 // openfoam writes one all the same).
 OutputKind outputKind(const std::filesystem::path& output, const std::string& to);
 
+// "tsfsl", "vtu", "vtm" or "openfoam": the --to value for `kind`.
+const char* outputKindName(OutputKind kind);
+
 // Checks that `output` can be written as `kind`: its parent directory exists (as for every
 // output: nothing is created above it), it is not the wrong kind of thing (a directory for a
-// file, a file for a case), and it is new or empty unless `overwrite`. Throws OutputRefused.
+// file, a file for a case), and it is new or empty unless `overwrite` (a .vtm: the file and
+// its data directory NAME/). Throws OutputRefused.
 void checkOutputTarget(const std::filesystem::path& output, OutputKind kind, bool overwrite);
 
 } // namespace tsfsl::tools

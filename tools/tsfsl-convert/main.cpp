@@ -2,11 +2,14 @@
 //
 // Outputs, chosen by OUTPUT's name (or --to; OutputTarget.hpp): `NAME.tsfsl` the bricked TSFSL
 // representation for ray casting (formats/tsfsl-format.md); `NAME.vtu` a VTK XML unstructured
-// grid with all fields (for a look in ParaView); a name without extension an OpenFOAM case
-// directory (constant/polyMesh, fields in the time they were read at, with their dimensions and
-// boundary conditions), faces renumbered into OpenFOAM's upper-triangular order. A new case made
-// from an OpenFOAM case takes that case's settings (system/, constant/ but the mesh), so that
-// the solver runs on it. An existing output is never replaced without --overwrite.
+// grid (standard cells as VTK's hexahedra, wedges, pyramids, tetrahedra, the others as
+// polyhedra) with all fields (for a look in ParaView); `NAME.vtm` the same with the boundary
+// patches (a multiblock as foamToVTK writes it: NAME/internal.vtu, NAME/boundary/PATCH.vtp); a
+// name without extension an OpenFOAM case directory (constant/polyMesh, fields in the time they
+// were read at, with their dimensions and boundary conditions), faces renumbered into OpenFOAM's
+// upper-triangular order. A new case made from an OpenFOAM case takes that case's settings
+// (system/, constant/ but the mesh), so that the solver runs on it. An existing output is never
+// replaced without --overwrite.
 //
 // --cell-to-point (.tsfsl, .vtu): each cell-centred field NAME also becomes a point-centred copy
 // NAME_point, the average of the cells around each point (as VTK's vtkCellDataToPointData): cell
@@ -193,17 +196,18 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
 int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
-    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent in; TSFSL, VTU, "
-                 "OpenFOAM out)."};
+    CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
+                 "VTU, VTM, OpenFOAM out)."};
     std::string input, output, to;
     MeshReadOptions readOptions;
     OpenFoamWriteOptions foam;
     bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
-    app.add_option("-o,--output", output, "file (.tsfsl, .vtu) or OpenFOAM case directory to write")
+    app.add_option("-o,--output", output,
+                   "file (.tsfsl, .vtu, .vtm) or OpenFOAM case directory to write")
         ->required();
     app.add_option("--to", to, "output format (default: from the output name)")
-        ->check(CLI::IsMember({"tsfsl", "vtu", "openfoam"}));
+        ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;
     app.add_flag("--overwrite", overwrite,
                  "write into an existing output: replace a file, or the mesh and fields of an "
@@ -274,10 +278,13 @@ int main(int argc, char** argv) {
     // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.
     if (source.format == MeshFormat::OpenFoam) foam.settingsFrom = source.caseDir;
     const int rc = reportingErrors(source.path, output, [&] {
-        if (kind == tools::OutputKind::Vtu) {
+        if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
             VtuWriteOptions o;
             o.ascii = ascii;
-            writeVtu(mesh, output, o);
+            VtuWriteReport report;
+            (kind == tools::OutputKind::Vtu ? writeVtu : writeVtm)(mesh, output, o, &report);
+            for (const std::string& w : report.warnings)
+                if (!quiet) fmt::print(stderr, "tsfsl-convert: warning: {}\n", w);
         } else {
             writeOpenFoam(mesh, output, foam);
         }
@@ -287,7 +294,7 @@ int main(int argc, char** argv) {
         fmt::print("{} ({}, {}): {} cells, {} faces, {} points, {} patches, {} fields\n"
                    "  read {:.3f} s, wrote {} ({}) in {:.3f} s\n",
                    input, formatName(source.format), source.detail, mesh.nCells, mesh.nFaces(),
-                   mesh.nPoints(), mesh.patches.size(), mesh.fields.size(), readSeconds, output, to,
-                   secondsSince(t0));
+                   mesh.nPoints(), mesh.patches.size(), mesh.fields.size(), readSeconds, output,
+                   tools::outputKindName(kind), secondsSince(t0));
     return tools::kExitOk;
 }

@@ -11,9 +11,10 @@
 
 namespace tsfsl {
 
-enum class MeshFormat : std::uint8_t { OpenFoam, Vtk, Fluent };
+// Tsfsl: a .tsfsl file read back as a mesh, as far as it holds one (TsfslImporter.hpp).
+enum class MeshFormat : std::uint8_t { OpenFoam, Vtk, Fluent, Tsfsl };
 
-std::string_view formatName(MeshFormat format); // "openfoam", "vtk", "fluent"
+std::string_view formatName(MeshFormat format); // "openfoam", "vtk", "fluent", "tsfsl"
 std::optional<MeshFormat> parseFormatName(std::string_view name);
 
 struct MeshReadOptions {
@@ -28,7 +29,7 @@ struct MeshSource {
     std::filesystem::path path;
     MeshFormat format = MeshFormat::OpenFoam;
     std::string detail;            // e.g. "ascii, label=32, scalar=64, fields from 0.5"
-    std::filesystem::path caseDir; // OpenFOAM: the case directory (empty for a bare polyMesh)
+    std::filesystem::path caseDir{}; // OpenFOAM: the case directory (empty for a bare polyMesh)
 };
 
 // Detects the format of `path` by name and content; throws ImportError naming the path when

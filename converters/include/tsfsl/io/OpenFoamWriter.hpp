@@ -45,7 +45,9 @@ struct OpenFoamWriteOptions {
     int precision = 17;   // ASCII significant digits (17 round-trips doubles; <= 0: shortest
                           // round-trip form; 32-bit scalars use at most 9)
     // An OpenFOAM case whose settings a new case takes: the files of its system/ and constant/
-    // (constant/polyMesh apart) that the output lacks are copied, so that a solver runs on it.
+    // (constant/polyMesh apart) that the output lacks are copied, so that a solver runs on it;
+    // so is the rest of the fields' time directory (surface fields such as phi, uniform/, but
+    // not its polyMesh) when the faces were not renumbered and the time is the one read.
     std::filesystem::path settingsFrom{};
 };
 

@@ -4,6 +4,7 @@ add_library(tsfsl_mesh
   src/Geometry.cpp
   src/CellShape.cpp
   src/MeshCheck.cpp
+  src/MeshQuality.cpp
   src/MeshStats.cpp
   src/MeshGenerators.cpp
   src/FaceOrdering.cpp

@@ -13,19 +13,28 @@
 #   refined  blockMesh box [0,2]x[0,1]x[0,1] (2N x N x N graded hexahedra), then refineMesh splits
 #            each cell inside a topoSet box into 2x2x2: their neighbours stay whole but get split
 #            faces or edges, which makes them polyhedra (split-hex cells, as snappyHexMesh makes)
+#   skewed   blockMesh: one hexahedral block sheared far over its base, its top face warped and
+#            graded: severely non-orthogonal faces and boundary faces with skewness > 4, so
+#            checkMesh fails it for skewness ("Failed 1 mesh checks")
+#   twoblocks blockMesh: two boxes that do not touch, two regions (checkMesh: "Number of regions:
+#            2", a warning; "Mesh OK.")
+#   thin     blockMesh: a slab of N x N unit cells, 0.0005 thick: aspect ratio 2000 > 1000
+#            (checkMesh: "High aspect ratio cells", "Failed 1 mesh checks")
 #   elbow    the OpenFOAM tutorial's 2D Fluent mesh (openfoam-examples, icoFoam/elbow, or
 #            $TSFSL_ELBOW_MSH), unpacked to DIR/elbow.msh and converted by fluentMeshToFoam
 #            (which extrudes it one cell thick); points written with 17 digits
 # --binary  rewrite the mesh with foamFormatConvert in binary (faceCompactList)
 # --gz      rewrite the mesh ASCII, every file gzip-compressed (writeCompression on)
 # --size N  resolution: cells along the box edge (hex, refined) or ~N^3 tetrahedra points
-#           (poly, tet, polybox); ignored for elbow
+#           (poly, tet, polybox); cells per block edge (skewed, twoblocks, thin); ignored for
+#           elbow
 # --export  afterwards export the mesh with foamToVTK and foamMeshToFluent
 #           (scripts/export-sample-case.sh)
 # Afterwards DIR holds the case and DIR/log.checkMesh, the output of plain checkMesh (with
-# writePrecision 17, so its volumes carry 17 significant digits) for comparisons.
+# writePrecision 17, so its figures carry 17 significant digits) for comparisons, and
+# DIR/log.checkMesh-allGeometry, that of checkMesh -allGeometry.
 set -euo pipefail
-usage="usage: make-sample-case.sh hex|poly|tet|polybox|refined|elbow DIR [--binary] [--gz] [--size N] [--export]"
+usage="usage: make-sample-case.sh hex|poly|tet|polybox|refined|skewed|twoblocks|thin|elbow DIR [--binary] [--gz] [--size N] [--export]"
 kind=${1:?$usage}
 dir=${2:?$usage}
 shift 2
@@ -111,6 +120,28 @@ boundary
 );
 DICT
     } > system/blockMeshDict
+    run blockMesh blockMesh
+    ;;
+skewed|twoblocks|thin)
+    n=$size
+    case $kind in
+    skewed) geometry="vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (4 0 1) (5 0 1) (5.3 1.4 1) (4 1 1) );
+blocks ( hex (0 1 2 3 4 5 6 7) ($n $n $n) simpleGrading (1 1 3) );
+defaultPatch { name sides; type wall; }
+boundary ( bottom { type wall; faces ( (0 3 2 1) ); } top { type patch; faces ( (4 5 6 7) ); } );" ;;
+    twoblocks) geometry="vertices ( (0 0 0) (1 0 0) (1 1 0) (0 1 0) (0 0 1) (1 0 1) (1 1 1) (0 1 1)
+           (2 0 0) (3 0 0) (3 1 0) (2 1 0) (2 0 1) (3 0 1) (3 1 1) (2 1 1) );
+blocks ( hex (0 1 2 3 4 5 6 7) ($n $n $n) simpleGrading (1 1 1)
+         hex (8 9 10 11 12 13 14 15) ($n $n $(( (n + 1) / 2 ))) simpleGrading (2 1 1) );
+defaultPatch { name walls; type wall; }
+boundary ( );" ;;
+    thin) # unit cells 0.0005 thick: aspect ratio 2 / 0.001 = 2000 (n x n cells, 1 thick)
+        geometry="vertices ( (0 0 0) ($n 0 0) ($n $n 0) (0 $n 0) (0 0 0.0005) ($n 0 0.0005) ($n $n 0.0005) (0 $n 0.0005) );
+blocks ( hex (0 1 2 3 4 5 6 7) ($n $n 1) simpleGrading (1 1 1) );
+defaultPatch { name walls; type wall; }
+boundary ( );" ;;
+    esac
+    { header dictionary blockMeshDict system; echo "scale 1;"; echo "$geometry"; } > system/blockMeshDict
     run blockMesh blockMesh
     ;;
 poly|tet|polybox)
@@ -238,7 +269,7 @@ elbow)
     gzip -dc "$msh" > elbow.msh
     run fluentMeshToFoam fluentMeshToFoam elbow.msh
     ;;
-*) echo "make-sample-case.sh: unknown kind '$kind' (hex, poly, tet, polybox, refined or elbow)" >&2; exit 2 ;;
+*) echo "make-sample-case.sh: unknown kind '$kind' (hex, poly, tet, polybox, refined, skewed, twoblocks, thin or elbow)" >&2; exit 2 ;;
 esac
 rm -rf constant/polyMesh/sets
 
@@ -249,5 +280,8 @@ if [ "$format" = binary ] || [ "$compression" = on ]; then
     sed -i -e "s/^writeFormat .*/writeFormat     ascii;/" -e "s/^writeCompression .*/writeCompression off;/" system/controlDict
 fi
 run checkMesh checkMesh
-rm -rf constant/polyMesh/sets
+run checkMesh-allGeometry checkMesh -allGeometry
+# what checkMesh leaves for failed checks and several regions: face, cell and point sets, and the
+# cell-to-region map
+rm -rf constant/polyMesh/sets constant/cellToRegion
 if [ "$export" = yes ]; then "$scripts/export-sample-case.sh" .; fi

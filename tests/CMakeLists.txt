@@ -14,6 +14,7 @@ endfunction()
 tsfsl_add_test(test_geometry test_geometry.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_cell_shape test_cell_shape.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_mesh_check test_mesh_check.cpp LIBS tsfsl::mesh)
+tsfsl_add_test(test_mesh_quality test_mesh_quality.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_mesh_generators test_mesh_generators.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_face_ordering test_face_ordering.cpp LIBS tsfsl::mesh)
 tsfsl_add_test(test_cell_face_matching test_cell_face_matching.cpp LIBS tsfsl::mesh)
@@ -80,7 +81,10 @@ if(TSFSL_OPENFOAM_TESTS)
   target_link_libraries(test_openfoam_conformance PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings)
 
   set(case_root ${CMAKE_CURRENT_BINARY_DIR}/openfoam-cases)
-  # name|make-sample-case.sh arguments, separated by |
+  # name|make-sample-case.sh arguments, separated by |. The quality report is compared on each,
+  # among them meshes checkMesh fails: poly (face pyramids; at size 8 also skewness), skewed
+  # (skewness), thin (aspect ratio), and twoblocks (two regions, "Mesh OK."), elbow (2D: empty
+  # patches, checkMesh's 2D aspect ratio, determinant and edge alignment)
   set(conformance_cases
     "hex-ascii|hex|--size|10"
     "hex-binary|hex|--size|10|--binary"
@@ -88,14 +92,21 @@ if(TSFSL_OPENFOAM_TESTS)
     "tet-ascii|tet|--size|10"
     "poly-ascii|poly|--size|12"
     "poly-binary|poly|--size|12|--binary"
-    "poly-gz|poly|--size|8|--gz")
+    "poly-gz|poly|--size|8|--gz"
+    "polybox|polybox|--size|8"
+    "refined|refined|--size|6"
+    "skewed|skewed|--size|6"
+    "twoblocks|twoblocks|--size|5"
+    "thin|thin|--size|4"
+    "elbow|elbow")
   foreach(entry IN LISTS conformance_cases)
     string(REPLACE "|" ";" parts "${entry}")
     list(POP_FRONT parts name)
     list(POP_FRONT parts kind)
     add_test(NAME openfoam.generate.${name}
              COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-sample-case.sh ${kind} ${case_root}/${name} ${parts})
-    set_tests_properties(openfoam.generate.${name} PROPERTIES FIXTURES_SETUP foam_${name} TIMEOUT 300)
+    set_tests_properties(openfoam.generate.${name} PROPERTIES FIXTURES_SETUP foam_${name} TIMEOUT 300
+                         ENVIRONMENT TSFSL_ELBOW_MSH=${TSFSL_ELBOW_MSH})
     add_test(NAME openfoam.conformance.${name}
              COMMAND test_openfoam_conformance ${case_root}/${name})
     set_tests_properties(openfoam.conformance.${name} PROPERTIES FIXTURES_REQUIRED foam_${name} TIMEOUT 300)

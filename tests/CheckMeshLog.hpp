@@ -1,5 +1,5 @@
-// The figures of one plain OpenFOAM checkMesh run, parsed from its printed output (plain string
-// parsing of the v1912 layout), for the conformance tests.
+// The figures of one OpenFOAM checkMesh run (plain or -allGeometry), parsed from its printed
+// output (plain string parsing of the v1912 layout), for the conformance tests.
 #pragma once
 
 #include "tsfsl/mesh/Vec3.hpp"
@@ -32,6 +32,37 @@ struct CheckMeshLog {
     bool meshOk = false;
     int failedChecks = -1;
     std::vector<std::string> errors;
+
+    // The quality figures, NaN (or -1 for counts) where the log does not print them. Counts of
+    // offending entities are 0 where the log says the check is OK.
+    int geometricDirections = -1, solutionDirections = -1; // "Mesh has N ... directions"
+    std::int64_t regions = -1;                             // "Number of regions: N"
+    bool upperTriangularError = false;                     // "***Faces not in upper triangular"
+    std::int64_t misalignedEdges = 0;                      // "***Number of edges not aligned"
+    Vec3 boundaryOpenness{NAN, NAN, NAN};
+    bool boundaryOpen = false;
+    double maxCellOpenness = NAN; // absent when checkMesh reports high aspect ratio cells
+    std::int64_t openCells = 0;
+    double maxAspectRatio = NAN;  // absent when checkMesh reports open cells
+    std::int64_t highAspectRatioCells = 0;
+    double minFaceArea = NAN, maxFaceArea = NAN; // (only the minimum when zero areas are found)
+    double minVolume = NAN, maxVolume = NAN;     // (only the minimum when bad volumes are found)
+    std::int64_t zeroVolumeCells = 0;
+    double maxNonOrthogonality = NAN, averageNonOrthogonality = NAN;
+    std::int64_t severelyNonOrthogonalFaces = 0, nonOrthogonalityErrors = 0;
+    double maxSkewness = NAN;
+    std::int64_t highlySkewFaces = 0;
+    // -allGeometry only (-1 / NaN in a plain run)
+    std::int64_t faceTetErrors = -1;
+    double minFlatness = NAN, averageFlatness = NAN;
+    std::int64_t warpedFaces = -1;
+    double minDeterminant = NAN, averageDeterminant = NAN;
+    std::int64_t lowDeterminantCells = -1;
+    std::int64_t concaveCells = -1;
+    double minFaceWeight = NAN, averageFaceWeight = NAN;
+    std::int64_t lowWeightFaces = -1;
+    double minVolumeRatio = NAN, averageVolumeRatio = NAN;
+    std::int64_t lowVolumeRatioFaces = -1;
 };
 
 // "    key words:   123" -> ("key words", 123); nullopt for any other line.
@@ -56,6 +87,90 @@ inline std::optional<double> numberAfter(const std::string& line, std::string_vi
     std::istringstream in(line.substr(at + marker.size()));
     double v;
     return in >> v ? std::optional<double>(v) : std::nullopt;
+}
+
+// The quality lines of a checkMesh log (see CheckMeshLog), one line at a time.
+inline void parseQualityLine(const std::string& line, CheckMeshLog& log) {
+    const auto count = [](std::optional<double> v) { return static_cast<std::int64_t>(*v); };
+    if (const auto n = numberAfter(line, "Mesh has "); n) {
+        if (line.find(" geometric ") != std::string::npos) log.geometricDirections = static_cast<int>(*n);
+        if (line.find(" solution ") != std::string::npos) log.solutionDirections = static_cast<int>(*n);
+    }
+    if (const auto n = numberAfter(line, "Number of regions: ")) log.regions = count(n);
+    if (line.find("***Faces not in upper triangular order") != std::string::npos)
+        log.upperTriangularError = true;
+    if (const auto n = numberAfter(line, "non-empty directions: ")) log.misalignedEdges = count(n);
+    if (const auto at = line.find("Boundary openness ("); at != std::string::npos) {
+        std::string v = line.substr(at + 19);
+        v = v.substr(0, v.find(')'));
+        std::istringstream b(v);
+        b >> log.boundaryOpenness.x >> log.boundaryOpenness.y >> log.boundaryOpenness.z;
+        log.boundaryOpen = line.find("***") != std::string::npos;
+    }
+    if (const auto v = numberAfter(line, "Max cell openness = ")) log.maxCellOpenness = *v;
+    if (const auto v = numberAfter(line, "max cell openness: ")) {
+        log.maxCellOpenness = *v;
+        log.openCells = count(numberAfter(line, "number of open cells "));
+    }
+    if (const auto v = numberAfter(line, "Max aspect ratio = ")) log.maxAspectRatio = *v;
+    if (const auto v = numberAfter(line, "Max aspect ratio: ")) {
+        log.maxAspectRatio = *v;
+        log.highAspectRatioCells = count(numberAfter(line, "number of cells "));
+    }
+    if (const auto v = numberAfter(line, "Minimum face area = ")) log.minFaceArea = *v;
+    if (const auto v = numberAfter(line, "Maximum face area = ")) log.maxFaceArea = *v;
+    if (const auto v = numberAfter(line, "Minimum area: ")) log.minFaceArea = *v;
+    if (const auto v = numberAfter(line, "Min volume = ")) log.minVolume = *v;
+    if (const auto v = numberAfter(line, "Max volume = ")) log.maxVolume = *v;
+    if (const auto v = numberAfter(line, "Minimum negative volume: ")) {
+        log.minVolume = *v;
+        log.zeroVolumeCells = count(numberAfter(line, "Number of negative volume cells: "));
+    }
+    if (const auto v = numberAfter(line, "Mesh non-orthogonality Max: ")) {
+        log.maxNonOrthogonality = *v;
+        log.averageNonOrthogonality = *numberAfter(line, " average: ");
+    }
+    if (const auto n = numberAfter(line, "degrees) faces: ")) log.severelyNonOrthogonalFaces = count(n);
+    if (const auto n = numberAfter(line, "Number of non-orthogonality errors: "))
+        log.nonOrthogonalityErrors = count(n);
+    if (const auto v = numberAfter(line, "Max skewness = ")) {
+        log.maxSkewness = *v;
+        if (const auto n = numberAfter(line, ", ")) log.highlySkewFaces = count(n);
+    }
+    if (line.find("Face tets OK.") != std::string::npos) log.faceTetErrors = 0;
+    if (const auto n = numberAfter(line, "***Error in face tets: ")) log.faceTetErrors = count(n);
+    if (const auto v = numberAfter(line, "Face flatness (1 = flat, 0 = butterfly) : min = ")) {
+        log.minFlatness = *v;
+        log.averageFlatness = *numberAfter(line, "average = ");
+        log.warpedFaces = 0;
+    }
+    if (line.find("All face flatness OK.") != std::string::npos) log.warpedFaces = 0;
+    if (const auto n = numberAfter(line, "*There are "); n && line.find("projected") != std::string::npos)
+        log.warpedFaces = count(n);
+    if (const auto v = numberAfter(line, "Cell determinant (wellposedness) : minimum: ")) {
+        log.minDeterminant = *v;
+        log.averageDeterminant = *numberAfter(line, " average: ");
+        log.lowDeterminantCells = 0;
+    }
+    if (const auto n = numberAfter(line, "determinant (< 0.001) found, number of cells: "))
+        log.lowDeterminantCells = count(n);
+    if (line.find("Concave cell check OK.") != std::string::npos) log.concaveCells = 0;
+    if (const auto n = numberAfter(line, "Concave cells (using face planes) found, number of cells: "))
+        log.concaveCells = count(n);
+    if (const auto v = numberAfter(line, "Face interpolation weight : minimum: ")) {
+        log.minFaceWeight = *v;
+        log.averageFaceWeight = *numberAfter(line, " average: ");
+        log.lowWeightFaces = 0;
+    }
+    if (const auto n = numberAfter(line, "interpolation weight (< 0.05) found, number of faces: "))
+        log.lowWeightFaces = count(n);
+    if (const auto v = numberAfter(line, "Face volume ratio : minimum: ")) {
+        log.minVolumeRatio = *v;
+        log.averageVolumeRatio = *numberAfter(line, " average: ");
+        log.lowVolumeRatioFaces = 0;
+    }
+    if (const auto n = numberAfter(line, "volume ratio (< 0.01) found, number of faces: "))
+        log.lowVolumeRatioFaces = count(n);
 }
 
 inline CheckMeshLog parseCheckMeshLog(std::istream& in) {
@@ -103,6 +218,7 @@ inline CheckMeshLog parseCheckMeshLog(std::istream& in) {
             key.erase(key.find_last_not_of(' ') + 1);
             log.errors.push_back(key);
         }
+        parseQualityLine(line, log);
         if (line.starts_with("Mesh OK.")) log.meshOk = true, log.failedChecks = 0;
         if (const auto n = numberAfter(line, "Failed "); n && line.starts_with("Failed "))
             log.meshOk = false, log.failedChecks = static_cast<int>(*n);

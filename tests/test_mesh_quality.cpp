@@ -136,10 +136,12 @@ TEST(MeshQuality, SevereNonOrthogonalityWarnsButDoesNotFail) {
 }
 
 TEST(MeshQuality, NonOrthogonalityOf90DegreesOrMoreFails) {
-    // Fold the second cell back over the first: its centre lies behind the shared face.
+    // Fold the second cell back over and past the first (its far face from x = 2 to x = -0.5):
+    // inverted, its centre (x = 0.25) lies behind the owner's (0.5), so d.S < 0. (A fold that
+    // leaves its centre in front of the owner's, say to x = 0.25, stays below 90 degrees.)
     PolyMesh m = box(2, 1, 1, {2, 1, 1});
     for (Vec3& p : m.points)
-        if (p.x == 2) p.x = 0.25;
+        if (p.x == 2) p.x = -0.5;
     const MeshQualityReport q = qualityOf(m);
     EXPECT_EQ(q.figures.nonOrthogonalityErrors, 1);
     EXPECT_GT(q.figures.maxNonOrthogonality, 90);
@@ -259,7 +261,8 @@ TEST(MeshQuality, TetQualityIsOneForTheRegularTet) {
     const double q = tetQuality(a, b, c, d);
     EXPECT_NEAR(std::abs(q), 1, 1e-12);
     EXPECT_NEAR(tetQuality(a, c, b, d), -q, 1e-15); // orientation flips the sign
-    EXPECT_EQ(tetQuality(a, b, c, (a + b + c) / 3), 0); // flat
+    // flat: the circumradius of a degenerate tet is taken as 1e15, the volume is roundoff
+    EXPECT_NEAR(tetQuality(a, b, c, (a + b + c) / 3), 0, 1e-30);
 }
 
 TEST(MeshQuality, TwoDimensionalMeshUsesItsTwoDirections) {

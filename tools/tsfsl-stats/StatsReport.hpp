@@ -1,9 +1,11 @@
-// StatsReport: what tsfsl-stats found, and its two renderings (an aligned table for people, JSON
-// for machines; the JSON keys are documented in docs/stats-json.md).
+// StatsReport: what tsfsl-stats found (statistics, mesh checks, checkMesh's quality report), and
+// its two renderings (an aligned table for people, JSON for machines; the JSON keys are
+// documented in docs/stats-json.md).
 #pragma once
 
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
+#include "tsfsl/mesh/MeshQuality.hpp"
 #include "tsfsl/mesh/MeshStats.hpp"
 
 #include <optional>
@@ -23,6 +25,8 @@ struct StatsReport {
     double readSeconds = 0, checkSeconds = 0, statsSeconds = 0;
     MeshCheckReport checks;
     std::optional<MeshStats> stats; // absent when labels are out of range
+    MeshQualityReport quality;      // checkMesh's figures and verdict (its own wall time)
+    bool allGeometry = false;       // quality as checkMesh -allGeometry (--all-checks)
     std::vector<Patch> patches;
     std::vector<FieldInfo> fields;
 };

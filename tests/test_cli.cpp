@@ -1,7 +1,9 @@
 // End-to-end tests of the command lines (tsfsl-stats, tsfsl-convert, tsfsl-render) on a case
-// OpenFOAM generated at test time.
+// OpenFOAM generated at test time; tsfsl-stats's exit code (checkMesh's verdict) also on the
+// sibling cases hex-ascii, skewed and twoblocks next to CASE_DIR (the same ctest fixtures).
 // Usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR TSFSL_RENDER_EXE
 // (registered by tests/CMakeLists.txt)
+#include "CheckMeshLog.hpp"
 #include "TestSupport.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 #include "tsfsl/io/OpenFoamReader.hpp"
@@ -65,6 +67,20 @@ std::string quoted(const std::filesystem::path& p) {
     return "'" + p.string() + "'";
 }
 
+// The exit code tsfsl-stats owes a case: checkMesh's verdict in its log (make-sample-case.sh
+// writes log.checkMesh and log.checkMesh-allGeometry): 0 for "Mesh OK.", 1 (kExitMeshFindings)
+// for "Failed N mesh checks.".
+int verdictExit(const std::filesystem::path& caseDir, const char* log = "log.checkMesh") {
+    const tsfsl::test::CheckMeshLog l = tsfsl::test::parseCheckMeshLog(caseDir / log);
+    EXPECT_GE(l.failedChecks, 0) << caseDir / log << " has no verdict";
+    return l.meshOk ? 0 : 1;
+}
+std::string verdictOf(const std::filesystem::path& caseDir, const char* log = "log.checkMesh") {
+    const tsfsl::test::CheckMeshLog l = tsfsl::test::parseCheckMeshLog(caseDir / log);
+    return l.meshOk ? std::string("Mesh OK.")
+                    : "Failed " + std::to_string(l.failedChecks) + " mesh checks.";
+}
+
 double totalVolume(const tsfsl::PolyMesh& m) {
     double v = 0;
     for (const tsfsl::CellGeometry& c : tsfsl::computeMeshGeometry(m).cells)
@@ -74,7 +90,7 @@ double totalVolume(const tsfsl::PolyMesh& m) {
 
 TEST(StatsCli, JsonAgreesWithTheImporter) {
     const RunResult r = run("'" + gCase.string() + "' --json");
-    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_EQ(r.exitCode, verdictExit(gCase)) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
     EXPECT_EQ(j["counts"]["cells"].get<long>(), mesh.nCells);
@@ -106,17 +122,66 @@ TEST(StatsCli, JsonAgreesWithTheImporter) {
     for (std::size_t i = 0; i < checkNames.size(); ++i)
         EXPECT_EQ(j["checks"][i]["name"], checkNames[i]);
     EXPECT_FALSE(j["fatal"].get<bool>());
+    EXPECT_EQ(j["quality"]["verdict"], verdictOf(gCase));
+    EXPECT_EQ(j["quality"]["meshOk"].get<bool>(), verdictExit(gCase) == 0);
+    EXPECT_FALSE(j["quality"]["allGeometry"].get<bool>());
+    EXPECT_TRUE(j["quality"]["computed"].get<bool>());
+    for (const char* key : {"regions", "aspectRatio", "faceArea", "cellVolume", "nonOrthogonality",
+                            "skewness", "faceFlatness", "cellDeterminant"})
+        EXPECT_TRUE(j["quality"]["figures"].contains(key)) << key;
+    EXPECT_EQ(j["quality"]["figures"]["regions"].get<long>(), 1);
     EXPECT_GE(j["timeSeconds"]["read"].get<double>(), 0);
+    EXPECT_GE(j["timeSeconds"]["quality"].get<double>(), 0);
+}
+
+// tsfsl-stats exits 1 exactly when checkMesh fails the mesh: the skewed block (skewness > 4;
+// with -allGeometry also the cell determinant) exits 1, the hexahedral box and the two blocks
+// (two regions: a warning to checkMesh) 0; --all-checks is checkMesh -allGeometry's verdict.
+TEST(StatsCli, ExitCodeIsCheckMeshVerdict) {
+    const std::filesystem::path root = gCase.parent_path();
+    const auto skewed = root / "skewed", hex = root / "hex-ascii", two = root / "twoblocks";
+    RunResult r = run(quoted(skewed) + " --json");
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_EQ(verdictExit(skewed), 1) << "checkMesh must fail the skewed case";
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["quality"]["verdict"], verdictOf(skewed));
+    EXPECT_EQ(j["quality"]["verdict"], "Failed 1 mesh checks.");
+    EXPECT_GT(j["quality"]["figures"]["skewness"]["max"].get<double>(), 4);
+    EXPECT_GT(j["quality"]["figures"]["skewness"]["highlySkewFaces"].get<long>(), 0);
+    r = run(quoted(skewed) + " --all-checks --json");
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["quality"]["allGeometry"].get<bool>());
+    EXPECT_EQ(j["quality"]["verdict"], verdictOf(skewed, "log.checkMesh-allGeometry"));
+    r = run(quoted(skewed));
+    EXPECT_EQ(r.exitCode, 1) << r.err;
+    EXPECT_NE(r.out.find("  => Failed 1 mesh checks.\n"), std::string::npos) << r.out;
+
+    for (const auto& ok : {hex, two}) {
+        SCOPED_TRACE(ok.string());
+        EXPECT_EQ(verdictExit(ok), 0);
+        r = run(quoted(ok));
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_NE(r.out.find("  => Mesh OK.\n"), std::string::npos) << r.out;
+        r = run(quoted(ok) + " --all-checks");
+        EXPECT_EQ(r.exitCode, verdictExit(ok, "log.checkMesh-allGeometry")) << r.out;
+    }
+    j = nlohmann::json::parse(run(quoted(two) + " --json").out);
+    EXPECT_EQ(j["quality"]["figures"]["regions"].get<long>(), 2);
 }
 
 TEST(StatsCli, TableNamesEveryFigure) {
     const RunResult r = run("'" + gCase.string() + "'");
-    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_EQ(r.exitCode, verdictExit(gCase)) << r.err;
     const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
     for (const char* word : {"cells", "internal faces", "boundary faces", "points", "hexahedra",
                              "polyhedra", "faces per cell", "vertices per face", "total volume",
-                             "bounding box", "Mesh checks", "facePyramids", "read"})
+                             "bounding box", "Mesh checks", "facePyramids", "read", "Mesh quality",
+                             "regions", "face area", "cell volume", "non-orthogonality",
+                             "skewness", "aspect ratio", "face flatness", "cell determinant",
+                             "degrees", "length^3", "quality"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
+    EXPECT_NE(r.out.find("  => " + verdictOf(gCase) + "\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(" " + std::to_string(mesh.nCells) + "\n"), std::string::npos);
     for (const tsfsl::Patch& p : mesh.patches)
         EXPECT_NE(r.out.find(p.name), std::string::npos);
@@ -175,13 +240,15 @@ TEST(ConvertCli, OpenFoamToVtuToOpenFoamKeepsTheMesh) {
         EXPECT_NEAR(totalVolume(m), totalVolume(orig), 1e-9 * totalVolume(orig));
     }
     // tsfsl-stats reads the VTU too, detected by its name and by its content.
+    // (Exit 0 or 1: checkMesh's verdict on the mesh, as the report gives it.)
     r = run(quoted(vtu) + " --json");
-    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_LE(r.exitCode, 1) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["input"]["format"], "vtk");
+    EXPECT_EQ(r.exitCode, nlohmann::json::parse(r.out)["quality"]["meshOk"].get<bool>() ? 0 : 1);
     const auto noExt = dir.path() / "mesh-without-extension";
     std::filesystem::copy_file(vtu, noExt);
     r = run(quoted(noExt) + " --json");
-    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ASSERT_LE(r.exitCode, 1) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["counts"]["cells"].get<long>(), orig.nCells);
 }
 

@@ -496,6 +496,7 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
             if (a < fig.minFaceArea) fig.minFaceArea = a, fig.minFaceAreaFace = static_cast<std::int64_t>(f);
             fig.maxFaceArea = std::max(fig.maxFaceArea, a);
         }
+        if (nFaces == 0) fig.minFaceArea = fig.maxFaceArea = kNaN;
         QualityCheck& q = list[iAreas];
         collect(q, nFaces, [&](size_t f) { return norm(faceGeom[f].area) < kVSmall; }, maxIds);
         q.status = fig.minFaceArea < kVSmall ? QualityStatus::Failed : QualityStatus::Ok;
@@ -653,6 +654,7 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
             fig.maxVolume = std::max(fig.maxVolume, v);
             fig.totalVolume += v;
         }
+        if (nCells == 0) fig.minVolume = fig.maxVolume = kNaN;
         QualityCheck& q = list[iVolumes];
         collect(q, nCells, [&](size_t c) { return cellGeom[c].volume < kVSmall; }, maxIds);
         q.status = fig.minVolume < kVSmall ? QualityStatus::Failed : QualityStatus::Ok;

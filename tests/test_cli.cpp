@@ -64,7 +64,10 @@ RunResult run(const std::string& args) {
 }
 
 std::string quoted(const std::filesystem::path& p) {
-    return "'" + p.string() + "'";
+    // (appended, not "'" + p.string() + "'": that trips GCC 12's false -Wrestrict, PR 105329)
+    std::string s(1, '\'');
+    s.append(p.string()).push_back('\'');
+    return s;
 }
 
 // The exit code tsfsl-stats owes a case: checkMesh's verdict in its log (make-sample-case.sh

@@ -46,8 +46,9 @@
 // findings count as the checkMesh checks they break (indexRange: faceVertices, smallFaces:
 // faceAreas, fewFaceCells: cellFaceAddressing).
 //
-// Figures are bit-identical to checkMesh's where its sums are reproduced in its order (face
-// order; per cell: owned faces, then neighbour faces), which is the case for every figure here.
+// Sums run in checkMesh's order (face order; per cell: owned faces, then neighbour faces), so
+// the figures equal those checkMesh prints with 17 digits to within a few units in the last
+// place (test_openfoam_conformance compares every one; formulas: docs/mesh-quality.md).
 #pragma once
 
 #include "tsfsl/mesh/Geometry.hpp"

@@ -62,7 +62,7 @@ double totalVolume(const tsfsl::PolyMesh& m) {
 }
 
 TEST(StatsCli, JsonAgreesWithTheImporter) {
-    const RunResult r = run("'" + gCase.string() + "' --json");
+    const RunResult r = run(quoted(gCase) + " --json");
     ASSERT_EQ(r.exitCode, verdictExit(gCase)) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
@@ -144,15 +144,17 @@ TEST(StatsCli, ExitCodeIsCheckMeshVerdict) {
 }
 
 TEST(StatsCli, TableNamesEveryFigure) {
-    const RunResult r = run("'" + gCase.string() + "'");
+    const RunResult r = run(quoted(gCase));
     ASSERT_EQ(r.exitCode, verdictExit(gCase)) << r.err;
     const tsfsl::PolyMesh mesh = tsfsl::readOpenFoam(gCase);
-    for (const char* word : {"cells", "internal faces", "boundary faces", "points", "hexahedra",
-                             "polyhedra", "faces per cell", "vertices per face", "total volume",
-                             "bounding box", "Mesh checks", "facePyramids", "read", "Mesh quality",
-                             "regions", "face area", "cell volume", "non-orthogonality",
-                             "skewness", "aspect ratio", "face flatness", "cell determinant",
-                             "degrees", "length^3", "quality"})
+    for (const char* word :
+         {"cells",         "internal faces",    "boundary faces", "points",
+          "hexahedra",     "polyhedra",         "faces per cell", "vertices per face",
+          "total volume",  "bounding box",      "Mesh checks",    "facePyramids",
+          "read",          "Mesh quality",      "regions",        "face area",
+          "cell volume",   "non-orthogonality", "skewness",       "aspect ratio",
+          "face flatness", "cell determinant",  "degrees",        "length^3",
+          "quality"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     EXPECT_NE(r.out.find("  => " + verdictOf(gCase) + "\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(" " + std::to_string(mesh.nCells) + "\n"), std::string::npos);
@@ -169,7 +171,7 @@ TEST(StatsCli, MissingInputExitsWith2AndNamesIt) {
 
 TEST(StatsCli, BadArgumentsExitWith2) {
     EXPECT_EQ(run("").exitCode, 2);
-    EXPECT_EQ(run("'" + gCase.string() + "' --format nonsense").exitCode, 2);
+    EXPECT_EQ(run(quoted(gCase) + " --format nonsense").exitCode, 2);
 }
 
 TEST(StatsCli, TruncatedFileExitsWith2WithFileAndLine) {
@@ -311,7 +313,8 @@ TEST(ConvertCli, VtmWithThePatchesAndTsfslBackToVtu) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("tsfsl-convert: warning: patches not written"), std::string::npos)
         << r.err;
-    r = runExe(gConvert, quoted(gCase) + " -o " + quoted(dir.path() / "mesh.vtu") + " --quiet --overwrite");
+    r = runExe(gConvert,
+               quoted(gCase) + " -o " + quoted(dir.path() / "mesh.vtu") + " --quiet --overwrite");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ(r.err, "");
 

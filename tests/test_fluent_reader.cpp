@@ -99,11 +99,15 @@ std::vector<int> cellTypes(const PolyMesh& m) {
 }
 
 std::string record(const std::vector<Label>& loop, bool withCount, Label c0, Label c1) {
+    // (appended piecewise: " " + hx(...) trips GCC 12's false -Wrestrict, PR 105329)
     std::string s = "   ";
-    if (withCount) s += " " + hx(static_cast<std::int64_t>(loop.size()));
+    auto field = [&s](std::int64_t x) { s.append(" ").append(hx(x)); };
+    if (withCount) field(static_cast<std::int64_t>(loop.size()));
     for (Label v : loop)
-        s += " " + hx(v + 1);
-    return s + " " + hx(c0) + " " + hx(c1) + "\n";
+        field(v + 1);
+    field(c0);
+    field(c1);
+    return s + "\n";
 }
 
 std::vector<Label> loopOf(const PolyMesh& m, Label f) {

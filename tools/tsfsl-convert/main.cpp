@@ -198,6 +198,7 @@ int main(int argc, char** argv) {
     using tools::secondsSince;
     CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
                  "VTU, VTM, OpenFOAM out)."};
+    tools::addVersionFlag(app, "tsfsl-convert");
     std::string input, output, to;
     MeshReadOptions readOptions;
     OpenFoamWriteOptions foam;
@@ -231,6 +232,10 @@ int main(int argc, char** argv) {
     app.add_flag("--binary", foam.binary, "OpenFOAM output: binary instead of ASCII");
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
+    app.footer("An existing output (file, .vtm block directory, non-empty case) is never replaced "
+               "without --overwrite; a case's own system/ files are never replaced.\nExit codes: "
+               "0 written; 2 bad input or options, or an existing output without --overwrite "
+               "(nothing written); 3 the output could not be written (nothing left behind).");
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
     tools::OutputKind kind{};
     try {

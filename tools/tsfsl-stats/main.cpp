@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
     app.add_flag("--all-checks", checkOptions.allChecks,
                  "as checkMesh -allGeometry: also check face tets, warped faces, cell determinant, "
                  "concave cells, face weights and volume ratios, and count them in the verdict");
+    app.footer("Exit codes: 0 report written, mesh OK; 1 report written, the mesh failed checks "
+               "(checkMesh's verdict, or fatal findings); 2 bad input or options. Report keys: "
+               "docs/stats-json.md, formulas: docs/mesh-quality.md");
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
 
     try {
@@ -79,10 +82,10 @@ int main(int argc, char** argv) {
         // checkMesh's quality report (only the topology checks after fatal findings). The face
         // order is OpenFOAM's to keep only in OpenFOAM input: elsewhere it is a warning.
         report.allGeometry = checkOptions.allChecks;
-        report.quality = computeMeshQuality(
-            mesh, geometry, report.checks,
-            {.allGeometry = checkOptions.allChecks,
-             .countFaceOrder = report.source.format == MeshFormat::OpenFoam});
+        report.quality =
+            computeMeshQuality(mesh, geometry, report.checks,
+                               {.allGeometry = checkOptions.allChecks,
+                                .countFaceOrder = report.source.format == MeshFormat::OpenFoam});
         report.patches = mesh.patches;
         for (const Field& f : mesh.fields)
             report.fields.push_back({f.name, f.centring, f.components});

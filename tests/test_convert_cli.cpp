@@ -1,0 +1,248 @@
+// The command lines' promises to a CFD engineer (issue 11), end to end on a case OpenFOAM's
+// blockMesh generated at test time: a user's data is never overwritten without --overwrite, the
+// output's kind and place are checked before anything is read, bad input (Gmsh files, meshless
+// cases, non-finite points, faces under 3 vertices) is exit 2 with the file named, ParaView's
+// case.foam is the case, and every tool has --version and the one exit-code convention.
+// Usage: test_convert_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE TSFSL_RENDER_EXE CASE_DIR
+// (CASE_DIR: an ASCII blockMesh case, one point and one face per line; tests/CMakeLists.txt)
+#include "TestSupport.hpp"
+#include "ToolRun.hpp"
+#include "tsfsl/io/OpenFoamReader.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using tsfsl::test::quoted;
+using tsfsl::test::RunResult;
+using tsfsl::test::runTool;
+using tsfsl::test::ScratchDir;
+using tsfsl::test::slurp;
+
+std::string gStats, gConvert, gRender;
+fs::path gCase;
+
+RunResult convert(const std::string& args) {
+    return runTool(gConvert, args);
+}
+
+// Every file under `dir` with its bytes: what "nothing changed" compares.
+std::map<std::string, std::string> contents(const fs::path& dir) {
+    std::map<std::string, std::string> files;
+    if (fs::is_regular_file(dir)) return {{dir.string(), slurp(dir)}};
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (e.is_regular_file()) files[fs::relative(e.path(), dir).string()] = slurp(e.path());
+    return files;
+}
+
+// A copy of the generated case to change.
+fs::path copyCase(const ScratchDir& dir, const std::string& name = "case") {
+    const fs::path c = dir.path() / name;
+    fs::copy(gCase, c, fs::copy_options::recursive);
+    return c;
+}
+
+// Replaces entry `index` of an ASCII OpenFOAM list file written one entry per line (blockMesh's
+// points and faces) by `text`.
+void replaceListEntry(const fs::path& file, std::size_t index, const std::string& text) {
+    std::istringstream in(slurp(file));
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);)
+        lines.push_back(l);
+    std::size_t open = 0;
+    while (open < lines.size() && lines[open] != "(")
+        ++open;
+    ASSERT_LT(open + 1 + index, lines.size()) << file << " has no list entry " << index;
+    lines[open + 1 + index] = text;
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    for (const std::string& l : lines)
+        out << l << '\n';
+}
+
+bool has(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
+
+TEST(ConvertOutput, ExistingOutputsAreKeptUnlessOverwriteIsGiven) {
+    ScratchDir dir("tmp-convert-cli");
+    for (const char* name : {"m.tsfsl", "m.vtu", "m.vtm", "case"}) {
+        SCOPED_TRACE(name);
+        const fs::path out = dir.path() / name;
+        RunResult r = convert(quoted(gCase) + " -o " + quoted(out) + " -q");
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const auto before = contents(out);
+        ASSERT_FALSE(before.empty());
+        r = convert(quoted(gCase) + " -o " + quoted(out) + " -q");
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_TRUE(has(r.err, out.string()) && has(r.err, "--overwrite")) << r.err;
+        EXPECT_EQ(contents(out), before) << "a refused conversion changed the output";
+        r = convert(quoted(gCase) + " -o " + quoted(out) + " -q --overwrite");
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+    }
+    // a .vtm's blocks go to NAME/: a directory of that name is the user's too
+    fs::create_directories(dir.path() / "blocks");
+    std::ofstream(dir.path() / "blocks" / "mine.txt") << "user data";
+    const RunResult r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "blocks.vtm") + " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_FALSE(fs::exists(dir.path() / "blocks.vtm"));
+    EXPECT_EQ(slurp(dir.path() / "blocks" / "mine.txt"), "user data");
+}
+
+TEST(ConvertOutput, CaseOutputKeepsTheCasesOwnFiles) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = copyCase(dir);
+    const std::string controlDict = slurp(c / "system" / "controlDict") + "// the user's\n";
+    std::ofstream(c / "system" / "controlDict", std::ios::trunc) << controlDict;
+    std::ofstream(c / "notes.txt") << "mine";
+    RunResult r = convert(quoted(c) + " -o " + quoted(c) + " -q");
+    EXPECT_EQ(r.exitCode, 2) << "converting a case into itself without --overwrite";
+    r = convert(quoted(c) + " -o " + quoted(c) + " -q --overwrite");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(slurp(c / "system" / "controlDict"), controlDict);
+    EXPECT_EQ(slurp(c / "notes.txt"), "mine");
+    EXPECT_EQ(tsfsl::readOpenFoam(c).nCells, tsfsl::readOpenFoam(gCase).nCells);
+}
+
+TEST(ConvertOutput, UnknownExtensionIsRefusedUnlessTheFormatIsNamed) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path out = dir.path() / "out.txt";
+    RunResult r = convert(quoted(gCase) + " -o " + quoted(out) + " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "unknown output type '.txt'")) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    r = convert(quoted(gCase) + " -o " + quoted(out) + " -q --to openfoam");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out / "constant" / "polyMesh" / "faces"));
+}
+
+TEST(ConvertOutput, MissingDirectoryIsAWriteFailureAndIsNotCreated) {
+    ScratchDir dir("tmp-convert-cli");
+    for (const char* name : {"nodir/deeper/case", "nodir/m.vtu", "nodir/m.tsfsl", "nodir/m.vtm"}) {
+        const RunResult r = convert(quoted(gCase) + " -o " + quoted(dir.path() / name) + " -q");
+        EXPECT_EQ(r.exitCode, 3) << name << ": " << r.err;
+        EXPECT_TRUE(has(r.err, "does not exist")) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(dir.path() / "nodir"));
+}
+
+TEST(ConvertOutput, OutputOfTheWrongKindIsRefused) {
+    ScratchDir dir("tmp-convert-cli");
+    std::ofstream(dir.path() / "plainfile") << "x";
+    fs::create_directories(dir.path() / "dir.vtu");
+    RunResult r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "plainfile") + " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "not a directory")) << r.err;
+    r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "dir.vtu") + " -q --overwrite");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "is a directory")) << r.err;
+    EXPECT_EQ(slurp(dir.path() / "plainfile"), "x");
+}
+
+TEST(ConvertInput, CaseFoamIsTheCase) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = copyCase(dir);
+    std::ofstream(c / "case.foam").close(); // what ParaView users make and pass
+    const RunResult stats = runTool(gStats, quoted(c / "case.foam") + " --json");
+    ASSERT_LE(stats.exitCode, 1) << stats.err; // 1: the mesh has findings, still a report
+    EXPECT_EQ(nlohmann::json::parse(stats.out)["counts"]["cells"].get<long>(),
+              tsfsl::readOpenFoam(gCase).nCells);
+    const RunResult r = convert(quoted(c / "case.foam") + " -o " + quoted(dir.path() / "m.vtu"));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+TEST(ConvertInput, GmshFileIsNamedAsGmsh) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path msh = dir.path() / "mesh.msh";
+    std::ofstream(msh) << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n";
+    for (const RunResult& r : {runTool(gStats, quoted(msh)),
+                               convert(quoted(msh) + " -o " + quoted(dir.path() / "m.vtu"))}) {
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_TRUE(has(r.err, msh.string()) && has(r.err, "Gmsh") && has(r.err, "gmshToFoam"))
+            << r.err;
+        EXPECT_FALSE(has(r.err, "Fluent")) << r.err;
+    }
+}
+
+TEST(ConvertInput, CaseWithoutMeshSaysSo) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = copyCase(dir);
+    for (const auto& e : fs::directory_iterator(c / "constant" / "polyMesh"))
+        fs::remove_all(e.path());
+    const RunResult r = runTool(gStats, quoted(c));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "holds no mesh")) << r.err;
+}
+
+TEST(ConvertInput, NonFinitePointIsBadInputNamingFileAndPoint) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = copyCase(dir);
+    for (const char* bad : {"(nan 0 0)", "(0 inf 0)", "(0 0 -inf)"}) {
+        SCOPED_TRACE(bad);
+        replaceListEntry(c / "constant" / "polyMesh" / "points", 3, bad);
+        const fs::path out = dir.path() / "m.vtu";
+        for (const RunResult& r :
+             {runTool(gStats, quoted(c)), convert(quoted(c) + " -o " + quoted(out))}) {
+            EXPECT_EQ(r.exitCode, 2) << r.err;
+            EXPECT_TRUE(has(r.err, (c / "constant" / "polyMesh" / "points").string()) &&
+                        has(r.err, "point 3") && has(r.err, "finite"))
+                << r.err;
+        }
+        EXPECT_FALSE(fs::exists(out));
+    }
+}
+
+TEST(ConvertInput, FaceUnderThreeVerticesIsBadInputForEveryOutput) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = copyCase(dir);
+    replaceListEntry(c / "constant" / "polyMesh" / "faces", 0, "2(0 1)");
+    for (const char* name : {"m.tsfsl", "m.vtu", "out"}) {
+        const RunResult r = convert(quoted(c) + " -o " + quoted(dir.path() / name) + " -q");
+        EXPECT_EQ(r.exitCode, 2) << name << ": " << r.err;
+        EXPECT_TRUE(has(r.err, c.string()) && has(r.err, "face 0")) << r.err;
+        EXPECT_FALSE(fs::exists(dir.path() / name)) << name;
+    }
+}
+
+TEST(ToolConventions, VersionAndBadOptions) {
+    for (const auto& [exe, tool] : std::vector<std::pair<std::string, std::string>>{
+             {gStats, "tsfsl-stats"}, {gConvert, "tsfsl-convert"}, {gRender, "tsfsl-render"}}) {
+        SCOPED_TRACE(tool);
+        RunResult r = runTool(exe, "--version");
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        for (const char* part : {"commit", "VTK", "CGAL", "Embree", "oneTBB"})
+            EXPECT_TRUE(has(r.out, part)) << part << " missing in: " << r.out;
+        EXPECT_TRUE(has(r.out, tool)) << r.out;
+        // CLI11's own codes (105, 106, 109, 114...) never reach the shell: bad options are 2
+        for (const char* args : {"--no-such-option", "", "a b c d"}) {
+            r = runTool(exe, args);
+            EXPECT_EQ(r.exitCode, 2) << "'" << args << "': " << r.err;
+            EXPECT_FALSE(r.err.empty()) << args;
+        }
+        r = runTool(exe, "--help");
+        EXPECT_EQ(r.exitCode, 0);
+        EXPECT_TRUE(has(r.out, "Exit codes: 0 ")) << "--help says the exit codes: " << r.out;
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    ::testing::InitGoogleTest(&argc, argv);
+    if (argc != 5) {
+        std::fprintf(stderr, "usage: test_convert_cli STATS CONVERT RENDER CASE_DIR\n");
+        return 2;
+    }
+    gStats = argv[1];
+    gConvert = argv[2];
+    gRender = argv[3];
+    gCase = fs::absolute(argv[4]);
+    return RUN_ALL_TESTS();
+}

@@ -4,6 +4,7 @@ add_library(tsfsl_converters
   src/FileBuffer.cpp
   src/FoamTokenizer.cpp
   src/OpenFoamReader.cpp
+  src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp
   src/FluentReader.cpp
   src/VtkReader.cpp

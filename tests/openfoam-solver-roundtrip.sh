@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
-# openfoam-solver-roundtrip.sh TSFSL_CONVERT DIR: what a CFD engineer does with a converted case,
-# checked with OpenFOAM itself (issue 11):
+# openfoam-solver-roundtrip.sh TSFSL_CONVERT TSFSL_RENDER DIR: what a CFD engineer does with a
+# converted case, checked with OpenFOAM itself (issue 11):
 #  1. pitzDaily (the simpleFoam tutorial, from openfoam-examples or $TSFSL_PITZDAILY): blockMesh,
 #     20 simpleFoam iterations; tsfsl-convert the case into a new one; both cases run 5 more
 #     iterations from their latest time. The new case must hold the fields of time 20 (not 0/)
 #     with their dimensions and boundary conditions, the source's system/ files unchanged, and
-#     the solver must reach the same time-25 fields, byte for byte, as in the source case.
+#     the solver must reach the same time-25 fields, byte for byte, as in the source case; p's
+#     units (m^2 s^-2, from its dimensions) reach a render's legend through the .tsfsl.
 #  2. Converting into the existing case is refused (exit 2) and changes nothing; with --overwrite
 #     the case's system/ files are kept byte for byte.
 #  3. A blockMesh box with a cyclic pair: every patch dictionary entry survives (neighbourPatch),
 #     and checkMesh passes the converted case as it passes the source.
 set -euo pipefail
-convert=${1:?usage: openfoam-solver-roundtrip.sh TSFSL_CONVERT DIR}
-dir=${2:?usage: openfoam-solver-roundtrip.sh TSFSL_CONVERT DIR}
+usage="usage: openfoam-solver-roundtrip.sh TSFSL_CONVERT TSFSL_RENDER DIR"
+convert=${1:?$usage}
+render=${2:?$usage}
+dir=${3:?$usage}
 tutorial=${TSFSL_PITZDAILY:-/usr/share/doc/openfoam-examples/examples/incompressible/simpleFoam/pitzDaily}
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 export LC_ALL=C
@@ -53,6 +56,12 @@ done
 for f in p U k epsilon nut; do
     cmp -s "$src/25/$f" "$new/25/$f" || fail "time 25: $f differs between the source and the converted case"
 done
+
+# the fields' units reach a render's legend and JSON (OpenFOAM's dimensions, through .tsfsl)
+"$convert" "$new" -o "$dir/p.tsfsl" --field p --quiet || fail "tsfsl-convert to .tsfsl exited $?"
+"$render" "$dir/p.tsfsl" -o "$dir/p.png" --field p --legend --width 320 --height 160 -q ||
+    fail "tsfsl-render exited $?"
+grep -q '"units": "m^2 s^-2"' "$dir/p.json" || fail "p's units (m^2 s^-2) are not in the render's JSON"
 
 # --- 2. an existing case is not overwritten ----------------------------------------------------
 snapshot() { (cd "$1" && find . -type f ! -name 'log.*' -print0 | sort -z | xargs -0 md5sum); }

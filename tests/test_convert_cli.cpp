@@ -111,6 +111,18 @@ TEST(ConvertOutput, CaseOutputKeepsTheCasesOwnFiles) {
     EXPECT_EQ(tsfsl::readOpenFoam(c).nCells, tsfsl::readOpenFoam(gCase).nCells);
 }
 
+TEST(ConvertOutput, WhatAnOutputCannotHoldIsSaid) {
+    ScratchDir dir("tmp-convert-cli");
+    const std::size_t patches = tsfsl::readOpenFoam(gCase).patches.size();
+    ASSERT_GT(patches, 0u);
+    RunResult r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "m.tsfsl"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(has(r.out, "not stored: the " + std::to_string(patches) + " patches")) << r.out;
+    r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "m.vtu"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(has(r.err, "warning: patches not written")) << r.err;
+}
+
 TEST(ConvertOutput, UnknownExtensionIsRefusedUnlessTheFormatIsNamed) {
     ScratchDir dir("tmp-convert-cli");
     const fs::path out = dir.path() / "out.txt";

@@ -222,7 +222,7 @@ TEST_F(RenderCli, LegendBarHasTheTransferFunctionsColoursAndLeavesTheRestAlone) 
         ASSERT_TRUE(l.is_object()) << j.dump();
         EXPECT_EQ(l["placement"], side);
         EXPECT_EQ(l["title"], "cellId");
-        EXPECT_TRUE(l["units"].is_null()); // the format records no field units
+        EXPECT_TRUE(l["units"].is_null()); // the test mesh says no units for its fields
         EXPECT_EQ(l["lo"].get<double>(), 10);
         EXPECT_EQ(l["hi"].get<double>(), 100);
         const auto bar = l["bar"].get<std::array<int, 4>>();

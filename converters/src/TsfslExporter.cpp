@@ -1,6 +1,7 @@
 #include "tsfsl/io/TsfslExporter.hpp"
 
 #include "tsfsl/format/TsfslWriter.hpp"
+#include "tsfsl/io/FoamDimensions.hpp"
 #include "tsfsl/tsfsl/FaceTriangulation.hpp"
 
 #include <chrono>
@@ -103,11 +104,13 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const MeshSource& source,
               {"maxBrickCells", options.maxBrickCells}};
     for (const TsfslFieldSource& f : fields) {
         const Field& mf = mesh.fields[f.meshField];
-        meta["fields"].push_back(
-            {{"name", f.info.name},
-             {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
-             {"from", mf.name},
-             {"op", f.magnitude ? "magnitude" : "value"}});
+        Json entry{{"name", f.info.name},
+                   {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
+                   {"from", mf.name},
+                   {"op", f.magnitude ? "magnitude" : "value"}};
+        // (|v| has the units of v)
+        if (const std::string units = fieldUnits(mf); !units.empty()) entry["units"] = units;
+        meta["fields"].push_back(std::move(entry));
     }
     meta["creation"] = creationJson(result);
     result.metadata = meta.dump(2);

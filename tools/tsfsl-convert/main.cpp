@@ -174,6 +174,11 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
     fmt::print("{} ({}, {}): {} cells, {} faces, {} points; fields stored: {}\n",
                source.path.string(), formatName(source.format), source.detail, b.cells, b.faces,
                b.points, names.empty() ? "none" : names);
+    // a .tsfsl holds cells and fields for rendering: say what it leaves out (TsfslImporter.hpp)
+    if (!mesh.patches.empty())
+        fmt::print("  not stored: the {} patches (a .tsfsl keeps the boundary faces, not their "
+                   "patches; -o NAME.vtm or a case keeps them)\n",
+                   mesh.patches.size());
     fmt::print("  read                 {:>10.3f} s\n", readSeconds);
     fmt::print("  TSFSL creation       {:>10.3f} s   ({:.2f} M faces/s)\n", r.creationSeconds,
                static_cast<double>(b.faces) / r.creationSeconds * 1e-6);

@@ -81,14 +81,22 @@ bool allFinite(const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-// The length unit the converter recorded in the file's metadata ("units": {"length": "m"}), or
-// "" where the file does not say. (The format records no units for fields.)
-std::string lengthUnit(const std::string& metadata) {
+// The units the converter recorded in the file's metadata (formats/tsfsl-format.md): of length
+// ("units": {"length": "m"}), or of field `field` ("fields": [{"name", "units"}], where the
+// source gave them); "" where the file does not say.
+std::string metadataUnits(const std::string& metadata, const std::string* field = nullptr) {
     try {
         const json m = json::parse(metadata);
-        if (m.contains("units") && m["units"].is_object() && m["units"].contains("length") &&
-            m["units"]["length"].is_string())
-            return m["units"]["length"].get<std::string>();
+        if (!field) {
+            if (m.contains("units") && m["units"].is_object() && m["units"].contains("length") &&
+                m["units"]["length"].is_string())
+                return m["units"]["length"].get<std::string>();
+        } else if (m.contains("fields") && m["fields"].is_array()) {
+            for (const json& f : m["fields"])
+                if (f.is_object() && f.value("name", "") == *field && f.contains("units") &&
+                    f["units"].is_string())
+                    return f["units"].get<std::string>();
+        }
     } catch (const json::exception&) {
     }
     return "";
@@ -405,14 +413,15 @@ int main(int argc, char** argv) {
             fieldJson = {
                 {"name", fields[fi].name},
                 {"centring", fields[fi].centring == format::Centring::Cell ? "cell" : "point"},
-                {"range", json::array({lo, hi})},
-                {"units", nullptr}}; // the format records no units for fields
+                {"range", json::array({lo, hi})}};
+            legendSpec.units = metadataUnits(file.metadata, &fields[fi].name);
+            fieldJson["units"] = legendSpec.units.empty() ? json(nullptr) : json(legendSpec.units);
             legendSpec.title = fields[fi].name;
             legendSpec.lo = transfer->lo(), legendSpec.hi = transfer->hi();
         } else {
             legendSpec.title = options.mode == RenderMode::Thickness ? "thickness" : "cells";
             legendSpec.units =
-                options.mode == RenderMode::Thickness ? lengthUnit(file.metadata) : "";
+                options.mode == RenderMode::Thickness ? metadataUnits(file.metadata) : "";
             // (the scale is known after the render; a wide stand-in label checks the fit now)
             legendSpec.lo = 0, legendSpec.hi = -8.888e88;
         }

@@ -36,8 +36,7 @@ int main(int argc, char** argv) {
     using tools::secondsSince;
     CLI::App app{"Import a CFD mesh and report its statistics, mesh-check findings and checkMesh's "
                  "quality report (non-orthogonality, skewness, aspect ratio, areas, volumes, "
-                 "flatness, determinant, regions) with its verdict. Exit code 0: \"Mesh OK.\"; "
-                 "1: \"Failed N mesh checks.\" (or fatal findings); 2: bad input or options."};
+                 "flatness, determinant, regions) with its verdict."};
     tools::addVersionFlag(app, "tsfsl-stats");
     std::string input;
     bool json = false;

@@ -113,7 +113,7 @@ print(next(f['name'] for f in d.get('fields', []) if f['centring'] == 'cell' and
             { echo "no one-component cell field in $input: give --field" >&2; exit 2; }
     fi
     tsfsl=$out/$name.tsfsl
-    "$convert" "$input" -o "$tsfsl" --field "$field" --cell-to-point -q "${convert_args[@]}"
+    "$convert" "$input" -o "$tsfsl" --overwrite --field "$field" --cell-to-point -q "${convert_args[@]}"
 elif [ -z "$field" ]; then
     echo "a .tsfsl input needs --field" >&2; exit 2
 fi
@@ -190,8 +190,8 @@ havecase=0
 if [ "$havecase" = 1 ]; then
     vtu=${vtu:-$out/$name.vtu}
     for ((i = 0; i < runs; i++)); do
-        timed conv.tsfsl "$convert" "$input" -o "$tmp/c.tsfsl" --field "$field" --cell-to-point -q "${convert_args[@]}"
-        timed conv.vtu "$convert" "$input" -o "$vtu" --field "$field" -q "${convert_args[@]}"
+        timed conv.tsfsl "$convert" "$input" -o "$tmp/c.tsfsl" --overwrite --field "$field" --cell-to-point -q "${convert_args[@]}"
+        timed conv.vtu "$convert" "$input" -o "$vtu" --overwrite --field "$field" -q "${convert_args[@]}"
     done
     rm -f "$tmp/c.tsfsl"
 elif [ -z "$vtu" ]; then

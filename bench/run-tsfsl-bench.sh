@@ -43,7 +43,7 @@ timed() {
 
 if [ "$sweep" = 0 ]; then
     for ((i = 0; i < runs; i++)); do
-        timed tsfsl "$convert" "$case" -o "$tmp/out.tsfsl" --report "$tmp/report.$i.json" -q
+        timed tsfsl "$convert" "$case" -o "$tmp/out.tsfsl" --overwrite --report "$tmp/report.$i.json" -q
         rm -rf "$case/VTK-bench"
         (cd "$case" && timed foam foamToVTK -name VTK-bench)
         rm -rf "$case/VTK-bench"
@@ -82,7 +82,7 @@ for setting in "16 16384" "16 32768" "16 65536" "32 65536" "32 262144" "32 10737
     set -- $setting
     rm -f "$tmp/sw.c" "$tmp/sw.t"
     for ((i = 0; i < runs; i++)); do
-        timed sw.t "$convert" "$case" -o "$tmp/sw.tsfsl" --brick-index-bits "$1" --max-brick-cells "$2" \
+        timed sw.t "$convert" "$case" -o "$tmp/sw.tsfsl" --overwrite --brick-index-bits "$1" --max-brick-cells "$2" \
             --report "$tmp/sw.json" -q
         jnum "$tmp/sw.json" seconds.creation >> "$tmp/sw.c"
     done

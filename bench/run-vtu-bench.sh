@@ -19,7 +19,9 @@ done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-writeSeconds() { # EXE CASE OUT: the write time tsfsl-convert reports
+writeSeconds() { # EXE CASE OUT: the write time tsfsl-convert reports (OUT is removed first:
+    # tsfsl-convert keeps an existing output, and the build before may not know --overwrite)
+    rm -rf "$3" "${3%.*}"
     "$1" "$2" -o "$3" 2>/dev/null | sed -n 's/.* wrote .* in \([0-9.]*\) s$/\1/p'
 }
 # "median (min-max)"
@@ -35,7 +37,7 @@ for case in "$@"; do
         writeSeconds "$after" "$case" "$tmp/after.vtu" >> "$tmp/a"
         writeSeconds "$after" "$case" "$tmp/after.vtm" >> "$tmp/m"
     done
-    cells=$("$after" "$case" -o "$tmp/after.vtu" 2>/dev/null | sed -n 's/.*: \([0-9]*\) cells,.*/\1/p')
+    cells=$("$after" "$case" -o "$tmp/after.vtu" --overwrite 2>/dev/null | sed -n 's/.*: \([0-9]*\) cells,.*/\1/p')
     echo "| $(basename "$case") | $cells | $(median < "$tmp/b") | $(median < "$tmp/a") |" \
          "$(median < "$tmp/m") | $(bytes "$tmp/before.vtu") / $(bytes "$tmp/after.vtu") |"
 done

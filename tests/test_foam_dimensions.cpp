@@ -44,11 +44,4 @@ TEST(FoamDimensions, AnythingElseHasNoUnits) {
         EXPECT_EQ(foamDimensionsUnits(bad), "") << bad;
 }
 
-TEST(FoamDimensions, FieldUnitsComeFromItsDimensionsEntry) {
-    tsfsl::Field f;
-    EXPECT_EQ(tsfsl::fieldUnits(f), "");
-    f.foamEntries = {{"dimensions", "[0 1 -1 0 0 0 0]"}, {"internalField", ""}};
-    EXPECT_EQ(tsfsl::fieldUnits(f), "m s^-1");
-}
-
 } // namespace

@@ -543,8 +543,9 @@ TEST(OpenFoamReader, CaseWithoutAMeshSaysWhatIsMissing) {
             (void)readOpenFoam(input);
             FAIL() << "no ImportError";
         } catch (const ImportError& e) {
-            EXPECT_NE(std::string(e.what()).find("constant/polyMesh: holds no mesh (no faces file)"),
-                      std::string::npos)
+            EXPECT_NE(
+                std::string(e.what()).find("constant/polyMesh: holds no mesh (no faces file)"),
+                std::string::npos)
                 << e.what();
         }
     }
@@ -700,6 +701,8 @@ TEST_F(HandWritten, ReadsEveryForm) {
     EXPECT_EQ(m.fields[1].values, (std::vector<double>{7, 7}));
     EXPECT_EQ(m.fields[2].name, "p");
     EXPECT_EQ(m.fields[2].values, (std::vector<double>{150, 150}));
+    for (const Field& f : m.fields) // from their dimensions, wherever the entry stands
+        EXPECT_EQ(f.units, "m s^-1") << f.name;
 }
 
 TEST_F(HandWritten, RequestingANonVolFieldIsAnError) {

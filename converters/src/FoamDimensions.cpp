@@ -59,10 +59,4 @@ std::string foamDimensionsUnits(std::string_view dimensions) {
     return units.empty() ? "1" : units;
 }
 
-std::string fieldUnits(const Field& field) {
-    for (const DictionaryEntry& e : field.foamEntries)
-        if (e.keyword == "dimensions") return foamDimensionsUnits(e.value);
-    return "";
-}
-
 } // namespace tsfsl

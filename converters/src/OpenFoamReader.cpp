@@ -8,6 +8,7 @@
 
 #include "FileBuffer.hpp"
 #include "FoamTokenizer.hpp"
+#include "tsfsl/io/FoamDimensions.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
 
@@ -862,7 +863,9 @@ Field readField(const FieldFile& ff, Label nCells) {
             tok.skipSpace();
             const std::size_t from = tok.pos();
             tok.skipEntryValue(s.hdr);
-            if (keepEntries) field.foamEntries.push_back({std::move(keyword), entryText(s, from)});
+            std::string text = entryText(s, from);
+            if (keyword == "dimensions") field.units = foamDimensionsUnits(text);
+            if (keepEntries) field.foamEntries.push_back({std::move(keyword), std::move(text)});
             continue;
         }
         if (haveInternal) tok.fail(keyAt, "a second internalField entry");

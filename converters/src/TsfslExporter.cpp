@@ -1,7 +1,6 @@
 #include "tsfsl/io/TsfslExporter.hpp"
 
 #include "tsfsl/format/TsfslWriter.hpp"
-#include "tsfsl/io/FoamDimensions.hpp"
 #include "tsfsl/tsfsl/FaceTriangulation.hpp"
 
 #include <chrono>
@@ -109,7 +108,7 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const MeshSource& source,
                    {"from", mf.name},
                    {"op", f.magnitude ? "magnitude" : "value"}};
         // (|v| has the units of v)
-        if (const std::string units = fieldUnits(mf); !units.empty()) entry["units"] = units;
+        if (!mf.units.empty()) entry["units"] = mf.units;
         meta["fields"].push_back(std::move(entry));
     }
     meta["creation"] = creationJson(result);

@@ -1,9 +1,7 @@
 // OpenFOAM's dimension sets as units people read: "[0 2 -2 0 0 0 0]" (the exponents of kg, m, s,
 // K, mol, A, cd, OpenFOAM's dimensionSet) is "m^2 s^-2"; a dimensionless field is "1" (the SI
-// convention). For the legend and JSON of a render, through the .tsfsl metadata.
+// convention). The OpenFOAM reader sets Field::units with it; a render's legend shows them.
 #pragma once
-
-#include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <string>
 #include <string_view>
@@ -14,8 +12,5 @@ namespace tsfsl {
 // bracket of unit names ("[m^2 s^-2]", OpenFOAM's other spelling) is given back as written.
 // "" for anything else.
 std::string foamDimensionsUnits(std::string_view dimensions);
-
-// The units of a field read from OpenFOAM (its `dimensions` entry), "" when unknown.
-std::string fieldUnits(const Field& field);
 
 } // namespace tsfsl

@@ -66,6 +66,9 @@ struct Field {
     FieldCentring centring = FieldCentring::Cell;
     int components = 1;
     std::vector<double> values; // size = components * (nCells or nPoints)
+    // Units for people, "" where the source does not say: "m^2 s^-2", "1" for dimensionless
+    // (OpenFOAM: from the field's dimensions, FoamDimensions.hpp).
+    std::string units{};
     // OpenFOAM: the field file's top-level entries in file order (dimensions, boundaryField and
     // any others), with `internalField` as a placeholder of empty value where the values go.
     // Empty for fields from other formats. `foamFormat` is the source file's layout (binary

@@ -55,6 +55,11 @@ tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::convert
 tsfsl_add_test(test_foam_dimensions test_foam_dimensions.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_openfoam_bad_input test_openfoam_bad_input.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_fluent_reader test_fluent_reader.cpp LIBS tsfsl::converters)
+# the importers' shared internals (converters/src): lexing and byte order
+tsfsl_add_test(test_text_scanner test_text_scanner.cpp LIBS tsfsl::converters FastFloat::fast_float)
+tsfsl_add_test(test_byte_order test_byte_order.cpp)
+target_include_directories(test_text_scanner PRIVATE ${PROJECT_SOURCE_DIR}/converters/src)
+target_include_directories(test_byte_order PRIVATE ${PROJECT_SOURCE_DIR}/converters/src)
 # (writes its inputs with VTK itself, in every flavour VTK's writers have)
 set(vtk_test_modules VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
 tsfsl_add_test(test_vtk_reader test_vtk_reader.cpp LIBS tsfsl::converters ${vtk_test_modules})

@@ -28,8 +28,10 @@
 // else big-endian (UG_IO writes 23 or 10 on big-endian machines).
 #include "tsfsl/io/FluentReader.hpp"
 
+#include "ByteOrder.hpp"
 #include "FileBuffer.hpp"
-#include "FoamTokenizer.hpp" // detail::scanSimpleDouble: the exact fast path for plain numbers
+#include "NumberText.hpp"
+#include "TextScanner.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -41,7 +43,6 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
-#include <fast_float/fast_float.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 #include <optional>
@@ -55,13 +56,20 @@
 namespace tsfsl {
 
 namespace fs = std::filesystem;
+using detail::CharClass;
+using detail::charClass;
 using detail::FileBuffer;
+using detail::hexDigit;
+using detail::isIn;
+using detail::kBlank;
+using detail::loadFloat;
+using detail::loadInt;
+using detail::scanUnsigned;
+using detail::skipBlanks;
 
 namespace {
 
-std::string str(std::int64_t v) {
-    return std::to_string(v);
-}
+using detail::str;
 
 // A Fluent index as the file spells it (hex) and as people count (decimal): "0x1f4 (500)".
 std::string idx(std::int64_t v) {
@@ -73,103 +81,22 @@ std::string idx(std::int64_t v) {
 
 // --- characters -------------------------------------------------------------------------------
 
-constexpr std::array<bool, 256> makeSpaceTable() {
-    std::array<bool, 256> t{};
-    for (char c : std::string_view(" \t\n\r\f\v"))
-        t[static_cast<unsigned char>(c)] = true;
-    return t;
-}
-constexpr std::array<bool, 256> makeDelimTable() {
-    std::array<bool, 256> t = makeSpaceTable();
-    t['('] = t[')'] = true;
-    return t;
-}
-constexpr std::array<std::int8_t, 256> makeHexTable() {
-    std::array<std::int8_t, 256> t{};
-    t.fill(-1);
-    for (int i = 0; i < 10; ++i)
-        t[static_cast<unsigned char>('0' + i)] = static_cast<std::int8_t>(i);
-    for (int i = 0; i < 6; ++i) {
-        t[static_cast<unsigned char>('a' + i)] = static_cast<std::int8_t>(10 + i);
-        t[static_cast<unsigned char>('A' + i)] = static_cast<std::int8_t>(10 + i);
-    }
-    return t;
-}
-constexpr std::array<bool, 256> kSpace = makeSpaceTable();
-constexpr std::array<bool, 256> kDelim = makeDelimTable();
-constexpr std::array<std::int8_t, 256> kHex = makeHexTable();
+// What ends a number or word in Fluent's S-expressions; a decimal (a section index, a zone id)
+// may also run into a string, as in (1"header").
+constexpr CharClass kDelim = charClass("()", kBlank);
+constexpr CharClass kDecimalEnd = charClass("\"", kDelim);
 
-inline bool isSpace(char c) {
-    return kSpace[static_cast<unsigned char>(c)];
-}
 inline bool isDelim(char c) {
-    return kDelim[static_cast<unsigned char>(c)];
+    return isIn(kDelim, c);
 }
-inline const char* skipWs(const char* p, const char* e) {
-    while (p != e && isSpace(*p))
-        ++p;
-    return p;
-}
-
-// A hexadecimal number of 1..16 digits ending at a delimiter or `e`; nullptr otherwise.
 inline const char* scanHex(const char* p, const char* e, std::uint64_t& v) {
-    const char* s = p;
-    std::uint64_t acc = 0;
-    while (p != e) {
-        const int d = kHex[static_cast<unsigned char>(*p)];
-        if (d < 0) break;
-        acc = acc * 16 + static_cast<unsigned>(d);
-        ++p;
-    }
-    if (p == s || p - s > 16 || (p != e && !isDelim(*p))) return nullptr;
-    v = acc;
-    return p;
+    return detail::scanHex(p, e, v, kDelim);
 }
-
-// A decimal number of 1..18 digits ending at a delimiter, '"' or `e`; nullptr otherwise.
 inline const char* scanDecimal(const char* p, const char* e, std::uint64_t& v) {
-    const char* s = p;
-    std::uint64_t acc = 0;
-    while (p != e && static_cast<unsigned>(*p - '0') < 10u) {
-        acc = acc * 10 + static_cast<unsigned>(*p - '0');
-        ++p;
-    }
-    if (p == s || p - s > 18 || (p != e && !isDelim(*p) && *p != '"')) return nullptr;
-    v = acc;
-    return p;
+    return scanUnsigned(p, e, v, kDecimalEnd);
 }
-
-// A floating-point number ending at a delimiter; nullptr otherwise.
 inline const char* scanDouble(const char* p, const char* e, double& v) {
-    if (const char* q = detail::scanSimpleDouble(p, e, v)) [[likely]]
-        return q;
-    if (p == e) return nullptr;
-    const char* s = p != e && *p == '+' ? p + 1 : p; // fast_float rejects a leading '+'
-    const auto r = fast_float::from_chars(s, e, v);
-    if (r.ec != std::errc() || (r.ptr != e && !isDelim(*r.ptr))) return nullptr;
-    return r.ptr;
-}
-
-// --- binary values ----------------------------------------------------------------------------
-
-template <class T> inline T loadRaw(const char* p, bool swap) {
-    T v;
-    if constexpr (sizeof(T) == 4) {
-        std::uint32_t u;
-        std::memcpy(&u, p, 4);
-        if (swap) u = __builtin_bswap32(u);
-        std::memcpy(&v, &u, 4);
-    } else {
-        std::uint64_t u;
-        std::memcpy(&u, p, 8);
-        if (swap) u = __builtin_bswap64(u);
-        std::memcpy(&v, &u, 8);
-    }
-    return v;
-}
-
-inline std::int64_t loadInt(const char* p, int width, bool swap) {
-    return width == 4 ? loadRaw<std::int32_t>(p, swap) : loadRaw<std::int64_t>(p, swap);
+    return detail::scanDouble(p, e, v, kDelim);
 }
 
 constexpr std::string_view kBinaryEnd = "End of Binary Section";
@@ -177,17 +104,17 @@ constexpr std::string_view kBinaryEnd = "End of Binary Section";
 // The trailer of a binary section at p: [blanks] ')' [blanks] "End of Binary Section" [blanks]
 // index [blanks] ')'. Returns the position after the final ')', or nullptr.
 const char* binaryTrailer(const char* p, const char* e, int index) {
-    p = skipWs(p, e);
+    p = skipBlanks(p, e);
     if (p == e || *p != ')') return nullptr;
-    p = skipWs(p + 1, e);
+    p = skipBlanks(p + 1, e);
     if (static_cast<std::size_t>(e - p) < kBinaryEnd.size() ||
         std::string_view(p, kBinaryEnd.size()) != kBinaryEnd)
         return nullptr;
-    p = skipWs(p + kBinaryEnd.size(), e);
+    p = skipBlanks(p + kBinaryEnd.size(), e);
     std::uint64_t v = 0;
     const char* q = scanDecimal(p, e, v);
     if (!q || v != static_cast<std::uint64_t>(index)) return nullptr;
-    p = skipWs(q, e);
+    p = skipBlanks(q, e);
     if (p == e || *p != ')') return nullptr;
     return p + 1;
 }
@@ -254,11 +181,11 @@ std::string sectionName(const Src& s, const Section& sec) {
 
 // Reads a hex number after blanks; on failure explains what was expected.
 std::uint64_t readHex(const Src& s, const char*& p, const std::string& what) {
-    p = skipWs(p, s.e);
+    p = skipBlanks(p, s.e);
     std::uint64_t v = 0;
     const char* q = scanHex(p, s.e, v);
     if (!q) {
-        if (p != s.e && kHex[static_cast<unsigned char>(*p)] >= 0)
+        if (p != s.e && hexDigit(*p) >= 0)
             s.fail(p, "bad hexadecimal number " + s.describe(p) + " where " + what +
                           " was expected (Fluent writes indices and counts in hex)");
         s.fail(p, "expected " + what + " (a hexadecimal number), found " + s.describe(p));
@@ -268,7 +195,7 @@ std::uint64_t readHex(const Src& s, const char*& p, const std::string& what) {
 }
 
 std::uint64_t readDecimal(const Src& s, const char*& p, const std::string& what) {
-    p = skipWs(p, s.e);
+    p = skipBlanks(p, s.e);
     std::uint64_t v = 0;
     const char* q = scanDecimal(p, s.e, v);
     if (!q) s.fail(p, "expected " + what + " (a decimal number), found " + s.describe(p));
@@ -280,7 +207,7 @@ std::uint64_t readDecimal(const Src& s, const char*& p, const std::string& what)
 // what c does, in `sec` if given.
 void expectChar(const Src& s, const char*& p, char c, std::string_view what,
                 const Section* sec = nullptr) {
-    p = skipWs(p, s.e);
+    p = skipBlanks(p, s.e);
     if (p == s.e || *p != c) [[unlikely]]
         s.fail(p, "expected " + std::string(what) +
                       (sec ? " of the " + sectionName(s, *sec) : std::string()) + ", found " +
@@ -290,7 +217,7 @@ void expectChar(const Src& s, const char*& p, char c, std::string_view what,
 
 // A "..." string at p (after blanks), backslash escapes kept as written.
 std::string_view readString(const Src& s, const char*& p) {
-    p = skipWs(p, s.e);
+    p = skipBlanks(p, s.e);
     const char* start = p;
     if (p == s.e || *p != '"') s.fail(p, "expected a string in quotes, found " + s.describe(p));
     ++p;
@@ -338,11 +265,11 @@ const char* skipBinarySection(const Src& s, const char* p, const Section& sec) {
     if (!m)
         s.fail(sec.at, "binary " + sectionName(s, sec) + " has no '" + std::string(kBinaryEnd) +
                            " " + str(sec.index) + ")' before the end of the file");
-    const char* q = skipWs(m + kBinaryEnd.size(), s.e);
+    const char* q = skipBlanks(m + kBinaryEnd.size(), s.e);
     std::uint64_t v = 0;
     const char* r = scanDecimal(q, s.e, v);
     if (!r) s.failByte(q, "expected the section index after '" + std::string(kBinaryEnd) + "'");
-    r = skipWs(r, s.e);
+    r = skipBlanks(r, s.e);
     if (r == s.e || *r != ')')
         s.failByte(r, "expected ')' after '" + std::string(kBinaryEnd) + " " + str(v) + "'");
     return r + 1;
@@ -459,7 +386,7 @@ std::string faceName(const FaceCtx& c, std::int64_t i) {
 [[noreturn]] void faceNumberFail(const FaceCtx& c, const char* p, std::int64_t i,
                                  const std::string& item) {
     const Src& s = *c.s;
-    if (p < s.e && kHex[static_cast<unsigned char>(*p)] >= 0)
+    if (p < s.e && hexDigit(*p) >= 0)
         s.fail(p, "bad hexadecimal number " + s.describe(p) + " for " + item + " of " +
                       faceName(c, i));
     if (p >= s.e)
@@ -489,14 +416,14 @@ StretchEnd parseFaceRecords(const FaceCtx& c, const char* p, const char* stop,
     const char* e = s.e;
     std::int64_t i = 0;
     auto hex = [&](const char*& q, std::uint64_t& v, const char* item) {
-        q = skipWs(q, e);
+        q = skipBlanks(q, e);
         const char* r = scanHex(q, e, v);
         if (!r) [[unlikely]]
             faceNumberFail(c, q, i, item);
         q = r;
     };
     for (;;) {
-        const char* q = skipWs(p, e);
+        const char* q = skipBlanks(p, e);
         if (q >= stop) return {p, false};
         if (*q == ')') return {q, true};
         if (i == maxRecords) [[unlikely]]
@@ -565,7 +492,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
         std::uint64_t n = static_cast<std::uint64_t>(c.fixedN);
         if (n == 0) {
             need(1, i);
-            const std::int64_t v = loadInt(p, width, swap);
+            const std::int64_t v = loadInt(p, w, swap);
             if (c.dim == 2 ? v != 2
                            : (v < 3 || static_cast<std::uint64_t>(v) >
                                            static_cast<std::uint64_t>(e - p) / w))
@@ -577,7 +504,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
         }
         need(n + 2, i);
         for (std::uint64_t j = 0; j < n; ++j, p += w) {
-            const std::int64_t v = loadInt(p, width, swap);
+            const std::int64_t v = loadInt(p, w, swap);
             if (v < 1 || static_cast<std::uint64_t>(v) > c.nodeLimit) [[unlikely]]
                 s.failByte(p, faceName(c, i) + " names node " + str(v) +
                                   ", out of range: expected 1 to " +
@@ -586,7 +513,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
                 out.maxNode = static_cast<std::uint64_t>(v), out.maxNodeAt = p;
             out.verts.push_back(static_cast<Label>(v - 1));
         }
-        const std::int64_t a = loadInt(p, width, swap), b = loadInt(p + w, width, swap);
+        const std::int64_t a = loadInt(p, w, swap), b = loadInt(p + w, w, swap);
         for (int k = 0; k < 2; ++k) {
             const std::int64_t v = k == 0 ? a : b;
             if (v < 0 || static_cast<std::uint64_t>(v) > c.cellLimit) [[unlikely]]
@@ -661,7 +588,7 @@ const char* parseInWaves(const char* p, const char* e, std::size_t chunk, std::v
         });
         for (std::size_t c = 0; c < k; ++c) {
             if (!ends[c].at) return nullptr;
-            if (!ends[c].closed && ends[c].at > skipWs(cuts[c + 1], e)) return nullptr;
+            if (!ends[c].closed && ends[c].at > skipBlanks(cuts[c + 1], e)) return nullptr;
             if (!take(pool[c])) return nullptr;
             if (ends[c].closed) return ends[c].at;
         }
@@ -736,13 +663,13 @@ private:
 
 Reader::Header Reader::readHeader(const char*& p, const Section& sec, const char* layout) {
     Header h;
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the header " + std::string(layout) + " of the " +
                        sectionName(s_, sec) + ", found " + s_.describe(p));
     ++p;
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p != s_.e && *p == ')') {
             ++p;
             return h;
@@ -765,7 +692,7 @@ const char* Reader::endBinary(const char* p, const Section& sec, std::size_t exp
     std::string found;
     if (m) {
         const char* close = m;
-        while (close > dataAt && isSpace(close[-1]))
+        while (close > dataAt && isIn(kBlank, close[-1]))
             --close;
         if (close > dataAt && close[-1] == ')') --close;
         found = "; the section's data run " + str(close - dataAt) + " bytes up to its '" +
@@ -782,7 +709,7 @@ const char* Reader::endBinary(const char* p, const Section& sec, std::size_t exp
 void Reader::parse(FileBuffer& buf) {
     const char* p = s_.b;
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p == s_.e) break;
         if (*p != '(')
             s_.fail(p, "expected '(' starting a section, found " + s_.describe(p) +
@@ -795,7 +722,7 @@ void Reader::parse(FileBuffer& buf) {
 void Reader::section(const char*& p) {
     Section sec{0, p};
     ++p;
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     std::uint64_t index = 0;
     const char* q = scanDecimal(p, s_.e, index);
     if (!q || index > 99999)
@@ -805,7 +732,7 @@ void Reader::section(const char*& p) {
     sec.index = static_cast<int>(index);
     switch (sec.index) {
     case 1: { // header
-        const char* at = skipWs(p, s_.e);
+        const char* at = skipBlanks(p, s_.e);
         if (at != s_.e && *at == '"') {
             const std::string_view h = readString(s_, p);
             if (header.empty()) header = std::string(h);
@@ -855,7 +782,7 @@ void Reader::section(const char*& p) {
 void Reader::skipEmpty(const char*& p, const Section& sec) {
     if (sec.index >= 2000) {
         markBinary(p);
-        const char* q = skipWs(p, s_.e);
+        const char* q = skipBlanks(p, s_.e);
         // A binary section without data may end with its header: "(2013 (5 1 0 3 0))".
         p = (q != s_.e && *q == ')') ? q + 1 : skipBinarySection(s_, p, sec);
         return;
@@ -873,7 +800,7 @@ void Reader::setDimension(int d, const char* at) {
 }
 
 void Reader::dimensionSection(const char*& p, const Section& sec) {
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     const char* at = p;
     const std::uint64_t d = readDecimal(s_, p, "the dimension (2 or 3)");
     if (d != 2 && d != 3)
@@ -888,11 +815,11 @@ void Reader::dimensionSection(const char*& p, const Section& sec) {
 
 void Reader::machineSection(const char*& p, const Section& sec) {
     // (4 (byte-order ...)): 60 is little-endian.
-    const char* q = skipWs(p, s_.e);
+    const char* q = skipBlanks(p, s_.e);
     if (q != s_.e && *q == '(') {
         ++q;
         std::uint64_t order = 0;
-        if (const char* r = scanDecimal(skipWs(q, s_.e), s_.e, order)) {
+        if (const char* r = scanDecimal(skipBlanks(q, s_.e), s_.e, order)) {
             swap_ = order != 60;
             p = r;
             p = skipBalanced(s_, p, 2, sec);
@@ -965,7 +892,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
         s_.fail(sec.at, "the node " + sectionName(s_, sec) + " ends at node " + idx(last) +
                             ", more nodes than the file's " + str(s_.e - s_.b) + " bytes can hold");
     nodeRanges_.push_back({first, last, sec.at});
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the data of the node " + sectionName(s_, sec) +
                        ", found " + s_.describe(p));
@@ -997,8 +924,8 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
                 const char* q = data + i * ndz * static_cast<std::size_t>(width);
                 double c[3] = {0, 0, 0};
                 for (std::size_t k = 0; k < ndz; ++k)
-                    c[k] = width == 4 ? static_cast<double>(loadRaw<float>(q + 4 * k, swap))
-                                      : loadRaw<double>(q + 8 * k, swap);
+                    c[k] = loadFloat(q + k * static_cast<std::size_t>(width),
+                                     static_cast<std::size_t>(width), swap);
                 out[i] = Vec3{c[0], c[1], c[2]};
             }
         };
@@ -1018,7 +945,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
     auto readNodes = [&](const char* q, const char* stop, std::vector<Vec3>& out,
                          std::size_t maxNodes, bool exact) -> StretchEnd {
         for (;;) {
-            const char* r0 = skipWs(q, e);
+            const char* r0 = skipBlanks(q, e);
             if (r0 >= stop) return {q, false};
             if (*r0 == ')') return {r0, true};
             q = r0;
@@ -1028,7 +955,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
                                "): expected ')', found " + s_.describe(q));
             double c[3] = {0, 0, 0};
             for (std::size_t k = 0; k < ndz; ++k) {
-                q = skipWs(q, e);
+                q = skipBlanks(q, e);
                 const char* r = scanDouble(q, e, c[k]);
                 if (!r) [[unlikely]] {
                     const std::string node =
@@ -1083,7 +1010,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
         all.reserve(std::min(n, static_cast<std::size_t>(e - p) / 4));
         const StretchEnd r = readNodes(p, e, all, n, true);
         if (all.size() < n) {
-            const char* q = skipWs(r.at, e);
+            const char* q = skipBlanks(r.at, e);
             s_.fail(q, "the node " + sectionName(s_, sec) + " ends after " +
                            str(static_cast<std::int64_t>(all.size())) + " nodes (found " +
                            s_.describe(q) + "); its header gives " + str(count) + " (nodes " +
@@ -1160,7 +1087,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
     if (h.n == 5 && h.v[4] > 7)
         s_.fail(sec.at, "cell element type " + str(static_cast<std::int64_t>(h.v[4])) +
                             " is unknown; expected 0 (mixed) or 1 to 7");
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (bin) {
         // Body: ( [count types if mixed] ) End of Binary Section NNNN) -- the parentheses may
         // be missing when there is no data.
@@ -1183,7 +1110,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
                 if (const char* q = binaryTrailer(data + bytes, s_.e, sec.index)) {
                     for (std::int64_t i = 0; i < count; ++i) {
                         const char* at = data + i * width;
-                        const std::int64_t t = loadInt(at, width, swap_);
+                        const std::int64_t t = loadInt(at, static_cast<std::size_t>(width), swap_);
                         if (t < 1 || t > 7)
                             s_.failByte(at, "cell " + idx(first + i) + " has element type " +
                                                 str(t) + "; expected 1 to 7");
@@ -1206,7 +1133,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
             s_.fail(p, "expected '(' or '" + want + "' in the cell " + sectionName(s_, sec) +
                            ", found " + s_.describe(p));
         std::uint64_t v = 0;
-        const char* q = scanDecimal(skipWs(p + want.size(), s_.e), s_.e, v);
+        const char* q = scanDecimal(skipBlanks(p + want.size(), s_.e), s_.e, v);
         if (!q || v != static_cast<std::uint64_t>(sec.index))
             s_.fail(p, "expected '" + want + " " + str(sec.index) + ")'");
         p = q;
@@ -1218,7 +1145,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
         if (mixed) {
             // One element type per cell, 1 to 7.
             for (std::int64_t i = 0; i < count; ++i) {
-                p = skipWs(p, s_.e);
+                p = skipBlanks(p, s_.e);
                 const char* at = p;
                 std::uint64_t t = 0;
                 const char* q = scanHex(p, s_.e, t);
@@ -1242,7 +1169,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
     }
     // foamMeshToFluent writes an empty list after the cell types: "(12 (...)( types )())".
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p == s_.e || *p != '(') break;
         p = skipBalanced(s_, p + 1, 1, sec);
     }
@@ -1328,7 +1255,7 @@ void Reader::faceSection(const char*& p, const Section& sec) {
     ctx.firstIndex = first;
     ctx.exactIndex = true;
 
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the data of the face " + sectionName(s_, sec) +
                        ", found " + s_.describe(p));
@@ -1432,7 +1359,7 @@ void Reader::faceSection(const char*& p, const Section& sec) {
         const StretchEnd r = parseFaceRecords(ctx, p, s_.e, count, chunk);
         const auto got = static_cast<std::int64_t>(chunk.sizes.size());
         if (got < count) {
-            const char* q = skipWs(r.at, s_.e);
+            const char* q = skipBlanks(r.at, s_.e);
             s_.fail(q, "the face " + sectionName(s_, sec) + " ends after " + str(got) +
                            " faces (found " + s_.describe(q) + "); its header gives " + str(count) +
                            " (faces " + idx(first) + " to " + idx(last) + ")");
@@ -1449,11 +1376,11 @@ void Reader::faceSection(const char*& p, const Section& sec) {
 void Reader::zoneSection(const char*& p, const Section& sec) {
     // (39 (id type name ...) (...)) or (45 (id type name)()): the id is decimal.
     expectChar(s_, p, '(', "'(' opening (zone-id zone-type zone-name)", &sec);
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     const char* at = p;
     const std::uint64_t id = readDecimal(s_, p, "the zone id");
     auto word = [&](const char* what) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p != s_.e && *p == '"') return std::string(readString(s_, p));
         const char* b = p;
         while (p != s_.e && !isDelim(*p))
@@ -1831,7 +1758,7 @@ PolyMesh Reader::build() {
 bool looksFluent(std::string_view head) {
     std::size_t i = 0;
     if (head.substr(0, 3) == "\xEF\xBB\xBF") i = 3;
-    while (i < head.size() && isSpace(head[i]))
+    while (i < head.size() && isIn(kBlank, head[i]))
         ++i;
     if (i >= head.size() || head[i] != '(') return false;
     ++i;
@@ -1841,7 +1768,7 @@ bool looksFluent(std::string_view head) {
     while (i < head.size() && static_cast<unsigned>(head[i] - '0') < 10u)
         ++i;
     if (i == d || i - d > 5 || i >= head.size()) return false;
-    return isSpace(head[i]) || head[i] == '(' || head[i] == '"';
+    return isIn(kBlank, head[i]) || head[i] == '(' || head[i] == '"';
 }
 
 } // namespace

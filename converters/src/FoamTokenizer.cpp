@@ -1,7 +1,8 @@
 #include "FoamTokenizer.hpp"
 
+#include "ByteOrder.hpp"
+
 #include <algorithm>
-#include <bit>
 #include <charconv>
 #include <vector>
 
@@ -63,7 +64,7 @@ void parseArch(FoamHeader& h, const FoamTokenizer& tok, std::size_t archPos) {
                                   std::string(part) + "' (expected LSB|MSB, label=N, scalar=N)");
         }
     }
-    h.swapBytes = msb != (std::endian::native == std::endian::big);
+    h.swapBytes = msb != kBigEndianHost;
 }
 
 } // namespace
@@ -105,17 +106,17 @@ std::string FoamTokenizer::describeAt(std::size_t offset) const {
         return out;
     }
     const char* e = s;
-    if (kDelim[c] && c != '"') {
+    if (kFoamDelim[c] && c != '"') {
         e = s + 1;
     } else {
-        while (e != end_ && e - s < 32 && !kDelim[static_cast<unsigned char>(*e)] &&
+        while (e != end_ && e - s < 32 && !isIn(kFoamDelim, *e) &&
                static_cast<unsigned char>(*e) >= 0x20 && static_cast<unsigned char>(*e) < 0x7f)
             ++e;
         if (e == s) e = s + 1;
     }
     std::string out = "'";
     out.append(s, e);
-    if (e != end_ && e - s == 32 && !kDelim[static_cast<unsigned char>(*e)]) out += "...";
+    if (e != end_ && e - s == 32 && !isIn(kFoamDelim, *e)) out += "...";
     out += "'";
     return out;
 }
@@ -302,9 +303,8 @@ void FoamTokenizer::checkArchMismatch(std::size_t open, std::uint64_t n, std::si
     const char* data = begin_ + open + 1;
     if (data[altBytes] != ')') return;
     // Raw data may hold a ')' byte by chance; a real end is followed by text.
-    const bool endsThere = altBytes + 1 == left ||
-                           kSpace[static_cast<unsigned char>(data[altBytes + 1])] ||
-                           data[altBytes + 1] == ';';
+    const bool endsThere =
+        altBytes + 1 == left || isIn(kBlank, data[altBytes + 1]) || data[altBytes + 1] == ';';
     if (!endsThere) return;
     fail(open, "binary list of " + std::to_string(n) + " " + std::string(noun) +
                    ": the header's arch says " + std::string(archWhat) + " (" +

@@ -1,8 +1,8 @@
 // FoamTokenizer: a cursor over an OpenFOAM file held in memory (see FileBuffer).
 //
 // It reads the `FoamFile` header dictionary and then hands out tokens on demand: numbers (labels
-// via a hand-rolled integer scanner, scalars via fast_float), words, strings, punctuation and raw
-// binary list blocks `N(<bytes>)`. Whitespace and C/C++ comments are skipped between tokens.
+// via a hand-rolled integer scanner, scalars via TextScanner.hpp), words, strings, punctuation and
+// raw binary list blocks `N(<bytes>)`. Whitespace and C/C++ comments are skipped between tokens.
 //
 // The hot paths (`tryLabel`, `tryScalar`, `skipSpace`) are inline and allocate nothing; messages
 // are only built when something is wrong. Positions are kept as byte offsets; an error converts
@@ -10,12 +10,11 @@
 // itself (after the header of a binary file, where raw bytes make line numbers meaningless).
 #pragma once
 
+#include "TextScanner.hpp"
 #include "tsfsl/io/ImportError.hpp"
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <fast_float/fast_float.h>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -40,96 +39,8 @@ struct FoamHeader {
     }
 };
 
-constexpr std::array<bool, 256> makeFoamSpaceTable() {
-    std::array<bool, 256> t{};
-    t[' '] = t['\t'] = t['\n'] = t['\r'] = t['\f'] = t['\v'] = true;
-    return t;
-}
-// Characters that end a number token.
-constexpr std::array<bool, 256> makeFoamDelimTable() {
-    std::array<bool, 256> t = makeFoamSpaceTable();
-    for (char c : std::string_view("(){}[];,\"/"))
-        t[static_cast<unsigned char>(c)] = true;
-    return t;
-}
-inline constexpr std::array<bool, 256> kFoamSpace = makeFoamSpaceTable();
-inline constexpr std::array<bool, 256> kFoamDelim = makeFoamDelimTable();
-
-// --- raw fast paths --------------------------------------------------------------------------
-// The bulk of a mesh file is plain numbers separated by plain whitespace. These scanners handle
-// exactly that on raw pointers and return nullptr on anything else (a comment, a sign where none
-// is expected, too many digits, the end of the data); callers then re-read the item with the
-// tokenizer, which handles every form and words the errors. So they only ever accept a subset
-// of what the tokenizer accepts, with the same result.
-
-inline const char* skipBlanks(const char* p, const char* e) {
-    while (p != e && kFoamSpace[static_cast<unsigned char>(*p)])
-        ++p;
-    return p;
-}
-
-// An unsigned decimal of 1..18 digits followed by a delimiter (or the end).
-inline const char* scanUnsigned(const char* p, const char* e, std::uint64_t& v) {
-    const char* s = p;
-    std::uint64_t acc = 0;
-    while (p != e && static_cast<unsigned>(*p - '0') < 10u) {
-        acc = acc * 10 + static_cast<unsigned>(*p - '0');
-        ++p;
-    }
-    if (p == s || p - s > 18 || (p != e && !kFoamDelim[static_cast<unsigned char>(*p)]))
-        return nullptr;
-    v = acc;
-    return p;
-}
-
-// "[-]digits[.digits][e[+-]digits]" with at most 19 digits whose value Clinger's fast path gives
-// exactly (mantissa <= 2^53, |power of ten| <= 22): the decimal is converted with one correctly
-// rounded IEEE multiplication or division, so the result is the correctly rounded double, as
-// fast_float's (which this skips for its generality). Assumes round-to-nearest, the default.
-inline const char* scanSimpleDouble(const char* p, const char* e, double& out) {
-    static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    const bool neg = p != e && *p == '-';
-    if (neg) ++p;
-    std::uint64_t m = 0;
-    int digits = 0, exp10 = 0;
-    while (p != e && static_cast<unsigned>(*p - '0') < 10u) {
-        m = m * 10 + static_cast<unsigned>(*p - '0');
-        ++p, ++digits;
-    }
-    if (p != e && *p == '.') {
-        ++p;
-        const char* f = p;
-        while (p != e && static_cast<unsigned>(*p - '0') < 10u) {
-            m = m * 10 + static_cast<unsigned>(*p - '0');
-            ++p;
-        }
-        exp10 = -static_cast<int>(p - f);
-        digits += static_cast<int>(p - f);
-    }
-    if (digits == 0 || digits > 19) return nullptr; // beyond 19 digits m may have wrapped
-    if (p != e && (*p == 'e' || *p == 'E')) {
-        ++p;
-        const bool eneg = p != e && *p == '-';
-        if (p != e && (*p == '-' || *p == '+')) ++p;
-        const char* s = p;
-        int ev = 0;
-        while (p != e && static_cast<unsigned>(*p - '0') < 10u && p - s < 4) {
-            ev = ev * 10 + (*p - '0');
-            ++p;
-        }
-        if (p == s) return nullptr;
-        exp10 += eneg ? -ev : ev;
-    }
-    if ((p != e && !kFoamDelim[static_cast<unsigned char>(*p)]) || m > (std::uint64_t{1} << 53) ||
-        exp10 < -22 || exp10 > 22)
-        return nullptr;
-    double v = static_cast<double>(m);
-    v = exp10 < 0 ? v / kPow10[-exp10] : v * kPow10[exp10];
-    out = neg ? -v : v;
-    return p;
-}
+// Characters that end a number token in OpenFOAM's syntax.
+inline constexpr CharClass kFoamDelim = charClass("(){}[];,\"/", kBlank);
 
 class FoamTokenizer {
 public:
@@ -145,7 +56,7 @@ public:
     [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(end_ - begin_); }
     [[nodiscard]] std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
     [[nodiscard]] bool binaryPositions() const { return binaryPositions_; }
-    // The raw cursor, for the fast paths above; setCursor() must stay within the data.
+    // The raw cursor, for the fast paths of TextScanner.hpp; setCursor() must stay within the data.
     [[nodiscard]] const char* cursor() const { return p_; }
     [[nodiscard]] const char* dataEnd() const { return end_; }
     void setCursor(const char* p) { p_ = p; }
@@ -153,8 +64,7 @@ public:
     // Skips whitespace and comments. An unterminated block comment is an error.
     void skipSpace() {
         for (;;) {
-            while (p_ != end_ && kSpace[static_cast<unsigned char>(*p_)])
-                ++p_;
+            p_ = skipBlanks(p_, end_);
             if (p_ == end_ || *p_ != '/' || p_ + 1 == end_ || (p_[1] != '/' && p_[1] != '*'))
                 return;
             skipComment();
@@ -213,15 +123,9 @@ public:
     // Reads a floating-point token (also "nan", "inf"). Returns false if there is none.
     bool tryScalar(double& value) {
         skipSpace();
-        const char* s = p_;
-        if (s != end_ && *s == '+') ++s; // fast_float, like strtod in C++17 mode, rejects '+'
-        const auto r = fast_float::from_chars(s, end_, value);
-        if (r.ec != std::errc() || !endsToken(r.ptr)) {
-            // Out-of-range magnitudes (1e999) are reported by fast_float as errors; OpenFOAM
-            // would reject them too.
-            return false;
-        }
-        p_ = r.ptr;
+        const char* r = scanDouble(p_, end_, value, kFoamDelim);
+        if (!r) return false;
+        p_ = r;
         return true;
     }
 
@@ -303,14 +207,9 @@ public:
     [[nodiscard]] std::int64_t lineAt(std::size_t offset) const;
 
 private:
-    static constexpr const std::array<bool, 256>& kSpace = kFoamSpace;
-    static constexpr const std::array<bool, 256>& kDelim = kFoamDelim;
-
     // A number must be followed by a delimiter, so that "12abc" or "1.5" (as a label) is not
     // silently split into two tokens.
-    [[nodiscard]] bool endsToken(const char* s) const {
-        return s == end_ || kDelim[static_cast<unsigned char>(*s)];
-    }
+    [[nodiscard]] bool endsToken(const char* s) const { return endsNumber(s, end_, kFoamDelim); }
     static std::uint64_t accumulateWide(std::uint64_t acc, char digit) {
         const auto d = static_cast<std::uint64_t>(digit - '0');
         if (acc > (UINT64_MAX - d) / 10) return UINT64_MAX;

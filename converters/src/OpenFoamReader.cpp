@@ -6,8 +6,10 @@
 // its labels as it goes, and finally the fields of the chosen time directory (one task each).
 #include "tsfsl/io/OpenFoamReader.hpp"
 
+#include "ByteOrder.hpp"
 #include "FileBuffer.hpp"
 #include "FoamTokenizer.hpp"
+#include "NumberText.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
 
@@ -32,14 +34,15 @@ namespace fs = std::filesystem;
 using detail::FileBuffer;
 using detail::FoamHeader;
 using detail::FoamTokenizer;
+using detail::loadFloat;
+using detail::loadInt;
+using detail::loadRaw;
 
 namespace {
 
 constexpr std::size_t kReleaseEvery = 1 << 16; // items between FileBuffer::release() calls
 
-std::string str(std::int64_t v) {
-    return std::to_string(v);
-}
+using detail::str;
 
 // One input file: its bytes, a tokenizer over them and its parsed header.
 struct Source {
@@ -72,32 +75,11 @@ void expectClass(const Source& s, std::initializer_list<std::string_view> classe
 
 // --- binary helpers ---------------------------------------------------------------------------
 
-template <class T> T loadRaw(const char* p, bool swap) {
-    T v;
-    std::memcpy(&v, p, sizeof v);
-    if (swap) {
-        if constexpr (sizeof(T) == 4) {
-            std::uint32_t u;
-            std::memcpy(&u, &v, 4);
-            u = __builtin_bswap32(u);
-            std::memcpy(&v, &u, 4);
-        } else {
-            std::uint64_t u;
-            std::memcpy(&u, &v, 8);
-            u = __builtin_bswap64(u);
-            std::memcpy(&v, &u, 8);
-        }
-    }
-    return v;
-}
-
 std::int64_t loadLabel(const char* p, const FoamHeader& h) {
-    return h.labelBits == 32 ? loadRaw<std::int32_t>(p, h.swapBytes)
-                             : loadRaw<std::int64_t>(p, h.swapBytes);
+    return loadInt(p, h.labelBytes(), h.swapBytes);
 }
 double loadScalar(const char* p, const FoamHeader& h) {
-    return h.scalarBits == 64 ? loadRaw<double>(p, h.swapBytes)
-                              : static_cast<double>(loadRaw<float>(p, h.swapBytes));
+    return loadFloat(p, h.scalarBytes(), h.swapBytes);
 }
 
 // Rounds to the nearest float, as a single-precision build would hold the value. Out of line on
@@ -233,7 +215,7 @@ void readLabels(Source& s, const ListStart& ls, std::string_view noun, std::stri
             // Fast path: a plain non-negative label; anything else goes through the tokenizer.
             const char* p = detail::skipBlanks(tok.cursor(), e);
             std::uint64_t u;
-            if (const char* q = detail::scanUnsigned(p, e, u)) [[likely]] {
+            if (const char* q = detail::scanUnsigned(p, e, u, detail::kFoamDelim)) [[likely]] {
                 check(static_cast<std::int64_t>(u), static_cast<std::int64_t>(i), s.offsetOf(p));
                 out[i] = static_cast<T>(u);
                 tok.setCursor(q);
@@ -274,19 +256,6 @@ void readLabels(Source& s, const ListStart& ls, std::string_view noun, std::stri
         }
         s.buf.release(base + e * lb);
     }
-}
-
-// A plain number at p: the exact fast path, else fast_float; nullptr if neither parses a
-// number ending at a delimiter (the caller then lets the tokenizer handle or report it).
-inline const char* scalarFast(const char* p, const char* e, double& v) {
-    if (const char* q = detail::scanSimpleDouble(p, e, v)) [[likely]]
-        return q;
-    if (p == e || *p == '+') return nullptr;
-    const auto r = fast_float::from_chars(p, e, v);
-    if (r.ec != std::errc() ||
-        (r.ptr != e && !detail::kFoamDelim[static_cast<unsigned char>(*r.ptr)]))
-        return nullptr;
-    return r.ptr;
 }
 
 // Reads `count` vectors (3 scalars in brackets in ASCII) and hands each to store(i, x, y, z).
@@ -334,7 +303,7 @@ void readVectors(Source& s, const ListStart& ls, std::string_view noun, std::str
             double c[3];
             const char* q = p != e && *p == '(' ? p + 1 : nullptr;
             for (int k = 0; k < 3 && q; ++k)
-                q = scalarFast(detail::skipBlanks(q, e), e, c[k]);
+                q = detail::scanDouble(detail::skipBlanks(q, e), e, c[k], detail::kFoamDelim);
             if (q) q = detail::skipBlanks(q, e);
             if (q && q != e && *q == ')') [[likely]] {
                 if (single) {
@@ -388,7 +357,7 @@ void readScalars(Source& s, const ListStart& ls, std::string_view noun, std::str
         for (std::size_t i = 0; i < n; ++i) {
             double v;
             const char* p = detail::skipBlanks(tok.cursor(), e);
-            if (const char* q = scalarFast(p, e, v)) [[likely]] {
+            if (const char* q = detail::scanDouble(p, e, v, detail::kFoamDelim)) [[likely]] {
                 tok.setCursor(q);
             } else {
                 tok.setCursor(p);
@@ -466,14 +435,14 @@ void readFaceList(Source& s, const ListStart& ls, std::int64_t nPoints, Faces& f
             // Fast path: "n(v0 v1 ...)" with plain labels in range, any whitespace between.
             const char* p = detail::skipBlanks(tok.cursor(), e);
             std::uint64_t nv;
-            const char* q = detail::scanUnsigned(p, e, nv);
+            const char* q = detail::scanUnsigned(p, e, nv, detail::kFoamDelim);
             if (q && q != e && *q == '(' && nv <= static_cast<std::uint64_t>(e - q) / 2)
                 [[likely]] {
                 ++q;
                 const std::size_t base = f.vertices.size();
                 for (std::uint64_t j = 0; j < nv && q; ++j) {
                     std::uint64_t v;
-                    q = detail::scanUnsigned(detail::skipBlanks(q, e), e, v);
+                    q = detail::scanUnsigned(detail::skipBlanks(q, e), e, v, detail::kFoamDelim);
                     if (q && v < np)
                         f.vertices.push_back(static_cast<Label>(v));
                     else
@@ -614,7 +583,7 @@ void readFaceCompactList(Source& s, const ListStart& ls, std::int64_t nPoints, F
 std::string entryText(const Source& s, std::size_t from) {
     std::string_view v(s.buf.data() + from, s.tok.pos() - from);
     if (!v.empty() && v.back() == ';') v.remove_suffix(1);
-    while (!v.empty() && detail::kFoamSpace[static_cast<unsigned char>(v.back())])
+    while (!v.empty() && detail::isIn(detail::kBlank, v.back()))
         v.remove_suffix(1);
     return std::string(v);
 }

@@ -15,6 +15,7 @@
 #include "tsfsl/io/VtkReader.hpp"
 
 #include "CoordTable.hpp"
+#include "NumberText.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -83,9 +84,7 @@ double secondsSince(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string str(std::int64_t v) {
-    return std::to_string(v);
-}
+using detail::str;
 
 // --- VTK's messages ---------------------------------------------------------------------------
 

@@ -6,6 +6,7 @@
 // which outlives the write).
 #include "tsfsl/io/VtuWriter.hpp"
 
+#include "NumberText.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 
 #include <algorithm>
@@ -46,9 +47,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string str(std::int64_t v) {
-    return std::to_string(v);
-}
+using detail::str;
 
 [[noreturn]] void inconsistent(const std::string& what) {
     throw std::invalid_argument("writeVtu: inconsistent mesh: " + what);

@@ -6,7 +6,9 @@ add_library(tsfsl_converters
   src/OpenFoamReader.cpp
   src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp
+  src/FluentScanner.cpp
   src/FluentReader.cpp
+  src/Extrude2D.cpp
   src/VtkReader.cpp
   src/VtuWriter.cpp
   src/MeshReader.cpp

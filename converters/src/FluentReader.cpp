@@ -29,9 +29,10 @@
 #include "tsfsl/io/FluentReader.hpp"
 
 #include "ByteOrder.hpp"
+#include "Extrude2D.hpp"
 #include "FileBuffer.hpp"
+#include "FluentScanner.hpp"
 #include "NumberText.hpp"
-#include "TextScanner.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -56,8 +57,6 @@
 namespace tsfsl {
 
 namespace fs = std::filesystem;
-using detail::CharClass;
-using detail::charClass;
 using detail::FileBuffer;
 using detail::hexDigit;
 using detail::isIn;
@@ -69,211 +68,8 @@ using detail::skipBlanks;
 
 namespace {
 
+using namespace detail::fluent;
 using detail::str;
-
-// A Fluent index as the file spells it (hex) and as people count (decimal): "0x1f4 (500)".
-std::string idx(std::int64_t v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "0x%llx (%lld)", static_cast<unsigned long long>(v),
-                  static_cast<long long>(v));
-    return buf;
-}
-
-// --- characters -------------------------------------------------------------------------------
-
-// What ends a number or word in Fluent's S-expressions; a decimal (a section index, a zone id)
-// may also run into a string, as in (1"header").
-constexpr CharClass kDelim = charClass("()", kBlank);
-constexpr CharClass kDecimalEnd = charClass("\"", kDelim);
-
-inline bool isDelim(char c) {
-    return isIn(kDelim, c);
-}
-inline const char* scanHex(const char* p, const char* e, std::uint64_t& v) {
-    return detail::scanHex(p, e, v, kDelim);
-}
-inline const char* scanDecimal(const char* p, const char* e, std::uint64_t& v) {
-    return scanUnsigned(p, e, v, kDecimalEnd);
-}
-inline const char* scanDouble(const char* p, const char* e, double& v) {
-    return detail::scanDouble(p, e, v, kDelim);
-}
-
-constexpr std::string_view kBinaryEnd = "End of Binary Section";
-
-// The trailer of a binary section at p: [blanks] ')' [blanks] "End of Binary Section" [blanks]
-// index [blanks] ')'. Returns the position after the final ')', or nullptr.
-const char* binaryTrailer(const char* p, const char* e, int index) {
-    p = skipBlanks(p, e);
-    if (p == e || *p != ')') return nullptr;
-    p = skipBlanks(p + 1, e);
-    if (static_cast<std::size_t>(e - p) < kBinaryEnd.size() ||
-        std::string_view(p, kBinaryEnd.size()) != kBinaryEnd)
-        return nullptr;
-    p = skipBlanks(p + kBinaryEnd.size(), e);
-    std::uint64_t v = 0;
-    const char* q = scanDecimal(p, e, v);
-    if (!q || v != static_cast<std::uint64_t>(index)) return nullptr;
-    p = skipBlanks(q, e);
-    if (p == e || *p != ')') return nullptr;
-    return p + 1;
-}
-
-const char* findBinaryEnd(const char* p, const char* e) {
-    if (p >= e) return nullptr;
-    const void* r =
-        ::memmem(p, static_cast<std::size_t>(e - p), kBinaryEnd.data(), kBinaryEnd.size());
-    return static_cast<const char*>(r);
-}
-
-// --- the file being read ----------------------------------------------------------------------
-
-struct Src {
-    const char* b = nullptr;
-    const char* e = nullptr;
-    fs::path file;
-    const char* firstBinary = nullptr; // start of the first binary data, if any
-
-    [[nodiscard]] std::int64_t offset(const char* p) const { return p - b; }
-    [[nodiscard]] std::int64_t lineOf(const char* p) const {
-        return 1 + std::count(b, std::min(p, e), '\n');
-    }
-    // Where p is, for people: a line in text, a byte offset after binary data started (lines
-    // mean little there).
-    [[nodiscard]] std::string where(const char* p) const {
-        if (firstBinary && p > firstBinary) return "byte " + str(offset(p));
-        return "line " + str(lineOf(p));
-    }
-    [[noreturn]] void fail(const char* p, const std::string& what) const {
-        if (firstBinary && p > firstBinary) throw ImportError::atByte(file, offset(p), what);
-        throw ImportError::atLine(file, lineOf(p), what);
-    }
-    [[noreturn]] void failByte(const char* p, const std::string& what) const {
-        throw ImportError::atByte(file, offset(p), what);
-    }
-    // What stands at p, for "expected X, found Y".
-    [[nodiscard]] std::string describe(const char* p) const {
-        if (p >= e) return "the end of the file";
-        const auto c = static_cast<unsigned char>(*p);
-        if (c == '(' || c == ')') return std::string("'") + *p + "'";
-        if (c < 0x20 || c >= 0x7f) {
-            char buf[16];
-            std::snprintf(buf, sizeof buf, "byte 0x%02x", c);
-            return buf;
-        }
-        const char* q = p;
-        while (q != e && q - p < 24 && !isDelim(*q) && static_cast<unsigned char>(*q) >= 0x20 &&
-               static_cast<unsigned char>(*q) < 0x7f)
-            ++q;
-        return "'" + std::string(p, q) + "'";
-    }
-};
-
-// The section a parser is in, for messages: "(13 ...) section at line 12".
-struct Section {
-    int index = 0;
-    const char* at = nullptr; // its '('
-};
-
-std::string sectionName(const Src& s, const Section& sec) {
-    return "section (" + str(sec.index) + " ...) starting at " + s.where(sec.at);
-}
-
-// Reads a hex number after blanks; on failure explains what was expected.
-std::uint64_t readHex(const Src& s, const char*& p, const std::string& what) {
-    p = skipBlanks(p, s.e);
-    std::uint64_t v = 0;
-    const char* q = scanHex(p, s.e, v);
-    if (!q) {
-        if (p != s.e && hexDigit(*p) >= 0)
-            s.fail(p, "bad hexadecimal number " + s.describe(p) + " where " + what +
-                          " was expected (Fluent writes indices and counts in hex)");
-        s.fail(p, "expected " + what + " (a hexadecimal number), found " + s.describe(p));
-    }
-    p = q;
-    return v;
-}
-
-std::uint64_t readDecimal(const Src& s, const char*& p, const std::string& what) {
-    p = skipBlanks(p, s.e);
-    std::uint64_t v = 0;
-    const char* q = scanDecimal(p, s.e, v);
-    if (!q) s.fail(p, "expected " + what + " (a decimal number), found " + s.describe(p));
-    p = q;
-    return v;
-}
-
-// Expects c after blanks; the message (built only on failure: finding a line is a scan) names
-// what c does, in `sec` if given.
-void expectChar(const Src& s, const char*& p, char c, std::string_view what,
-                const Section* sec = nullptr) {
-    p = skipBlanks(p, s.e);
-    if (p == s.e || *p != c) [[unlikely]]
-        s.fail(p, "expected " + std::string(what) +
-                      (sec ? " of the " + sectionName(s, *sec) : std::string()) + ", found " +
-                      s.describe(p));
-    ++p;
-}
-
-// A "..." string at p (after blanks), backslash escapes kept as written.
-std::string_view readString(const Src& s, const char*& p) {
-    p = skipBlanks(p, s.e);
-    const char* start = p;
-    if (p == s.e || *p != '"') s.fail(p, "expected a string in quotes, found " + s.describe(p));
-    ++p;
-    while (p != s.e && *p != '"')
-        p += (*p == '\\' && p + 1 != s.e) ? 2 : 1;
-    if (p >= s.e) s.fail(start, "unterminated string: no closing '\"' before the end of the file");
-    ++p;
-    return {start + 1, static_cast<std::size_t>(p - start - 2)};
-}
-
-// Skips to the ')' that closes `depth` open lists, over nested lists and strings (which may hold
-// parentheses) and Scheme character literals such as #\( . Returns the position after it.
-const char* skipBalanced(const Src& s, const char* p, int depth, const Section& sec) {
-    const char* e = s.e;
-    while (p != e) {
-        const char c = *p;
-        if (c == '(') {
-            ++depth, ++p;
-        } else if (c == ')') {
-            ++p;
-            if (--depth == 0) return p;
-        } else if (c == '"') {
-            const char* start = p++;
-            while (p != e && *p != '"')
-                p += (*p == '\\' && p + 1 != e) ? 2 : 1;
-            if (p >= e)
-                s.fail(start, "unterminated string in the " + sectionName(s, sec) +
-                                  ": no closing '\"' before the end of the file");
-            ++p;
-        } else if (c == '#' && p + 1 != e && p[1] == '\\') {
-            p = std::min(p + 3, e);
-        } else {
-            ++p;
-        }
-    }
-    s.fail(sec.at, "the " + sectionName(s, sec) + " is not closed: " + str(depth) +
-                       " ')' missing before the end of the file (unbalanced parentheses or a "
-                       "truncated file)");
-}
-
-// A binary section this reader does not use: its data may hold any byte, so it is skipped to its
-// "End of Binary Section" trailer rather than by parentheses.
-const char* skipBinarySection(const Src& s, const char* p, const Section& sec) {
-    const char* m = findBinaryEnd(p, s.e);
-    if (!m)
-        s.fail(sec.at, "binary " + sectionName(s, sec) + " has no '" + std::string(kBinaryEnd) +
-                           " " + str(sec.index) + ")' before the end of the file");
-    const char* q = skipBlanks(m + kBinaryEnd.size(), s.e);
-    std::uint64_t v = 0;
-    const char* r = scanDecimal(q, s.e, v);
-    if (!r) s.failByte(q, "expected the section index after '" + std::string(kBinaryEnd) + "'");
-    r = skipBlanks(r, s.e);
-    if (r == s.e || *r != ')')
-        s.failByte(r, "expected ')' after '" + std::string(kBinaryEnd) + " " + str(v) + "'");
-    return r + 1;
-}
 
 // --- what the sections hold --------------------------------------------------------------------
 
@@ -1621,129 +1417,28 @@ PolyMesh Reader::assemble(const std::vector<Label>& zonePatch, std::vector<Patch
     return mesh;
 }
 
-// One cell thick in z, as fluentMeshToFoam does: the file's nodes make the front plane
-// z = +depth/2, their copies the back plane z = -depth/2. A 2D face a-b (c0 on its left seen
-// from +z) becomes the quad (a, b, b', a'), whose right-hand normal points into c0 like that of
-// any 3D face record; each 2D cell gets a front and a back face in patch frontAndBackPlanes.
+// One cell thick in z (Extrude2D.hpp), with the file's messages: Fluent's cell numbers.
 PolyMesh Reader::extrude(const std::vector<Label>& zonePatch, std::vector<Patch> patches) {
-    const double depth = *opt_.extrudeDepth;
-    const auto n2 = static_cast<std::int64_t>(points_.size());
-    const std::int64_t nCells = nCells_;
-    if (2 * n2 > kMaxLabel || nFaces_ + 2 * nCells > kMaxLabel)
+    if (2 * static_cast<std::int64_t>(points_.size()) > kMaxLabel ||
+        nFaces_ + 2 * nCells_ > kMaxLabel)
         throw ImportError::inFile(s_.file, "the extruded mesh has more points or faces than "
                                            "tsfsl's 32-bit labels address");
-    // The 2D faces (two vertices each).
-    const std::vector<Label>& c0 = store_.c0;
-    const std::vector<Label>& c1 = store_.c1;
-    const std::size_t nF = store_.size();
-    std::vector<Label> fa(nF), fb(nF);
-    std::vector<std::size_t> zoneOf(nF);
+    std::vector<Label> edgePatch(store_.size());
     for (std::size_t zi = 0; zi < faceZones_.size(); ++zi)
-        for (std::size_t f = faceZones_[zi].begin; f < faceZones_[zi].end; ++f) {
-            fa[f] = store_.verts[2 * f];
-            fb[f] = store_.verts[2 * f + 1];
-            zoneOf[f] = zi;
-        }
-
-    // Each cell's boundary as directed edges running counter-clockwise seen from +z: a-b for c0
-    // (on the left of a-b), b-a for c1.
-    std::vector<std::int64_t> start(static_cast<std::size_t>(nCells) + 1, 0);
-    for (std::size_t f = 0; f < nF; ++f) {
-        if (c0[f]) ++start[static_cast<std::size_t>(c0[f])];
-        if (c1[f]) ++start[static_cast<std::size_t>(c1[f])];
+        std::fill(edgePatch.begin() + static_cast<std::ptrdiff_t>(faceZones_[zi].begin),
+                  edgePatch.begin() + static_cast<std::ptrdiff_t>(faceZones_[zi].end),
+                  zonePatch[zi]);
+    const detail::EdgeMesh2D in{points_, store_.verts, store_.c0, store_.c1, edgePatch, nCells_};
+    try {
+        PolyMesh mesh = detail::extrudeOneCellThick(in, *opt_.extrudeDepth, std::move(patches));
+        extruded = true;
+        return mesh;
+    } catch (const detail::OpenCellLoop& e) {
+        throw ImportError::inFile(s_.file, "2D cell " + idx(e.cell + 1) + ": its " +
+                                               str(static_cast<std::int64_t>(e.edges)) +
+                                               " faces do not form one closed loop, so it "
+                                               "cannot be extruded");
     }
-    for (std::size_t c = 1; c <= static_cast<std::size_t>(nCells); ++c)
-        start[c] += start[c - 1];
-    // start[c] = end of cell c's edges (1-based cells); shift to 0-based begin positions.
-    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-    std::vector<std::pair<Label, Label>> edges(static_cast<std::size_t>(start.back()));
-    for (std::size_t f = 0; f < nF; ++f) {
-        if (c0[f])
-            edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(c0[f] - 1)]++)] = {fa[f],
-                                                                                            fb[f]};
-        if (c1[f])
-            edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(c1[f] - 1)]++)] = {fb[f],
-                                                                                            fa[f]};
-    }
-
-    PolyMesh mesh;
-    mesh.points.resize(static_cast<std::size_t>(2 * n2));
-    for (std::int64_t i = 0; i < n2; ++i) {
-        const Vec3 p = points_[static_cast<std::size_t>(i)];
-        mesh.points[static_cast<std::size_t>(i)] = Vec3{p.x, p.y, depth / 2};
-        mesh.points[static_cast<std::size_t>(n2 + i)] = Vec3{p.x, p.y, -depth / 2};
-    }
-    const auto off = static_cast<Label>(n2);
-    std::vector<Label> facePatch;
-    facePatch.reserve(nF + 2 * static_cast<std::size_t>(nCells));
-    auto add = [&](std::initializer_list<Label> v, Label own, Label nei, Label patch) {
-        mesh.faceVertices.insert(mesh.faceVertices.end(), v);
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(own);
-        mesh.neighbour.push_back(nei);
-        facePatch.push_back(patch);
-    };
-    for (std::size_t f = 0; f < nF; ++f) {
-        const Label a = fa[f], b = fb[f];
-        const Label patch = zonePatch[zoneOf[f]];
-        if (c1[f] == 0)
-            add({a + off, b + off, b, a}, c0[f] - 1, kNoCell, patch);
-        else
-            add({a, b, b + off, a + off}, c1[f] - 1, c0[f] == 0 ? kNoCell : c0[f] - 1,
-                c0[f] == 0 ? patch : -1);
-    }
-    const auto fb2 = static_cast<Label>(patches.size());
-    patches.push_back({"frontAndBackPlanes", "empty", 0, 0});
-    std::vector<Label> loop;
-    std::vector<char> usedEdge;
-    for (std::int64_t c = 0; c < nCells; ++c) {
-        const auto b = static_cast<std::size_t>(start[static_cast<std::size_t>(c)]);
-        const auto e = static_cast<std::size_t>(start[static_cast<std::size_t>(c) + 1]);
-        // Chain the edges into one loop.
-        loop.clear();
-        const std::size_t k = e - b;
-        bool ok = k >= 3;
-        Label cur = ok ? edges[b].first : 0;
-        usedEdge.assign(k, 0);
-        for (std::size_t step = 0; step < k && ok; ++step) {
-            std::size_t hit = k;
-            for (std::size_t i = 0; i < k; ++i)
-                if (!usedEdge[i] && edges[b + i].first == cur) {
-                    hit = i;
-                    break;
-                }
-            if (hit == k) {
-                ok = false;
-                break;
-            }
-            usedEdge[hit] = 1;
-            loop.push_back(cur);
-            cur = edges[b + hit].second;
-        }
-        if (!ok || cur != loop.front())
-            throw ImportError::inFile(s_.file, "2D cell " + idx(c + 1) + ": its " +
-                                                   str(static_cast<std::int64_t>(k)) +
-                                                   " faces do not form one closed loop, so it "
-                                                   "cannot be extruded");
-        const auto cell = static_cast<Label>(c);
-        // Front (z = +depth/2): counter-clockwise, normal +z. Back: reversed, normal -z.
-        mesh.faceVertices.insert(mesh.faceVertices.end(), loop.begin(), loop.end());
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(cell);
-        mesh.neighbour.push_back(kNoCell);
-        facePatch.push_back(fb2);
-        for (auto it = loop.rbegin(); it != loop.rend(); ++it)
-            mesh.faceVertices.push_back(*it + off);
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(cell);
-        mesh.neighbour.push_back(kNoCell);
-        facePatch.push_back(fb2);
-    }
-    mesh.nCells = static_cast<Label>(nCells);
-    mesh.patches = std::move(patches);
-    orderFacesUpperTriangular(mesh, facePatch);
-    extruded = true;
-    return mesh;
 }
 
 PolyMesh Reader::build() {

@@ -9,6 +9,9 @@ add_library(tsfsl_converters
   src/FluentScanner.cpp
   src/FluentReader.cpp
   src/Extrude2D.cpp
+  src/VtkMessages.cpp
+  src/VtkCells.cpp
+  src/CheckedLegacyReader.cpp
   src/VtkReader.cpp
   src/VtuWriter.cpp
   src/MeshReader.cpp

@@ -191,6 +191,34 @@ TEST(StatsCli, TruncatedFileExitsWith2WithFileAndLine) {
     std::filesystem::remove_all(dir);
 }
 
+// The readers name the option a user must set (FluentReadOptions::extrudeDepth); the tools name
+// the flag that sets it, both tsfsl-stats and tsfsl-convert.
+TEST(StatsCli, ReaderAdviceNamesTheFlags) {
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("tsfsl-cli-flags-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto flat = dir / "flat.msh";
+    std::ofstream(flat) << "(0 \"a 2D mesh\")\n(2 2)\n";
+    const auto tri = dir / "tri.vtk";
+    std::ofstream(tri) << "# vtk DataFile Version 3.0\ntriangle\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                          "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nCELLS 1 4\n3 0 1 2\n"
+                          "CELL_TYPES 1\n5\n";
+    for (const std::string& exe : {gExe, gConvert}) {
+        const std::string out = exe == gConvert ? " -o '" + (dir / "out.vtu").string() + "'" : "";
+        const RunResult f = runExe(exe, "'" + flat.string() + "'" + out);
+        EXPECT_EQ(f.exitCode, 2) << f.err;
+        EXPECT_NE(f.err.find(flat.string() + ":2:"), std::string::npos) << f.err;
+        EXPECT_NE(f.err.find("use --extrude DEPTH to extrude it"), std::string::npos) << f.err;
+        EXPECT_EQ(f.err.find("ReadOptions::"), std::string::npos) << f.err;
+        const RunResult t = runExe(exe, "'" + tri.string() + "'" + out);
+        EXPECT_EQ(t.exitCode, 2) << t.err;
+        EXPECT_NE(t.err.find("skip them with --skip-2d"), std::string::npos) << t.err;
+        EXPECT_EQ(t.err.find("ReadOptions::"), std::string::npos) << t.err;
+    }
+    std::filesystem::remove_all(dir);
+}
+
 // --- tsfsl-convert ------------------------------------------------------------------------------
 
 TEST(ConvertCli, OpenFoamToVtuToOpenFoamKeepsTheMesh) {

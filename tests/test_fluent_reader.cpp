@@ -785,7 +785,7 @@ TEST(FluentReader, TwoDimensionalMeshIsRefusedWithoutExtrude) {
     writeFile(p, t);
     const std::string msg = errorOf(p);
     expectHas(msg, {p.string() + ":" + std::to_string(lineOf(t, "(2 2)")) + ":", "2D mesh",
-                    "dimension 2", "not a volume mesh", "--extrude DEPTH"});
+                    "dimension 2", "not a volume mesh", "FluentReadOptions::extrudeDepth"});
 }
 
 TEST(FluentReader, TwoDimensionalMeshIsExtruded) {

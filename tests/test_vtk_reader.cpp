@@ -753,7 +753,7 @@ TEST(VtkReader, TwoDCellsWithoutPatchIdsNeedSkip2d) {
     ScratchDir dir("tmp-vtk");
     const fs::path path = writeGrid(b.build(), dir.path() / "mixed", Flavour::XmlAppended);
     expectRefused(path, {"VTK_TRIANGLE (5): 2 cells", "VTK_QUAD (9): 1 cells", "VTK_LINE (3)",
-                         "VTK_VERTEX (1)", "patch-id", "patchID", "--skip-2d"});
+                         "VTK_VERTEX (1)", "patch-id", "patchID", "VtkReadOptions::skip2d"});
     VtkReadOptions o;
     o.skip2d = true;
     VtkFileInfo info;

@@ -588,9 +588,10 @@ void Reader::skipEmpty(const char*& p, const Section& sec) {
 
 void Reader::setDimension(int d, const char* at) {
     if (d == 2 && !opt_.extrudeDepth)
-        s_.fail(at, "this is a 2D mesh (dimension 2), not a volume mesh: tsfsl needs volume "
-                    "cells; use --extrude DEPTH to extrude it one cell thick in z (as "
-                    "fluentMeshToFoam -2D DEPTH does)");
+        s_.fail(at,
+                "this is a 2D mesh (dimension 2), not a volume mesh: tsfsl needs volume "
+                "cells; use FluentReadOptions::extrudeDepth to extrude it one cell thick in z (as "
+                "fluentMeshToFoam -2D DEPTH does)");
     dim = d;
     dimAt_ = at;
 }

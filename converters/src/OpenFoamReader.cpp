@@ -775,7 +775,7 @@ fs::path chooseTimeDir(const fs::path& caseDir, const OpenFoamReadOptions& optio
     }
     std::sort(times.begin(), times.end(),
               [](const auto& a, const auto& b) { return a.first > b.first; });
-    // The latest time that has fields; with --field, the latest that has every one named.
+    // The latest time that has fields; with fields named, the latest that has every one.
     auto holdsAll = [&](const fs::path& dir) {
         return std::all_of(options.fields.begin(), options.fields.end(),
                            [&](const std::string& name) { return fileOrGz(dir / name); });

@@ -333,7 +333,7 @@ void refuseUnreadable(const fs::path& file, const TypeCensus& census, bool haveP
                                                 : "; 2D cells label boundary faces only with an "
                                                   "integer patch-id cell array (" +
                                                       names + ")") +
-                                  "; skip them with --skip-2d (VtkReadOptions::skip2d)");
+                                  "; skip them with VtkReadOptions::skip2d");
 }
 
 // A grid's cells as raw arrays; offsets and connectivity in the cell array's own width.

@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
     try {
         mesh = readMesh(input, readOptions, &source);
     } catch (const std::exception& e) {
-        fmt::print(stderr, "tsfsl-convert: error: {}\n", e.what());
+        fmt::print(stderr, "tsfsl-convert: error: {}\n", tools::withFlagNames(e.what()));
         return tools::kExitBadInput;
     }
     const double readSeconds = secondsSince(t0);

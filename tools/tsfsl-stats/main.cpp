@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
         return report.checks.fatal() || !report.quality.meshOk() ? tools::kExitMeshFindings
                                                                  : tools::kExitOk;
     } catch (const std::exception& e) { // ImportError (bad input) and anything unexpected
-        fmt::print(stderr, "tsfsl-stats: error: {}\n", e.what());
+        fmt::print(stderr, "tsfsl-stats: error: {}\n", tools::withFlagNames(e.what()));
         return tools::kExitBadInput;
     }
 }

@@ -216,6 +216,20 @@ std::string header(const char* format) {
     return std::string("FoamFile\n{\n    format ") + format + ";\n    class labelList;\n}\n";
 }
 
+// Runs `read`, which must fail, and checks where the error puts it and what it says.
+template <class Read>
+void expectFailure(Read&& read, tsfsl::ImportError::Where where, std::int64_t position,
+                   const std::string& says) {
+    try {
+        read();
+        ADD_FAILURE() << "read without an error; expected: " << says;
+    } catch (const tsfsl::ImportError& e) {
+        EXPECT_EQ(e.where(), where) << e.what();
+        EXPECT_EQ(e.position(), position) << e.what();
+        EXPECT_NE(e.what_expected().find(says), std::string::npos) << e.what();
+    }
+}
+
 TEST(TextScanner, MalformedNumberIsReportedAtItsLine) {
     for (int line = 0; line < 5; ++line) {
         std::string text = header("ascii");
@@ -229,16 +243,8 @@ TEST(TextScanner, MalformedNumberIsReportedAtItsLine) {
             EXPECT_EQ(tok.readLabel("a label"), 12);
             EXPECT_EQ(tok.readScalar("a scalar"), 3.5);
         }
-        try {
-            tok.readScalar("coordinate x");
-            FAIL() << "1.5x read as a number";
-        } catch (const tsfsl::ImportError& e) {
-            EXPECT_EQ(e.where(), tsfsl::ImportError::Where::Line);
-            EXPECT_EQ(e.position(), headerLines + line + 1) << e.what();
-            EXPECT_NE(e.what_expected().find("expected coordinate x, found '1.5x'"),
-                      std::string::npos)
-                << e.what();
-        }
+        expectFailure([&] { tok.readScalar("coordinate x"); }, tsfsl::ImportError::Where::Line,
+                      headerLines + line + 1, "expected coordinate x, found '1.5x'");
     }
 }
 
@@ -251,15 +257,8 @@ TEST(TextScanner, MalformedNumberInABinaryFileIsReportedAtItsByte) {
     tok.expectChar('(', "'('");
     EXPECT_EQ(tok.readLabel("a label"), 7);
     EXPECT_EQ(tok.readLabel("a label"), 8);
-    try {
-        tok.readLabel("a face label");
-        FAIL() << "9x read as a label";
-    } catch (const tsfsl::ImportError& e) {
-        EXPECT_EQ(e.where(), tsfsl::ImportError::Where::Byte);
-        EXPECT_EQ(e.position(), static_cast<std::int64_t>(head.size() + 7)) << e.what();
-        EXPECT_NE(e.what_expected().find("expected a face label, found '9x'"), std::string::npos)
-            << e.what();
-    }
+    expectFailure([&] { tok.readLabel("a face label"); }, tsfsl::ImportError::Where::Byte,
+                  static_cast<std::int64_t>(head.size() + 7), "expected a face label, found '9x'");
 }
 
 } // namespace

@@ -28,8 +28,11 @@
 // else big-endian (UG_IO writes 23 or 10 on big-endian machines).
 #include "tsfsl/io/FluentReader.hpp"
 
+#include "ByteOrder.hpp"
+#include "Extrude2D.hpp"
 #include "FileBuffer.hpp"
-#include "FoamTokenizer.hpp" // detail::scanSimpleDouble: the exact fast path for plain numbers
+#include "FluentScanner.hpp"
+#include "NumberText.hpp"
 #include "tsfsl/io/ImportError.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -38,17 +41,13 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <exception>
-#include <fast_float/fast_float.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -56,297 +55,18 @@ namespace tsfsl {
 
 namespace fs = std::filesystem;
 using detail::FileBuffer;
+using detail::hexDigit;
+using detail::isIn;
+using detail::kBlank;
+using detail::loadFloat;
+using detail::loadInt;
+using detail::scanUnsigned;
+using detail::skipBlanks;
 
 namespace {
 
-std::string str(std::int64_t v) {
-    return std::to_string(v);
-}
-
-// A Fluent index as the file spells it (hex) and as people count (decimal): "0x1f4 (500)".
-std::string idx(std::int64_t v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "0x%llx (%lld)", static_cast<unsigned long long>(v),
-                  static_cast<long long>(v));
-    return buf;
-}
-
-// --- characters -------------------------------------------------------------------------------
-
-constexpr std::array<bool, 256> makeSpaceTable() {
-    std::array<bool, 256> t{};
-    for (char c : std::string_view(" \t\n\r\f\v"))
-        t[static_cast<unsigned char>(c)] = true;
-    return t;
-}
-constexpr std::array<bool, 256> makeDelimTable() {
-    std::array<bool, 256> t = makeSpaceTable();
-    t['('] = t[')'] = true;
-    return t;
-}
-constexpr std::array<std::int8_t, 256> makeHexTable() {
-    std::array<std::int8_t, 256> t{};
-    t.fill(-1);
-    for (int i = 0; i < 10; ++i)
-        t[static_cast<unsigned char>('0' + i)] = static_cast<std::int8_t>(i);
-    for (int i = 0; i < 6; ++i) {
-        t[static_cast<unsigned char>('a' + i)] = static_cast<std::int8_t>(10 + i);
-        t[static_cast<unsigned char>('A' + i)] = static_cast<std::int8_t>(10 + i);
-    }
-    return t;
-}
-constexpr std::array<bool, 256> kSpace = makeSpaceTable();
-constexpr std::array<bool, 256> kDelim = makeDelimTable();
-constexpr std::array<std::int8_t, 256> kHex = makeHexTable();
-
-inline bool isSpace(char c) {
-    return kSpace[static_cast<unsigned char>(c)];
-}
-inline bool isDelim(char c) {
-    return kDelim[static_cast<unsigned char>(c)];
-}
-inline const char* skipWs(const char* p, const char* e) {
-    while (p != e && isSpace(*p))
-        ++p;
-    return p;
-}
-
-// A hexadecimal number of 1..16 digits ending at a delimiter or `e`; nullptr otherwise.
-inline const char* scanHex(const char* p, const char* e, std::uint64_t& v) {
-    const char* s = p;
-    std::uint64_t acc = 0;
-    while (p != e) {
-        const int d = kHex[static_cast<unsigned char>(*p)];
-        if (d < 0) break;
-        acc = acc * 16 + static_cast<unsigned>(d);
-        ++p;
-    }
-    if (p == s || p - s > 16 || (p != e && !isDelim(*p))) return nullptr;
-    v = acc;
-    return p;
-}
-
-// A decimal number of 1..18 digits ending at a delimiter, '"' or `e`; nullptr otherwise.
-inline const char* scanDecimal(const char* p, const char* e, std::uint64_t& v) {
-    const char* s = p;
-    std::uint64_t acc = 0;
-    while (p != e && static_cast<unsigned>(*p - '0') < 10u) {
-        acc = acc * 10 + static_cast<unsigned>(*p - '0');
-        ++p;
-    }
-    if (p == s || p - s > 18 || (p != e && !isDelim(*p) && *p != '"')) return nullptr;
-    v = acc;
-    return p;
-}
-
-// A floating-point number ending at a delimiter; nullptr otherwise.
-inline const char* scanDouble(const char* p, const char* e, double& v) {
-    if (const char* q = detail::scanSimpleDouble(p, e, v)) [[likely]]
-        return q;
-    if (p == e) return nullptr;
-    const char* s = p != e && *p == '+' ? p + 1 : p; // fast_float rejects a leading '+'
-    const auto r = fast_float::from_chars(s, e, v);
-    if (r.ec != std::errc() || (r.ptr != e && !isDelim(*r.ptr))) return nullptr;
-    return r.ptr;
-}
-
-// --- binary values ----------------------------------------------------------------------------
-
-template <class T> inline T loadRaw(const char* p, bool swap) {
-    T v;
-    if constexpr (sizeof(T) == 4) {
-        std::uint32_t u;
-        std::memcpy(&u, p, 4);
-        if (swap) u = __builtin_bswap32(u);
-        std::memcpy(&v, &u, 4);
-    } else {
-        std::uint64_t u;
-        std::memcpy(&u, p, 8);
-        if (swap) u = __builtin_bswap64(u);
-        std::memcpy(&v, &u, 8);
-    }
-    return v;
-}
-
-inline std::int64_t loadInt(const char* p, int width, bool swap) {
-    return width == 4 ? loadRaw<std::int32_t>(p, swap) : loadRaw<std::int64_t>(p, swap);
-}
-
-constexpr std::string_view kBinaryEnd = "End of Binary Section";
-
-// The trailer of a binary section at p: [blanks] ')' [blanks] "End of Binary Section" [blanks]
-// index [blanks] ')'. Returns the position after the final ')', or nullptr.
-const char* binaryTrailer(const char* p, const char* e, int index) {
-    p = skipWs(p, e);
-    if (p == e || *p != ')') return nullptr;
-    p = skipWs(p + 1, e);
-    if (static_cast<std::size_t>(e - p) < kBinaryEnd.size() ||
-        std::string_view(p, kBinaryEnd.size()) != kBinaryEnd)
-        return nullptr;
-    p = skipWs(p + kBinaryEnd.size(), e);
-    std::uint64_t v = 0;
-    const char* q = scanDecimal(p, e, v);
-    if (!q || v != static_cast<std::uint64_t>(index)) return nullptr;
-    p = skipWs(q, e);
-    if (p == e || *p != ')') return nullptr;
-    return p + 1;
-}
-
-const char* findBinaryEnd(const char* p, const char* e) {
-    if (p >= e) return nullptr;
-    const void* r =
-        ::memmem(p, static_cast<std::size_t>(e - p), kBinaryEnd.data(), kBinaryEnd.size());
-    return static_cast<const char*>(r);
-}
-
-// --- the file being read ----------------------------------------------------------------------
-
-struct Src {
-    const char* b = nullptr;
-    const char* e = nullptr;
-    fs::path file;
-    const char* firstBinary = nullptr; // start of the first binary data, if any
-
-    [[nodiscard]] std::int64_t offset(const char* p) const { return p - b; }
-    [[nodiscard]] std::int64_t lineOf(const char* p) const {
-        return 1 + std::count(b, std::min(p, e), '\n');
-    }
-    // Where p is, for people: a line in text, a byte offset after binary data started (lines
-    // mean little there).
-    [[nodiscard]] std::string where(const char* p) const {
-        if (firstBinary && p > firstBinary) return "byte " + str(offset(p));
-        return "line " + str(lineOf(p));
-    }
-    [[noreturn]] void fail(const char* p, const std::string& what) const {
-        if (firstBinary && p > firstBinary) throw ImportError::atByte(file, offset(p), what);
-        throw ImportError::atLine(file, lineOf(p), what);
-    }
-    [[noreturn]] void failByte(const char* p, const std::string& what) const {
-        throw ImportError::atByte(file, offset(p), what);
-    }
-    // What stands at p, for "expected X, found Y".
-    [[nodiscard]] std::string describe(const char* p) const {
-        if (p >= e) return "the end of the file";
-        const auto c = static_cast<unsigned char>(*p);
-        if (c == '(' || c == ')') return std::string("'") + *p + "'";
-        if (c < 0x20 || c >= 0x7f) {
-            char buf[16];
-            std::snprintf(buf, sizeof buf, "byte 0x%02x", c);
-            return buf;
-        }
-        const char* q = p;
-        while (q != e && q - p < 24 && !isDelim(*q) && static_cast<unsigned char>(*q) >= 0x20 &&
-               static_cast<unsigned char>(*q) < 0x7f)
-            ++q;
-        return "'" + std::string(p, q) + "'";
-    }
-};
-
-// The section a parser is in, for messages: "(13 ...) section at line 12".
-struct Section {
-    int index = 0;
-    const char* at = nullptr; // its '('
-};
-
-std::string sectionName(const Src& s, const Section& sec) {
-    return "section (" + str(sec.index) + " ...) starting at " + s.where(sec.at);
-}
-
-// Reads a hex number after blanks; on failure explains what was expected.
-std::uint64_t readHex(const Src& s, const char*& p, const std::string& what) {
-    p = skipWs(p, s.e);
-    std::uint64_t v = 0;
-    const char* q = scanHex(p, s.e, v);
-    if (!q) {
-        if (p != s.e && kHex[static_cast<unsigned char>(*p)] >= 0)
-            s.fail(p, "bad hexadecimal number " + s.describe(p) + " where " + what +
-                          " was expected (Fluent writes indices and counts in hex)");
-        s.fail(p, "expected " + what + " (a hexadecimal number), found " + s.describe(p));
-    }
-    p = q;
-    return v;
-}
-
-std::uint64_t readDecimal(const Src& s, const char*& p, const std::string& what) {
-    p = skipWs(p, s.e);
-    std::uint64_t v = 0;
-    const char* q = scanDecimal(p, s.e, v);
-    if (!q) s.fail(p, "expected " + what + " (a decimal number), found " + s.describe(p));
-    p = q;
-    return v;
-}
-
-// Expects c after blanks; the message (built only on failure: finding a line is a scan) names
-// what c does, in `sec` if given.
-void expectChar(const Src& s, const char*& p, char c, std::string_view what,
-                const Section* sec = nullptr) {
-    p = skipWs(p, s.e);
-    if (p == s.e || *p != c) [[unlikely]]
-        s.fail(p, "expected " + std::string(what) +
-                      (sec ? " of the " + sectionName(s, *sec) : std::string()) + ", found " +
-                      s.describe(p));
-    ++p;
-}
-
-// A "..." string at p (after blanks), backslash escapes kept as written.
-std::string_view readString(const Src& s, const char*& p) {
-    p = skipWs(p, s.e);
-    const char* start = p;
-    if (p == s.e || *p != '"') s.fail(p, "expected a string in quotes, found " + s.describe(p));
-    ++p;
-    while (p != s.e && *p != '"')
-        p += (*p == '\\' && p + 1 != s.e) ? 2 : 1;
-    if (p >= s.e) s.fail(start, "unterminated string: no closing '\"' before the end of the file");
-    ++p;
-    return {start + 1, static_cast<std::size_t>(p - start - 2)};
-}
-
-// Skips to the ')' that closes `depth` open lists, over nested lists and strings (which may hold
-// parentheses) and Scheme character literals such as #\( . Returns the position after it.
-const char* skipBalanced(const Src& s, const char* p, int depth, const Section& sec) {
-    const char* e = s.e;
-    while (p != e) {
-        const char c = *p;
-        if (c == '(') {
-            ++depth, ++p;
-        } else if (c == ')') {
-            ++p;
-            if (--depth == 0) return p;
-        } else if (c == '"') {
-            const char* start = p++;
-            while (p != e && *p != '"')
-                p += (*p == '\\' && p + 1 != e) ? 2 : 1;
-            if (p >= e)
-                s.fail(start, "unterminated string in the " + sectionName(s, sec) +
-                                  ": no closing '\"' before the end of the file");
-            ++p;
-        } else if (c == '#' && p + 1 != e && p[1] == '\\') {
-            p = std::min(p + 3, e);
-        } else {
-            ++p;
-        }
-    }
-    s.fail(sec.at, "the " + sectionName(s, sec) + " is not closed: " + str(depth) +
-                       " ')' missing before the end of the file (unbalanced parentheses or a "
-                       "truncated file)");
-}
-
-// A binary section this reader does not use: its data may hold any byte, so it is skipped to its
-// "End of Binary Section" trailer rather than by parentheses.
-const char* skipBinarySection(const Src& s, const char* p, const Section& sec) {
-    const char* m = findBinaryEnd(p, s.e);
-    if (!m)
-        s.fail(sec.at, "binary " + sectionName(s, sec) + " has no '" + std::string(kBinaryEnd) +
-                           " " + str(sec.index) + ")' before the end of the file");
-    const char* q = skipWs(m + kBinaryEnd.size(), s.e);
-    std::uint64_t v = 0;
-    const char* r = scanDecimal(q, s.e, v);
-    if (!r) s.failByte(q, "expected the section index after '" + std::string(kBinaryEnd) + "'");
-    r = skipWs(r, s.e);
-    if (r == s.e || *r != ')')
-        s.failByte(r, "expected ')' after '" + std::string(kBinaryEnd) + " " + str(v) + "'");
-    return r + 1;
-}
+using namespace detail::fluent;
+using detail::str;
 
 // --- what the sections hold --------------------------------------------------------------------
 
@@ -459,7 +179,7 @@ std::string faceName(const FaceCtx& c, std::int64_t i) {
 [[noreturn]] void faceNumberFail(const FaceCtx& c, const char* p, std::int64_t i,
                                  const std::string& item) {
     const Src& s = *c.s;
-    if (p < s.e && kHex[static_cast<unsigned char>(*p)] >= 0)
+    if (p < s.e && hexDigit(*p) >= 0)
         s.fail(p, "bad hexadecimal number " + s.describe(p) + " for " + item + " of " +
                       faceName(c, i));
     if (p >= s.e)
@@ -489,14 +209,14 @@ StretchEnd parseFaceRecords(const FaceCtx& c, const char* p, const char* stop,
     const char* e = s.e;
     std::int64_t i = 0;
     auto hex = [&](const char*& q, std::uint64_t& v, const char* item) {
-        q = skipWs(q, e);
+        q = skipBlanks(q, e);
         const char* r = scanHex(q, e, v);
         if (!r) [[unlikely]]
             faceNumberFail(c, q, i, item);
         q = r;
     };
     for (;;) {
-        const char* q = skipWs(p, e);
+        const char* q = skipBlanks(p, e);
         if (q >= stop) return {p, false};
         if (*q == ')') return {q, true};
         if (i == maxRecords) [[unlikely]]
@@ -565,7 +285,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
         std::uint64_t n = static_cast<std::uint64_t>(c.fixedN);
         if (n == 0) {
             need(1, i);
-            const std::int64_t v = loadInt(p, width, swap);
+            const std::int64_t v = loadInt(p, w, swap);
             if (c.dim == 2 ? v != 2
                            : (v < 3 || static_cast<std::uint64_t>(v) >
                                            static_cast<std::uint64_t>(e - p) / w))
@@ -577,7 +297,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
         }
         need(n + 2, i);
         for (std::uint64_t j = 0; j < n; ++j, p += w) {
-            const std::int64_t v = loadInt(p, width, swap);
+            const std::int64_t v = loadInt(p, w, swap);
             if (v < 1 || static_cast<std::uint64_t>(v) > c.nodeLimit) [[unlikely]]
                 s.failByte(p, faceName(c, i) + " names node " + str(v) +
                                   ", out of range: expected 1 to " +
@@ -586,7 +306,7 @@ const char* parseBinaryFaces(const FaceCtx& c, const char* p, std::int64_t count
                 out.maxNode = static_cast<std::uint64_t>(v), out.maxNodeAt = p;
             out.verts.push_back(static_cast<Label>(v - 1));
         }
-        const std::int64_t a = loadInt(p, width, swap), b = loadInt(p + w, width, swap);
+        const std::int64_t a = loadInt(p, w, swap), b = loadInt(p + w, w, swap);
         for (int k = 0; k < 2; ++k) {
             const std::int64_t v = k == 0 ? a : b;
             if (v < 0 || static_cast<std::uint64_t>(v) > c.cellLimit) [[unlikely]]
@@ -661,7 +381,7 @@ const char* parseInWaves(const char* p, const char* e, std::size_t chunk, std::v
         });
         for (std::size_t c = 0; c < k; ++c) {
             if (!ends[c].at) return nullptr;
-            if (!ends[c].closed && ends[c].at > skipWs(cuts[c + 1], e)) return nullptr;
+            if (!ends[c].closed && ends[c].at > skipBlanks(cuts[c + 1], e)) return nullptr;
             if (!take(pool[c])) return nullptr;
             if (ends[c].closed) return ends[c].at;
         }
@@ -736,13 +456,13 @@ private:
 
 Reader::Header Reader::readHeader(const char*& p, const Section& sec, const char* layout) {
     Header h;
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the header " + std::string(layout) + " of the " +
                        sectionName(s_, sec) + ", found " + s_.describe(p));
     ++p;
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p != s_.e && *p == ')') {
             ++p;
             return h;
@@ -765,7 +485,7 @@ const char* Reader::endBinary(const char* p, const Section& sec, std::size_t exp
     std::string found;
     if (m) {
         const char* close = m;
-        while (close > dataAt && isSpace(close[-1]))
+        while (close > dataAt && isIn(kBlank, close[-1]))
             --close;
         if (close > dataAt && close[-1] == ')') --close;
         found = "; the section's data run " + str(close - dataAt) + " bytes up to its '" +
@@ -782,7 +502,7 @@ const char* Reader::endBinary(const char* p, const Section& sec, std::size_t exp
 void Reader::parse(FileBuffer& buf) {
     const char* p = s_.b;
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p == s_.e) break;
         if (*p != '(')
             s_.fail(p, "expected '(' starting a section, found " + s_.describe(p) +
@@ -795,7 +515,7 @@ void Reader::parse(FileBuffer& buf) {
 void Reader::section(const char*& p) {
     Section sec{0, p};
     ++p;
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     std::uint64_t index = 0;
     const char* q = scanDecimal(p, s_.e, index);
     if (!q || index > 99999)
@@ -805,7 +525,7 @@ void Reader::section(const char*& p) {
     sec.index = static_cast<int>(index);
     switch (sec.index) {
     case 1: { // header
-        const char* at = skipWs(p, s_.e);
+        const char* at = skipBlanks(p, s_.e);
         if (at != s_.e && *at == '"') {
             const std::string_view h = readString(s_, p);
             if (header.empty()) header = std::string(h);
@@ -855,7 +575,7 @@ void Reader::section(const char*& p) {
 void Reader::skipEmpty(const char*& p, const Section& sec) {
     if (sec.index >= 2000) {
         markBinary(p);
-        const char* q = skipWs(p, s_.e);
+        const char* q = skipBlanks(p, s_.e);
         // A binary section without data may end with its header: "(2013 (5 1 0 3 0))".
         p = (q != s_.e && *q == ')') ? q + 1 : skipBinarySection(s_, p, sec);
         return;
@@ -865,15 +585,16 @@ void Reader::skipEmpty(const char*& p, const Section& sec) {
 
 void Reader::setDimension(int d, const char* at) {
     if (d == 2 && !opt_.extrudeDepth)
-        s_.fail(at, "this is a 2D mesh (dimension 2), not a volume mesh: tsfsl needs volume "
-                    "cells; use --extrude DEPTH to extrude it one cell thick in z (as "
-                    "fluentMeshToFoam -2D DEPTH does)");
+        s_.fail(at,
+                "this is a 2D mesh (dimension 2), not a volume mesh: tsfsl needs volume "
+                "cells; use FluentReadOptions::extrudeDepth to extrude it one cell thick in z (as "
+                "fluentMeshToFoam -2D DEPTH does)");
     dim = d;
     dimAt_ = at;
 }
 
 void Reader::dimensionSection(const char*& p, const Section& sec) {
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     const char* at = p;
     const std::uint64_t d = readDecimal(s_, p, "the dimension (2 or 3)");
     if (d != 2 && d != 3)
@@ -888,11 +609,11 @@ void Reader::dimensionSection(const char*& p, const Section& sec) {
 
 void Reader::machineSection(const char*& p, const Section& sec) {
     // (4 (byte-order ...)): 60 is little-endian.
-    const char* q = skipWs(p, s_.e);
+    const char* q = skipBlanks(p, s_.e);
     if (q != s_.e && *q == '(') {
         ++q;
         std::uint64_t order = 0;
-        if (const char* r = scanDecimal(skipWs(q, s_.e), s_.e, order)) {
+        if (const char* r = scanDecimal(skipBlanks(q, s_.e), s_.e, order)) {
             swap_ = order != 60;
             p = r;
             p = skipBalanced(s_, p, 2, sec);
@@ -965,7 +686,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
         s_.fail(sec.at, "the node " + sectionName(s_, sec) + " ends at node " + idx(last) +
                             ", more nodes than the file's " + str(s_.e - s_.b) + " bytes can hold");
     nodeRanges_.push_back({first, last, sec.at});
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the data of the node " + sectionName(s_, sec) +
                        ", found " + s_.describe(p));
@@ -997,8 +718,8 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
                 const char* q = data + i * ndz * static_cast<std::size_t>(width);
                 double c[3] = {0, 0, 0};
                 for (std::size_t k = 0; k < ndz; ++k)
-                    c[k] = width == 4 ? static_cast<double>(loadRaw<float>(q + 4 * k, swap))
-                                      : loadRaw<double>(q + 8 * k, swap);
+                    c[k] = loadFloat(q + k * static_cast<std::size_t>(width),
+                                     static_cast<std::size_t>(width), swap);
                 out[i] = Vec3{c[0], c[1], c[2]};
             }
         };
@@ -1018,7 +739,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
     auto readNodes = [&](const char* q, const char* stop, std::vector<Vec3>& out,
                          std::size_t maxNodes, bool exact) -> StretchEnd {
         for (;;) {
-            const char* r0 = skipWs(q, e);
+            const char* r0 = skipBlanks(q, e);
             if (r0 >= stop) return {q, false};
             if (*r0 == ')') return {r0, true};
             q = r0;
@@ -1028,7 +749,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
                                "): expected ')', found " + s_.describe(q));
             double c[3] = {0, 0, 0};
             for (std::size_t k = 0; k < ndz; ++k) {
-                q = skipWs(q, e);
+                q = skipBlanks(q, e);
                 const char* r = scanDouble(q, e, c[k]);
                 if (!r) [[unlikely]] {
                     const std::string node =
@@ -1083,7 +804,7 @@ void Reader::nodeSection(const char*& p, const Section& sec) {
         all.reserve(std::min(n, static_cast<std::size_t>(e - p) / 4));
         const StretchEnd r = readNodes(p, e, all, n, true);
         if (all.size() < n) {
-            const char* q = skipWs(r.at, e);
+            const char* q = skipBlanks(r.at, e);
             s_.fail(q, "the node " + sectionName(s_, sec) + " ends after " +
                            str(static_cast<std::int64_t>(all.size())) + " nodes (found " +
                            s_.describe(q) + "); its header gives " + str(count) + " (nodes " +
@@ -1160,7 +881,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
     if (h.n == 5 && h.v[4] > 7)
         s_.fail(sec.at, "cell element type " + str(static_cast<std::int64_t>(h.v[4])) +
                             " is unknown; expected 0 (mixed) or 1 to 7");
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (bin) {
         // Body: ( [count types if mixed] ) End of Binary Section NNNN) -- the parentheses may
         // be missing when there is no data.
@@ -1183,7 +904,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
                 if (const char* q = binaryTrailer(data + bytes, s_.e, sec.index)) {
                     for (std::int64_t i = 0; i < count; ++i) {
                         const char* at = data + i * width;
-                        const std::int64_t t = loadInt(at, width, swap_);
+                        const std::int64_t t = loadInt(at, static_cast<std::size_t>(width), swap_);
                         if (t < 1 || t > 7)
                             s_.failByte(at, "cell " + idx(first + i) + " has element type " +
                                                 str(t) + "; expected 1 to 7");
@@ -1206,7 +927,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
             s_.fail(p, "expected '(' or '" + want + "' in the cell " + sectionName(s_, sec) +
                            ", found " + s_.describe(p));
         std::uint64_t v = 0;
-        const char* q = scanDecimal(skipWs(p + want.size(), s_.e), s_.e, v);
+        const char* q = scanDecimal(skipBlanks(p + want.size(), s_.e), s_.e, v);
         if (!q || v != static_cast<std::uint64_t>(sec.index))
             s_.fail(p, "expected '" + want + " " + str(sec.index) + ")'");
         p = q;
@@ -1218,7 +939,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
         if (mixed) {
             // One element type per cell, 1 to 7.
             for (std::int64_t i = 0; i < count; ++i) {
-                p = skipWs(p, s_.e);
+                p = skipBlanks(p, s_.e);
                 const char* at = p;
                 std::uint64_t t = 0;
                 const char* q = scanHex(p, s_.e, t);
@@ -1242,7 +963,7 @@ void Reader::cellSection(const char*& p, const Section& sec) {
     }
     // foamMeshToFluent writes an empty list after the cell types: "(12 (...)( types )())".
     for (;;) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p == s_.e || *p != '(') break;
         p = skipBalanced(s_, p + 1, 1, sec);
     }
@@ -1328,7 +1049,7 @@ void Reader::faceSection(const char*& p, const Section& sec) {
     ctx.firstIndex = first;
     ctx.exactIndex = true;
 
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     if (p == s_.e || *p != '(')
         s_.fail(p, "expected '(' opening the data of the face " + sectionName(s_, sec) +
                        ", found " + s_.describe(p));
@@ -1432,7 +1153,7 @@ void Reader::faceSection(const char*& p, const Section& sec) {
         const StretchEnd r = parseFaceRecords(ctx, p, s_.e, count, chunk);
         const auto got = static_cast<std::int64_t>(chunk.sizes.size());
         if (got < count) {
-            const char* q = skipWs(r.at, s_.e);
+            const char* q = skipBlanks(r.at, s_.e);
             s_.fail(q, "the face " + sectionName(s_, sec) + " ends after " + str(got) +
                            " faces (found " + s_.describe(q) + "); its header gives " + str(count) +
                            " (faces " + idx(first) + " to " + idx(last) + ")");
@@ -1449,11 +1170,11 @@ void Reader::faceSection(const char*& p, const Section& sec) {
 void Reader::zoneSection(const char*& p, const Section& sec) {
     // (39 (id type name ...) (...)) or (45 (id type name)()): the id is decimal.
     expectChar(s_, p, '(', "'(' opening (zone-id zone-type zone-name)", &sec);
-    p = skipWs(p, s_.e);
+    p = skipBlanks(p, s_.e);
     const char* at = p;
     const std::uint64_t id = readDecimal(s_, p, "the zone id");
     auto word = [&](const char* what) {
-        p = skipWs(p, s_.e);
+        p = skipBlanks(p, s_.e);
         if (p != s_.e && *p == '"') return std::string(readString(s_, p));
         const char* b = p;
         while (p != s_.e && !isDelim(*p))
@@ -1694,129 +1415,28 @@ PolyMesh Reader::assemble(const std::vector<Label>& zonePatch, std::vector<Patch
     return mesh;
 }
 
-// One cell thick in z, as fluentMeshToFoam does: the file's nodes make the front plane
-// z = +depth/2, their copies the back plane z = -depth/2. A 2D face a-b (c0 on its left seen
-// from +z) becomes the quad (a, b, b', a'), whose right-hand normal points into c0 like that of
-// any 3D face record; each 2D cell gets a front and a back face in patch frontAndBackPlanes.
+// One cell thick in z (Extrude2D.hpp), with the file's messages: Fluent's cell numbers.
 PolyMesh Reader::extrude(const std::vector<Label>& zonePatch, std::vector<Patch> patches) {
-    const double depth = *opt_.extrudeDepth;
-    const auto n2 = static_cast<std::int64_t>(points_.size());
-    const std::int64_t nCells = nCells_;
-    if (2 * n2 > kMaxLabel || nFaces_ + 2 * nCells > kMaxLabel)
+    if (2 * static_cast<std::int64_t>(points_.size()) > kMaxLabel ||
+        nFaces_ + 2 * nCells_ > kMaxLabel)
         throw ImportError::inFile(s_.file, "the extruded mesh has more points or faces than "
                                            "tsfsl's 32-bit labels address");
-    // The 2D faces (two vertices each).
-    const std::vector<Label>& c0 = store_.c0;
-    const std::vector<Label>& c1 = store_.c1;
-    const std::size_t nF = store_.size();
-    std::vector<Label> fa(nF), fb(nF);
-    std::vector<std::size_t> zoneOf(nF);
+    std::vector<Label> edgePatch(store_.size());
     for (std::size_t zi = 0; zi < faceZones_.size(); ++zi)
-        for (std::size_t f = faceZones_[zi].begin; f < faceZones_[zi].end; ++f) {
-            fa[f] = store_.verts[2 * f];
-            fb[f] = store_.verts[2 * f + 1];
-            zoneOf[f] = zi;
-        }
-
-    // Each cell's boundary as directed edges running counter-clockwise seen from +z: a-b for c0
-    // (on the left of a-b), b-a for c1.
-    std::vector<std::int64_t> start(static_cast<std::size_t>(nCells) + 1, 0);
-    for (std::size_t f = 0; f < nF; ++f) {
-        if (c0[f]) ++start[static_cast<std::size_t>(c0[f])];
-        if (c1[f]) ++start[static_cast<std::size_t>(c1[f])];
+        std::fill(edgePatch.begin() + static_cast<std::ptrdiff_t>(faceZones_[zi].begin),
+                  edgePatch.begin() + static_cast<std::ptrdiff_t>(faceZones_[zi].end),
+                  zonePatch[zi]);
+    const detail::EdgeMesh2D in{points_, store_.verts, store_.c0, store_.c1, edgePatch, nCells_};
+    try {
+        PolyMesh mesh = detail::extrudeOneCellThick(in, *opt_.extrudeDepth, std::move(patches));
+        extruded = true;
+        return mesh;
+    } catch (const detail::OpenCellLoop& e) {
+        throw ImportError::inFile(s_.file, "2D cell " + idx(e.cell + 1) + ": its " +
+                                               str(static_cast<std::int64_t>(e.edges)) +
+                                               " faces do not form one closed loop, so it "
+                                               "cannot be extruded");
     }
-    for (std::size_t c = 1; c <= static_cast<std::size_t>(nCells); ++c)
-        start[c] += start[c - 1];
-    // start[c] = end of cell c's edges (1-based cells); shift to 0-based begin positions.
-    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
-    std::vector<std::pair<Label, Label>> edges(static_cast<std::size_t>(start.back()));
-    for (std::size_t f = 0; f < nF; ++f) {
-        if (c0[f])
-            edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(c0[f] - 1)]++)] = {fa[f],
-                                                                                            fb[f]};
-        if (c1[f])
-            edges[static_cast<std::size_t>(fill[static_cast<std::size_t>(c1[f] - 1)]++)] = {fb[f],
-                                                                                            fa[f]};
-    }
-
-    PolyMesh mesh;
-    mesh.points.resize(static_cast<std::size_t>(2 * n2));
-    for (std::int64_t i = 0; i < n2; ++i) {
-        const Vec3 p = points_[static_cast<std::size_t>(i)];
-        mesh.points[static_cast<std::size_t>(i)] = Vec3{p.x, p.y, depth / 2};
-        mesh.points[static_cast<std::size_t>(n2 + i)] = Vec3{p.x, p.y, -depth / 2};
-    }
-    const auto off = static_cast<Label>(n2);
-    std::vector<Label> facePatch;
-    facePatch.reserve(nF + 2 * static_cast<std::size_t>(nCells));
-    auto add = [&](std::initializer_list<Label> v, Label own, Label nei, Label patch) {
-        mesh.faceVertices.insert(mesh.faceVertices.end(), v);
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(own);
-        mesh.neighbour.push_back(nei);
-        facePatch.push_back(patch);
-    };
-    for (std::size_t f = 0; f < nF; ++f) {
-        const Label a = fa[f], b = fb[f];
-        const Label patch = zonePatch[zoneOf[f]];
-        if (c1[f] == 0)
-            add({a + off, b + off, b, a}, c0[f] - 1, kNoCell, patch);
-        else
-            add({a, b, b + off, a + off}, c1[f] - 1, c0[f] == 0 ? kNoCell : c0[f] - 1,
-                c0[f] == 0 ? patch : -1);
-    }
-    const auto fb2 = static_cast<Label>(patches.size());
-    patches.push_back({"frontAndBackPlanes", "empty", 0, 0});
-    std::vector<Label> loop;
-    std::vector<char> usedEdge;
-    for (std::int64_t c = 0; c < nCells; ++c) {
-        const auto b = static_cast<std::size_t>(start[static_cast<std::size_t>(c)]);
-        const auto e = static_cast<std::size_t>(start[static_cast<std::size_t>(c) + 1]);
-        // Chain the edges into one loop.
-        loop.clear();
-        const std::size_t k = e - b;
-        bool ok = k >= 3;
-        Label cur = ok ? edges[b].first : 0;
-        usedEdge.assign(k, 0);
-        for (std::size_t step = 0; step < k && ok; ++step) {
-            std::size_t hit = k;
-            for (std::size_t i = 0; i < k; ++i)
-                if (!usedEdge[i] && edges[b + i].first == cur) {
-                    hit = i;
-                    break;
-                }
-            if (hit == k) {
-                ok = false;
-                break;
-            }
-            usedEdge[hit] = 1;
-            loop.push_back(cur);
-            cur = edges[b + hit].second;
-        }
-        if (!ok || cur != loop.front())
-            throw ImportError::inFile(s_.file, "2D cell " + idx(c + 1) + ": its " +
-                                                   str(static_cast<std::int64_t>(k)) +
-                                                   " faces do not form one closed loop, so it "
-                                                   "cannot be extruded");
-        const auto cell = static_cast<Label>(c);
-        // Front (z = +depth/2): counter-clockwise, normal +z. Back: reversed, normal -z.
-        mesh.faceVertices.insert(mesh.faceVertices.end(), loop.begin(), loop.end());
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(cell);
-        mesh.neighbour.push_back(kNoCell);
-        facePatch.push_back(fb2);
-        for (auto it = loop.rbegin(); it != loop.rend(); ++it)
-            mesh.faceVertices.push_back(*it + off);
-        mesh.faceOffsets.push_back(static_cast<Offset>(mesh.faceVertices.size()));
-        mesh.owner.push_back(cell);
-        mesh.neighbour.push_back(kNoCell);
-        facePatch.push_back(fb2);
-    }
-    mesh.nCells = static_cast<Label>(nCells);
-    mesh.patches = std::move(patches);
-    orderFacesUpperTriangular(mesh, facePatch);
-    extruded = true;
-    return mesh;
 }
 
 PolyMesh Reader::build() {
@@ -1831,7 +1451,7 @@ PolyMesh Reader::build() {
 bool looksFluent(std::string_view head) {
     std::size_t i = 0;
     if (head.substr(0, 3) == "\xEF\xBB\xBF") i = 3;
-    while (i < head.size() && isSpace(head[i]))
+    while (i < head.size() && isIn(kBlank, head[i]))
         ++i;
     if (i >= head.size() || head[i] != '(') return false;
     ++i;
@@ -1841,7 +1461,7 @@ bool looksFluent(std::string_view head) {
     while (i < head.size() && static_cast<unsigned>(head[i] - '0') < 10u)
         ++i;
     if (i == d || i - d > 5 || i >= head.size()) return false;
-    return isSpace(head[i]) || head[i] == '(' || head[i] == '"';
+    return isIn(kBlank, head[i]) || head[i] == '(' || head[i] == '"';
 }
 
 } // namespace

@@ -8,8 +8,8 @@
 //      back-side chain must return to the cell's first face, each (face, side) used once;
 //   4. the boundary face list (paper §4.2, §5.1) is exactly the faces with an outside back link.
 #include "BrickCheck.hpp"
-#include "FaceRecord.hpp"
 #include "NumberText.hpp"
+#include "tsfsl/format/FaceRecord.hpp"
 #include "tsfsl/format/TsfslLayout.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 
@@ -63,7 +63,7 @@ bool shapeAllowed(GeometryKind kind, std::uint32_t shape) {
     case GeometryKind::TrianglesQuads:
         return shape == 3 || shape == 4;
     case GeometryKind::General:
-        return true; // decodeRecord refused the non-shapes 1, 2
+        return true; // decodeRecordChecked refused the non-shapes 1, 2
     }
     return false;
 }
@@ -145,7 +145,7 @@ private:
                                      : " (if the face at word " + num(previous) +
                                            " should end its sequence, its last bit is missing)";
         };
-        switch (decodeRecord(w_, n_, h, bits16_, r)) {
+        switch (decodeRecordChecked(w_, n_, h, bits16_, r)) {
         case RecordStatus::Ok:
             break;
         case RecordStatus::BadShape:
@@ -170,7 +170,7 @@ private:
             fault(BrickPlace::Words, h,
                   shapeName(r.shape) + " in a brick of kind " + kindName(b_.kind) + hint());
         auto face = [&] { return "the face at word " + num(h); };
-        if (r.hasCentroid) {
+        if (hasCentroid(r.shape)) {
             const float r2 = std::bit_cast<float>(w_[r.r2Word]);
             if (!(std::isfinite(r2) && r2 >= 0))
                 fault(BrickPlace::Words, r.r2Word,
@@ -178,9 +178,9 @@ private:
                           ": must be finite and >= 0");
         }
         std::uint32_t i = 0;
-        auto at = [&](std::uint32_t k) { return recordIndex(w_, r.streamWord, k, bits16_); };
-        auto wordOf = [&](std::uint32_t k) { return recordIndexWord(r.streamWord, k, bits16_); };
-        if (r.hasCentroid) {
+        auto at = [&](std::uint32_t k) { return recordIndex(w_, r.stream, k, bits16_); };
+        auto wordOf = [&](std::uint32_t k) { return recordIndexWord(r.stream, k, bits16_); };
+        if (hasCentroid(r.shape)) {
             const std::uint32_t c = at(0);
             if (c < b_.nPoints || c >= b_.nVertices)
                 fault(BrickPlace::Words, wordOf(0),
@@ -216,7 +216,7 @@ private:
                               " is vertex " + num(v) + ", which is not one of the face's vertices");
             }
         }
-        if (bits16_ && (r.nIndices & 1u) != 0 && (w_[r.end - 1] >> 16) != 0xFFFFu)
+        if (bits16_ && (r.nIndices & 1u) != 0 && (w_[r.end - 1] >> 16) != kIndexPad)
             fault(BrickPlace::Words, r.end - 1,
                   "the unused upper half of the last index word of " + face() + " is " +
                       hex(w_[r.end - 1] >> 16) + ", must be 0xFFFF");
@@ -244,17 +244,13 @@ private:
         return static_cast<std::uint32_t>(it - faces_.begin());
     }
 
-    static bool outside(std::uint32_t link) {
-        return link == kLinkOutsideMesh || link == kLinkOutsideBrick;
-    }
-
     // Pass 2.
     void links() {
         backFace_.assign(faces_.size(), kNone);
         for (std::size_t f = 0; f < faces_.size(); ++f) {
             const std::uint32_t header = w_[faces_[f].addr];
             const std::uint32_t link = linkOf(header);
-            if (outside(link)) {
+            if (isOutside(link)) {
                 if (flagOf(header))
                     fault(BrickPlace::Words, faces_[f].addr,
                           std::string("the back link is outside the ") +
@@ -268,7 +264,7 @@ private:
         for (std::uint32_t c = 0; c < b_.nCells; ++c) {
             const std::uint32_t t = faces_[lastFace_[c]].end;
             const std::uint32_t link = linkOf(w_[t]);
-            if (outside(link))
+            if (isOutside(link))
                 fault(BrickPlace::Words, t,
                       "the terminator of cell " + num(c) + " links outside the " +
                           (link == kLinkOutsideMesh ? "mesh" : "brick") +
@@ -341,7 +337,7 @@ private:
         const auto& list = b_.boundaryFaces;
         std::size_t k = 0;
         for (const Face& f : faces_) {
-            if (!outside(linkOf(w_[f.addr]))) continue;
+            if (!isOutside(linkOf(w_[f.addr]))) continue;
             if (k >= list.size())
                 fault(BrickPlace::BoundaryFaces, k,
                       "the list ends after " + num(list.size()) +

@@ -3,18 +3,12 @@
 // through its back link. The only precomputation is the first face of each cell (one scan).
 #include "tsfsl/format/TsfslTraversal.hpp"
 
-#include "FaceRecord.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <stdexcept>
 #include <string>
 
 namespace tsfsl::format {
-
-using detail::decodeRecord;
-using detail::FaceRecord;
-using detail::RecordStatus;
 
 BrickWalker::BrickWalker(const Brick& brick) : brick_(&brick), bits16_(brick.indexBits == 16) {
     const auto& w = brick.words;
@@ -24,7 +18,7 @@ BrickWalker::BrickWalker(const Brick& brick) : brick_(&brick), bits16_(brick.ind
     bool startOfSequence = true;
     for (std::uint32_t pos = 0; pos < n;) {
         FaceRecord r;
-        if (decodeRecord(w.data(), n, pos, bits16_, r) != RecordStatus::Ok)
+        if (decodeRecordChecked(w.data(), n, pos, bits16_, r) != RecordStatus::Ok)
             throw std::invalid_argument("BrickWalker: malformed face record at word " +
                                         std::to_string(pos) + " (validate the brick first)");
         if (startOfSequence) first_.push_back(pos);
@@ -37,25 +31,7 @@ BrickWalker::BrickWalker(const Brick& brick) : brick_(&brick), bits16_(brick.ind
 }
 
 std::uint32_t BrickWalker::recordEnd(std::uint32_t face) const {
-    const std::uint32_t* w = brick_->words.data();
-    const std::uint32_t shape = shapeOf(w[face]);
-    auto streamWords = [&](std::uint32_t nIndices) {
-        return bits16_ ? (nIndices + 1) / 2 : nIndices;
-    };
-    switch (shape) {
-    case 3:
-        return face + 1 + (bits16_ ? 2 : 3);
-    case 4:
-        return face + 1 + (bits16_ ? 2 : 4);
-    case kShapeLongFan:
-        return face + 3 + streamWords(1 + w[face + 1]);
-    case kShapeTriangulated: {
-        const std::uint32_t nt = w[face + 1];
-        return face + 3 + streamWords(1 + (nt & 0xFFFFu) + 3 * (nt >> 16));
-    }
-    default:
-        return face + 2 + streamWords(1 + shape); // short fan
-    }
+    return record(face).end;
 }
 
 FaceSide BrickWalker::firstFace(std::uint32_t cell) const {
@@ -63,24 +39,16 @@ FaceSide BrickWalker::firstFace(std::uint32_t cell) const {
 }
 
 FaceSide BrickWalker::next(FaceSide s) const {
-    const std::uint32_t* w = brick_->words.data();
-    const std::uint32_t header = w[s.face];
-    if (s.cellInFront) { // Fig. 6 lines 13-18
-        const std::uint32_t end = recordEnd(s.face);
-        if (!isLast(header)) return {end, true};
-        return {linkOf(w[end]), flagOf(w[end])};
-    }
-    const std::uint32_t link = linkOf(header); // lines 19-21
-    if (link == kLinkOutsideMesh || link == kLinkOutsideBrick)
+    if (!s.cellInFront && isOutside(linkOf(brick_->words[s.face])))
         throw std::invalid_argument("BrickWalker::next: no cell behind the face at word " +
                                     std::to_string(s.face));
-    return {link, flagOf(header)};
+    return nextOnCycle(brick_->words.data(), s, bits16_);
 }
 
 std::optional<FaceSide> BrickWalker::across(FaceSide s) const {
     if (!s.cellInFront) return FaceSide{s.face, true}; // the cell in front is always here
     const std::uint32_t link = backLinkRaw(s.face);
-    if (link == kLinkOutsideMesh || link == kLinkOutsideBrick) return std::nullopt;
+    if (isOutside(link)) return std::nullopt;
     return FaceSide{s.face, false};
 }
 
@@ -101,7 +69,7 @@ std::uint32_t BrickWalker::cellOf(FaceSide s) const {
         if (steps > faceCount_) throw std::invalid_argument("BrickWalker::cellOf: no terminator");
         pos = recordEnd(pos);
     }
-    return w[recordEnd(pos) + 1];
+    return sequenceCell(w, pos, bits16_);
 }
 
 void BrickWalker::facesOfCell(FaceSide start, std::vector<FaceSide>& out) const {
@@ -115,76 +83,45 @@ void BrickWalker::facesOfCell(FaceSide start, std::vector<FaceSide>& out) const 
     } while (!(s == start));
 }
 
-std::uint32_t BrickWalker::index(std::uint32_t streamWord, std::uint32_t i) const {
-    return detail::recordIndex(brick_->words.data(), streamWord, i, bits16_);
-}
-
-namespace {
-
-// Where a face's polygon starts in its stream, and its size, without bounds checks (the brick is
-// validated): tri/quad at 0, otherwise after the centroid.
-struct Polygon {
-    std::uint32_t stream, first, n, nTriangles;
-    bool centroid;
-};
-
-Polygon polygonOf(const std::uint32_t* w, std::uint32_t face) {
-    const std::uint32_t shape = shapeOf(w[face]);
-    switch (shape) {
-    case 3:
-    case 4:
-        return {face + 1, 0, shape, 0, false};
-    case kShapeLongFan:
-        return {face + 3, 1, w[face + 1], 0, true};
-    case kShapeTriangulated:
-        return {face + 3, 1, w[face + 1] & 0xFFFFu, w[face + 1] >> 16, true};
-    default:
-        return {face + 2, 1, shape, 0, true};
-    }
-}
-
-} // namespace
-
 void BrickWalker::faceVertices(std::uint32_t face, std::vector<std::uint32_t>& out) const {
-    const Polygon p = polygonOf(brick_->words.data(), face);
-    out.resize(p.n);
-    for (std::uint32_t k = 0; k < p.n; ++k)
-        out[k] = index(p.stream, p.first + k);
+    const FaceRecord r = record(face);
+    const std::uint32_t first = hasCentroid(r.shape) ? 1 : 0; // the polygon follows the centroid
+    out.resize(r.nPolygon);
+    for (std::uint32_t k = 0; k < r.nPolygon; ++k)
+        out[k] = index(r, first + k);
 }
 
 void BrickWalker::triangles(std::uint32_t face,
                             std::vector<std::array<std::uint32_t, 3>>& out) const {
-    const Polygon p = polygonOf(brick_->words.data(), face);
+    const FaceRecord r = record(face);
     out.clear();
-    auto v = [&](std::uint32_t k) { return index(p.stream, p.first + k); };
-    const std::uint32_t shape = shapeOf(brick_->words[face]);
-    if (shape == 3) {
-        out.push_back({v(0), v(1), v(2)});
-    } else if (shape == 4) { // paper §4.3.2: quads split on the fly
-        out.push_back({v(0), v(1), v(2)});
-        out.push_back({v(0), v(2), v(3)});
-    } else if (shape == kShapeTriangulated) {
-        const std::uint32_t t0 = p.first + p.n;
-        for (std::uint32_t t = 0; t < p.nTriangles; ++t)
-            out.push_back({index(p.stream, t0 + 3 * t), index(p.stream, t0 + 3 * t + 1),
-                           index(p.stream, t0 + 3 * t + 2)});
+    if (r.shape == 3) {
+        out.push_back({index(r, 0), index(r, 1), index(r, 2)});
+    } else if (r.shape == 4) { // paper §4.3.2: quads split on the fly
+        out.push_back({index(r, 0), index(r, 1), index(r, 2)});
+        out.push_back({index(r, 0), index(r, 2), index(r, 3)});
+    } else if (r.shape == kShapeTriangulated) {
+        const std::uint32_t t0 = 1 + r.nPolygon;
+        for (std::uint32_t t = 0; t < r.nTriangles; ++t)
+            out.push_back(
+                {index(r, t0 + 3 * t), index(r, t0 + 3 * t + 1), index(r, t0 + 3 * t + 2)});
     } else { // paper §4.3.2: the fan about the centroid
-        const std::uint32_t c = index(p.stream, 0);
-        for (std::uint32_t k = 0; k < p.n; ++k)
-            out.push_back({c, v(k), v((k + 1) % p.n)});
+        const std::uint32_t c = index(r, 0);
+        for (std::uint32_t k = 0; k < r.nPolygon; ++k)
+            out.push_back({c, index(r, 1 + k), index(r, 1 + (k + 1) % r.nPolygon)});
     }
 }
 
 std::optional<std::uint32_t> BrickWalker::centroid(std::uint32_t face) const {
-    const Polygon p = polygonOf(brick_->words.data(), face);
-    if (!p.centroid) return std::nullopt;
-    return index(p.stream, 0);
+    const FaceRecord r = record(face);
+    if (!hasCentroid(r.shape)) return std::nullopt;
+    return index(r, 0);
 }
 
 float BrickWalker::radius2(std::uint32_t face) const {
-    const Polygon p = polygonOf(brick_->words.data(), face);
-    if (!p.centroid) return -1.0f;
-    return std::bit_cast<float>(brick_->words[p.stream - 1]); // r2 is the word before the stream
+    const FaceRecord r = record(face);
+    if (!hasCentroid(r.shape)) return -1.0f;
+    return std::bit_cast<float>(brick_->words[r.r2Word]);
 }
 
 std::uint32_t BrickWalker::shape(std::uint32_t face) const {

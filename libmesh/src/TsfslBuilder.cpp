@@ -1,5 +1,6 @@
 #include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
+#include "tsfsl/format/FaceRecord.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
@@ -10,9 +11,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -34,37 +35,32 @@ double secondsSince(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::uint32_t indexWords(std::int64_t count, int indexBits) {
-    return static_cast<std::uint32_t>(indexBits == 16 ? (count + 1) / 2 : count);
-}
-
 bool hasCentroid(FaceSplit s) {
     return s == FaceSplit::Fan || s == FaceSplit::Unresolved || s == FaceSplit::Triangulated;
 }
 
-// The record of one face: its shape code and the words of geometry after the header (§3.3).
-struct RecordShape {
-    std::uint32_t shape = 0;
-    std::uint32_t geometryWords = 0;
-};
-
-RecordShape recordShape(Label n, FaceSplit split, std::int64_t nTriangles, int indexBits) {
+// The record shape of a face of n vertices (tsfsl/format/FaceRecord.hpp: the record layout).
+std::uint32_t recordShape(Label n, FaceSplit split) {
     switch (split) {
     case FaceSplit::Triangle:
-        return {3, indexWords(3, indexBits)};
+        return 3;
     case FaceSplit::Quad:
     case FaceSplit::QuadRotated:
     case FaceSplit::BadQuad:
-        return {4, indexWords(4, indexBits)};
+        return 4;
     case FaceSplit::Fan:
     case FaceSplit::Unresolved:
-        if (n <= static_cast<Label>(format::kMaxShortFan))
-            return {static_cast<std::uint32_t>(n), 1 + indexWords(n + 1, indexBits)};
-        return {format::kShapeLongFan, 2 + indexWords(n + 1, indexBits)};
+        return format::fanShape(static_cast<std::uint32_t>(n));
     case FaceSplit::Triangulated:
-        return {format::kShapeTriangulated, 2 + indexWords(n + 1 + 3 * nTriangles, indexBits)};
+        return format::kShapeTriangulated;
     }
-    return {};
+    return 0;
+}
+
+// The words of a face's header and record.
+std::uint32_t recordWords(Label n, FaceSplit split, std::int64_t nTriangles, int indexBits) {
+    return format::recordWords(recordShape(n, split), static_cast<std::uint32_t>(n),
+                               static_cast<std::uint32_t>(nTriangles), indexBits == 16);
 }
 
 // Triangles of a face as the renderer splits it (for the equivalent tetrahedra count, §5.2).
@@ -338,17 +334,15 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
                 std::rotate(verts.begin(), verts.begin() + 1, verts.end());
             if (reversed) std::reverse(verts.begin() + 1, verts.end());
             const auto tris = t.tri.trianglesOf(f);
-            const RecordShape rs =
-                recordShape(n, split, static_cast<std::int64_t>(tris.size()), t.indexBits);
-            if (rs.shape == 4) anyQuad = true;
-            if (rs.shape != 3 && rs.shape != 4) anyGeneral = true;
+            const std::uint32_t shape = recordShape(n, split);
+            if (shape == 4) anyQuad = true;
+            if (shape != 3 && shape != 4) anyGeneral = true;
 
             bool backFlag = false;
             const std::uint32_t back = link(static_cast<Label>(k), backFlag);
             const bool last = j + 1 == seqOff[cu + 1];
-            std::size_t at = address[k];
-            w[at++] = format::makeHeader(back, backFlag, last, rs.shape);
             idx.clear();
+            std::uint32_t r2Bits = 0;
             if (hasCentroid(split)) {
                 const FaceFan fan = faceFan(mesh.points, face);
                 const Label cv = nPoints + static_cast<Label>(centroidFace.size());
@@ -358,14 +352,7 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
                 float r2 = static_cast<float>(r * r);
                 if (static_cast<double>(r2) < r * r)
                     r2 = std::nextafter(r2, std::numeric_limits<float>::infinity());
-                if (rs.shape == format::kShapeLongFan) w[at++] = static_cast<std::uint32_t>(n);
-                if (rs.shape == format::kShapeTriangulated)
-                    w[at++] = static_cast<std::uint32_t>(n) |
-                              (static_cast<std::uint32_t>(tris.size()) << 16);
-                std::uint32_t bits;
-                static_assert(sizeof bits == sizeof r2);
-                std::memcpy(&bits, &r2, sizeof bits);
-                w[at++] = bits;
+                r2Bits = std::bit_cast<std::uint32_t>(r2);
                 idx.push_back(static_cast<std::uint32_t>(cv));
             }
             for (const Label p : verts)
@@ -380,13 +367,11 @@ Brick buildBrick(const MeshTables& t, const KdBricks& kd, std::size_t b, Scratch
                             s.points[static_cast<std::size_t>(p)].local));
                 }
             }
-            if (t.indexBits == 16) {
-                for (std::size_t i = 0; i < idx.size(); i += 2)
-                    w[at++] = idx[i] | ((i + 1 < idx.size() ? idx[i + 1] : 0xFFFFu) << 16);
-            } else {
-                for (const std::uint32_t v : idx)
-                    w[at++] = v;
-            }
+            const auto nTriangles =
+                static_cast<std::uint32_t>(split == FaceSplit::Triangulated ? tris.size() : 0);
+            std::size_t at = format::encodeRecord(
+                w.data(), address[k], format::makeHeader(back, backFlag, last, shape),
+                static_cast<std::uint32_t>(n), nTriangles, r2Bits, idx.data(), t.indexBits == 16);
             if (last) {
                 // terminator: the first face the cell lies behind, else back to its first face
                 const bool none = behOff[cu] == behOff[cu + 1];
@@ -588,7 +573,7 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                 const auto nt = static_cast<std::int64_t>(
                     split == FaceSplit::Triangulated ? tri.trianglesOf(f).size() : 0);
                 t.recordWords[static_cast<std::size_t>(f)] =
-                    1 + recordShape(n, split, nt, options.indexBits).geometryWords;
+                    recordWords(n, split, nt, options.indexBits);
                 acc.tets += subTriangles(n, split, nt) * (mesh.isInternal(f) ? 2 : 1);
                 acc.refs += n;
             }

@@ -56,212 +56,247 @@ struct RecentEntries {
     }
 };
 
-// Walks one brick along the ray (paper Fig. 6, with the ray setup of §4.2 folded in): find the
-// face the ray enters the submesh by, walk cell to cell until it leaves the submesh or passes
-// the brick's box, and repeat from the next entry (the depth-peeling equivalent) while the ray is
-// still in the box. Returns false when the visitor asked to stop.
+// The cells crossed at one ray position by zero-length steps (see BrickWalk::keepMoving).
+struct ZeroLengthRun {
+    std::array<std::uint32_t, 64> cells{};
+    std::size_t n = 0;
+    double t = -std::numeric_limits<double>::infinity();
+    void add(std::uint32_t c) {
+        if (!has(c) && n < cells.size()) cells[n++] = c;
+    }
+    [[nodiscard]] bool has(std::uint32_t c) const {
+        return std::find(cells.begin(), cells.begin() + std::ptrdiff_t(n), c) !=
+               cells.begin() + std::ptrdiff_t(n);
+    }
+};
+
+// The faces of one cell in the order of its cycle (paper Fig. 6, the inner loop, lines 13-23),
+// from `start` until the cycle comes back to it. A validated brick's cycles close; the bound on
+// the faces, and on links that leave the array, keeps a damaged one from hanging the walk, and
+// closed() tells the two endings apart.
+class CellCycle {
+public:
+    CellCycle(const detail::BrickArrays& b, FaceSide start, std::size_t maxFaces)
+        : b_(&b), start_(start), side_(start), left_(maxFaces) {}
+    [[nodiscard]] bool done() const { return state_ != State::Going; }
+    [[nodiscard]] bool closed() const { return state_ == State::Closed; }
+    [[nodiscard]] FaceSide side() const { return side_; }
+    void advance() {
+        side_ = format::nextOnCycle(b_->words, side_, b_->bits16);
+        if (side_ == start_)
+            state_ = State::Closed;
+        else if (side_.face >= b_->nWords || --left_ == 0) // (an outside link is >= nWords)
+            state_ = State::Broken;
+    }
+
+private:
+    enum class State { Going, Closed, Broken };
+    const detail::BrickArrays* b_;
+    FaceSide start_, side_;
+    std::size_t left_;
+    State state_ = State::Going;
+};
+
+// How a cell is left: the face and side the ray crosses last, and the cell's local index.
+struct CellExit {
+    FaceHit hit;
+    bool cellInFront = false; // the cell is in front of hit.face (its exit side)
+    std::uint32_t cellIndex = 0;
+    [[nodiscard]] FaceSide side() const { return {hit.face, cellInFront}; }
+};
+
+// One ray's walk through one brick: the mesh traversal of paper §4.3.1 (Fig. 6: the outer loop
+// steps from cell to cell, the inner loop finds the face by which the ray leaves the cell), with
+// the ray setup of §4.2 folded in: find the face the ray enters the submesh by, walk until the
+// ray leaves the submesh or passes the brick's box, and look for the next entry (the depth-peeling
+// equivalent) while the ray is still in the box.
 // ViewAligned: the walk runs on `b` and `frame` in view space (ray along +z), the setup on the
 // world-frame BVH with `setupFrame`.
-template <bool ViewAligned>
-bool walkBrick(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray, double tb0,
-               double tb1, const SegmentVisitor* onSegment, RayStats& stats,
-               const detail::BrickArrays& b, const detail::RayFrame& frame,
-               const detail::RayFrame& setupFrame) {
-    const BoundaryIndex& index = *pb.boundary;
-    if (!index.scene) return true;
-    const std::uint32_t* w = b.words;
-    // Crossings computed from different triangles of one point differ by rounding; this is far
-    // below any length that matters and far above that rounding.
-    const double tol = 1e-9 * pb.scale + 1e-12 * std::fabs(tb1);
-    const std::uint64_t maxSteps = 4 * std::uint64_t(pb.brick->nCells) + 64;
-    const std::size_t maxCellFaces = pb.walker.faceCount() + 2;
-    const std::size_t nWords = pb.brick->words.size();
+template <bool ViewAligned> class BrickWalk {
+public:
+    BrickWalk(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray, double tb0,
+              double tb1, const SegmentVisitor* onSegment, RayStats& stats,
+              const detail::BrickArrays& b, const detail::RayFrame& frame,
+              const detail::RayFrame& setupFrame)
+        : pb_(pb), brickIndex_(brickIndex), ray_(ray), tb0_(tb0), tb1_(tb1), onSegment_(onSegment),
+          stats_(stats), b_(b), frame_(frame), setupFrame_(setupFrame),
+          // Crossings computed from different triangles of one point differ by rounding; this is
+          // far below any length that matters and far above that rounding.
+          tol_(1e-9 * pb.scale + 1e-12 * std::fabs(tb1)),
+          maxSteps_(4 * std::uint64_t(pb.brick->nCells) + 64),
+          maxCellFaces_(pb.walker.faceCount() + 2) {}
 
-    // The next face of the cell's cycle (Fig. 6 lines 13-22): along the sequence while the cell
-    // is in front (through the terminator's front link after the last face), else through the
-    // face's back link.
-    auto advance = [&](std::uint32_t& face, bool& inFront) {
-        if (inFront) {
-            const std::uint32_t end = b.recordEnd(face);
-            if (!format::isLast(w[face])) {
-                face = end;
-                return;
+    // False when the visitor asked to stop the ray.
+    bool run() {
+        if (!pb_.boundary->scene) return true;
+        RecentEntries recent;
+        double tFrom = ray_.tMin; // where the next submesh entry is looked for
+        for (;;) {
+            FaceHit entry;
+            if (!firstEntry(*pb_.boundary, setupFrame_, tFrom - tol_, tb1_,
+                            recent.list(tFrom, tol_), recent.t + tol_, entry))
+                return true;
+            recent.note(entry.face, entry.t, tol_);
+            entry.t = std::max(entry.t, tFrom);
+            switch (walkSubmesh(entry, tFrom)) {
+            case Walked::Stopped:
+                return false;
+            case Walked::LeftBox:
+                return true;
+            case Walked::LeftSubmesh:
+                break;
             }
-            inFront = format::flagOf(w[end]);
-            face = format::linkOf(w[end]);
-        } else {
-            inFront = format::flagOf(w[face]);
-            face = format::linkOf(w[face]);
         }
-    };
+    }
 
-    // The cells crossed at one ray position by zero-length steps (see below).
-    struct ZeroLengthRun {
-        std::array<std::uint32_t, 64> cells{};
-        std::size_t n = 0;
-        double t = -std::numeric_limits<double>::infinity();
-        void add(std::uint32_t c) {
-            if (!has(c) && n < cells.size()) cells[n++] = c;
+private:
+    enum class Walked { LeftSubmesh, LeftBox, Stopped };
+
+    // Fig. 6's outer loop from the boundary face `entry`, cell to cell. On LeftSubmesh, tFrom is
+    // where to look for the next entry (also after a lost walk: just beyond where it was lost).
+    Walked walkSubmesh(FaceHit entry, double& tFrom) {
+        FaceSide cell{entry.face, true}; // a boundary face's own cell is the one in front
+        for (std::uint64_t steps = 1;; ++steps) {
+            ++stats_.steps;
+            CellExit exit;
+            // (steps: a cycle of zero-length steps gives the ray up here)
+            if (steps > maxSteps_ || !findExit(cell, entry.t, exit)) {
+                ++stats_.lostEvents;
+                tFrom = entry.t + tol_;
+                return Walked::LeftSubmesh;
+            }
+            keepMoving(cell, entry.t, exit);
+            exit.hit.t = std::max(exit.hit.t, entry.t);
+            if (!emitSegment(cell, exit.cellIndex, entry, exit.hit)) return Walked::Stopped;
+            if (exit.hit.t >= tb1_) return Walked::LeftBox;
+            if (leavesSubmesh(exit.side())) {
+                tFrom = exit.hit.t;
+                return Walked::LeftSubmesh;
+            }
+            // Step to the neighbour: the exit face seen from its other side (Fig. 6 line 26).
+            cell = {exit.hit.face, !exit.cellInFront};
+            entry = exit.hit;
         }
-        [[nodiscard]] bool has(std::uint32_t c) const {
-            return std::find(cells.begin(), cells.begin() + std::ptrdiff_t(n), c) !=
-                   cells.begin() + std::ptrdiff_t(n);
+    }
+
+    // Fig. 6's inner loop: the nearest crossing at or beyond the entry among all the cell's faces.
+    // False for a lost ray: no way out of the cell at all, or a cycle that does not close.
+    bool findExit(FaceSide cell, double tEntry, CellExit& exit) const {
+        exit.hit.t = std::numeric_limits<double>::infinity();
+        bool found = false;
+        CellCycle cycle(b_, cell, maxCellFaces_);
+        for (; !cycle.done(); cycle.advance()) {
+            const FaceSide s = cycle.side();
+            if (detail::crossFace<ViewAligned>(b_, frame_, s.face, s.cellInFront, tEntry,
+                                               exit.hit)) {
+                found = true;
+                exit.cellInFront = s.cellInFront;
+            }
+            if (s.cellInFront && format::isLast(b_.words[s.face]))
+                exit.cellIndex = format::sequenceCell(b_.words, s.face, b_.bits16);
         }
-    } run;
-    // Among the cell's exits at t >= tEntry - tol, the nearest one into a cell outside the run
-    // (or out of the submesh); `exit` is left as it is if there is none. The rare path: it walks
-    // the cycle again.
-    auto chooseOutOfRun = [&](FaceSide c, double tEntry, FaceHit& exit, bool& exitInFront) {
+        if (!cycle.closed()) return false;
+        return found || exitAtEntryPoint(cell, tEntry, exit);
+    }
+
+    // No exit at or beyond the entry. Either the exit is at the entry point and its crossing was
+    // computed (from another triangle) a rounding error before it — a ray through an edge or a
+    // vertex — or the cell's triangulated boundary folds over itself there (a non-planar face's
+    // fan poking through a neighbouring face, as checkMesh's "failed face pyramids" cells do).
+    // Either way, step out through the exit crossed last before the entry, at the entry point: a
+    // zero-length step. (Preferring exits at or after the entry over those a rounding error before
+    // it is what keeps the walk moving forward around vertices.)
+    bool exitAtEntryPoint(FaceSide cell, double tEntry, CellExit& exit) const {
+        constexpr double inf = std::numeric_limits<double>::infinity();
+        double best = -inf;
+        bool found = false;
+        for (CellCycle cycle(b_, cell, maxCellFaces_); !cycle.done(); cycle.advance()) {
+            const FaceSide s = cycle.side();
+            FaceHit h;
+            h.t = tEntry;
+            if (detail::crossFace<ViewAligned>(b_, frame_, s.face, s.cellInFront, -inf, h) &&
+                h.t > best) {
+                best = h.t;
+                exit.hit = h;
+                exit.cellInFront = s.cellInFront;
+                found = true;
+            }
+        }
+        if (found && exit.hit.t < tEntry - tol_) ++stats_.foldedCells;
+        return found;
+    }
+
+    // Zero-length steps: a ray through a vertex (or along an edge) crosses the cells around it at
+    // one point, and with non-planar faces the nearest-exit rule can lead back to a cell already
+    // passed at that point, round and round. The cells of such a run are remembered; a step back
+    // into one of them is replaced by the nearest exit into a cell not in the run, or else by the
+    // nearest exit beyond the point.
+    void keepMoving(FaceSide cell, double tEntry, CellExit& exit) {
+        if (exit.hit.t > tEntry + tol_) {
+            run_.n = 0;
+            return;
+        }
+        if (tEntry > run_.t + tol_) run_.n = 0, run_.t = tEntry;
+        run_.add(exit.cellIndex);
+        if (!leadsIntoRun(exit.side())) return;
+        // The rare path: the cycle again, for the nearest exit at t >= tEntry - tol that does not
+        // lead into the run; `exit` stays as it is if there is none.
         FaceHit best;
         best.t = std::numeric_limits<double>::infinity();
         bool bestInFront = false, found = false;
-        std::uint32_t f = c.face;
-        bool inFront = c.cellInFront;
-        std::size_t left = maxCellFaces;
-        do {
+        for (CellCycle cycle(b_, cell, maxCellFaces_); !cycle.done(); cycle.advance()) {
+            const FaceSide s = cycle.side();
             FaceHit h;
             h.t = best.t;
-            if (detail::crossFace<ViewAligned>(b, frame, f, inFront, tEntry - tol, h)) {
-                const std::uint32_t back = format::linkOf(w[f]);
-                const bool leaves = inFront && (back == format::kLinkOutsideMesh ||
-                                                back == format::kLinkOutsideBrick);
-                if (leaves || !run.has(pb.walker.cellOf({f, !inFront})))
-                    best = h, bestInFront = inFront, found = true;
-            }
-            advance(f, inFront);
-        } while ((f != c.face || inFront != c.cellInFront) && --left > 0 && f < nWords);
-        if (found) exit = best, exitInFront = bestInFront;
-    };
-
-    RecentEntries recent;
-    double tFrom = ray.tMin;
-    for (;;) {
-        FaceHit entry;
-        if (!firstEntry(index, setupFrame, tFrom - tol, tb1, recent.list(tFrom, tol),
-                        recent.t + tol, entry))
-            return true;
-        recent.note(entry.face, entry.t, tol);
-        entry.t = std::max(entry.t, tFrom);
-        FaceSide cell{entry.face, true}; // a boundary face's own cell is the one in front
-        std::uint64_t steps = 0;
-        for (;;) {
-            if (++steps > maxSteps) { // a cycle of zero-length steps: give the ray up here
-                ++stats.lostEvents;
-                stats.steps += steps;
-                tFrom = entry.t + tol;
-                break;
-            }
-            // Inner loop of Fig. 6: every face of the cell, in its cycle.
-            FaceHit exit;
-            exit.t = std::numeric_limits<double>::infinity();
-            bool exitInFront = false, found = false;
-            std::uint32_t cellWord = 0;
-            std::uint32_t face = cell.face;
-            bool inFront = cell.cellInFront;
-            // A validated brick's cycles close; the bound keeps a damaged one from hanging us.
-            std::size_t facesLeft = maxCellFaces;
-            do {
-                if (--facesLeft == 0) {
-                    found = false;
-                    break;
-                }
-                if (detail::crossFace<ViewAligned>(b, frame, face, inFront, entry.t, exit)) {
-                    found = true;
-                    exitInFront = inFront;
-                }
-                if (inFront && format::isLast(w[face])) cellWord = w[b.recordEnd(face) + 1];
-                advance(face, inFront);
-                if (face >= nWords) { // only a damaged brick links outside the array
-                    found = false;
-                    break;
-                }
-            } while (face != cell.face || inFront != cell.cellInFront);
-
-            if (!found && face == cell.face) {
-                // No exit at or beyond the entry. Either the exit is at the entry point and its
-                // crossing was computed (from another triangle) a rounding error before it — a
-                // ray through an edge or a vertex — or the cell's triangulated boundary folds over
-                // itself there (a non-planar face's fan poking through a neighbouring face, as
-                // checkMesh's "failed face pyramids" cells do). Either way, step out through the
-                // exit crossed last before the entry, at the entry point: a zero-length step.
-                // (Preferring exits at or after the entry over those a rounding error before it
-                // is what keeps the walk moving forward around vertices.)
-                constexpr double inf = std::numeric_limits<double>::infinity();
-                double best = -inf;
-                bool inFront2 = cell.cellInFront;
-                std::uint32_t f2 = cell.face;
-                std::size_t left = maxCellFaces;
-                do {
-                    FaceHit h;
-                    h.t = entry.t;
-                    if (detail::crossFace<ViewAligned>(b, frame, f2, inFront2, -inf, h) &&
-                        h.t > best) {
-                        best = h.t;
-                        exit = h;
-                        exitInFront = inFront2;
-                        found = true;
-                    }
-                    advance(f2, inFront2);
-                } while ((f2 != cell.face || inFront2 != cell.cellInFront) && --left > 0 &&
-                         f2 < nWords);
-                if (found && exit.t < entry.t - tol) ++stats.foldedCells;
-            }
-            if (!found) { // no way out of the cell at all: a lost ray
-                ++stats.lostEvents;
-                stats.steps += steps;
-                tFrom = entry.t + tol;
-                break;
-            }
-            // Zero-length steps: a ray through a vertex (or along an edge) crosses the cells around
-            // it at one point, and with non-planar faces the nearest-exit rule can lead back to a
-            // cell already passed at that point, round and round. The cells of such a run are
-            // remembered; a step back into one of them is replaced by the nearest exit into a
-            // cell not in the run, or else by the nearest exit beyond the point.
-            if (exit.t <= entry.t + tol) {
-                if (entry.t > run.t + tol) run.n = 0, run.t = entry.t;
-                run.add(cellWord);
-                const std::uint32_t back = format::linkOf(w[exit.face]);
-                const bool leaves = exitInFront && (back == format::kLinkOutsideMesh ||
-                                                    back == format::kLinkOutsideBrick);
-                if (!leaves && run.has(pb.walker.cellOf({exit.face, !exitInFront})))
-                    chooseOutOfRun(cell, entry.t, exit, exitInFront);
-            } else {
-                run.n = 0;
-            }
-            exit.t = std::max(exit.t, entry.t);
-            Segment s;
-            s.brick = brickIndex;
-            s.cell = cell;
-            s.cellIndex = cellWord;
-            s.entry = entry;
-            s.exit = exit;
-            s.t0 = std::clamp(entry.t, tb0, tb1);
-            s.t1 = std::clamp(exit.t, tb0, tb1);
-            if (s.t1 > s.t0) {
-                stats.length += s.t1 - s.t0;
-                ++stats.cells;
-                if (onSegment && !(*onSegment)(s)) {
-                    stats.steps += steps;
-                    return false;
-                }
-            }
-            if (exit.t >= tb1) { // the ray has left the brick's box
-                stats.steps += steps;
-                return true;
-            }
-            // Step to the neighbour: the exit face seen from its other side (Fig. 6 line 26).
-            const std::uint32_t back = format::linkOf(w[exit.face]);
-            if (exitInFront &&
-                (back == format::kLinkOutsideMesh || back == format::kLinkOutsideBrick)) {
-                stats.steps += steps;
-                tFrom = exit.t; // left the submesh: look for the next entry
-                break;
-            }
-            cell = {exit.face, !exitInFront};
-            entry = exit;
+            if (detail::crossFace<ViewAligned>(b_, frame_, s.face, s.cellInFront, tEntry - tol_,
+                                               h) &&
+                !leadsIntoRun(s))
+                best = h, bestInFront = s.cellInFront, found = true;
         }
+        if (found) exit.hit = best, exit.cellInFront = bestInFront;
     }
-}
+
+    // Crossing `s` (a cell's side of a face) leaves the submesh: the cell is in front of a face
+    // whose back link is outside (the mesh or the brick).
+    [[nodiscard]] bool leavesSubmesh(FaceSide s) const {
+        return s.cellInFront && format::isOutside(format::linkOf(b_.words[s.face]));
+    }
+    // Crossing `s` leads into a cell of the current zero-length run.
+    [[nodiscard]] bool leadsIntoRun(FaceSide s) const {
+        return !leavesSubmesh(s) && run_.has(pb_.walker.cellOf({s.face, !s.cellInFront}));
+    }
+
+    // Hands the part of the cell's segment inside the brick's box to the visitor; false when it
+    // asked to stop.
+    bool emitSegment(FaceSide cell, std::uint32_t cellIndex, const FaceHit& entry,
+                     const FaceHit& exit) {
+        Segment s;
+        s.brick = brickIndex_;
+        s.cell = cell;
+        s.cellIndex = cellIndex;
+        s.entry = entry;
+        s.exit = exit;
+        s.t0 = std::clamp(entry.t, tb0_, tb1_);
+        s.t1 = std::clamp(exit.t, tb0_, tb1_);
+        if (!(s.t1 > s.t0)) return true;
+        stats_.length += s.t1 - s.t0;
+        ++stats_.cells;
+        return !onSegment_ || (*onSegment_)(s);
+    }
+
+    const PreparedBrick& pb_;
+    std::uint32_t brickIndex_;
+    const Ray& ray_;
+    double tb0_, tb1_; // the ray's interval inside the brick's box
+    const SegmentVisitor* onSegment_;
+    RayStats& stats_;
+    const detail::BrickArrays& b_;
+    detail::RayFrame frame_, setupFrame_;
+    double tol_;
+    std::uint64_t maxSteps_;
+    std::size_t maxCellFaces_;
+    ZeroLengthRun run_;
+};
 
 } // namespace
 
@@ -298,11 +333,13 @@ RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint3
             detail::BrickArrays b = pb.boundary->arrays;
             b.pos = view->positions[i].data();
             const Vec3 o{dot(view->e0, local), dot(view->e1, local), dot(view->e2, local)};
-            go = walkBrick<true>(pb, i, ray, tb0, tb1, visitor, stats, b,
-                                 detail::RayFrame::alongZ(o), setup);
+            go = BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, stats, b,
+                                 detail::RayFrame::alongZ(o), setup)
+                     .run();
         } else {
-            go = walkBrick<false>(pb, i, ray, tb0, tb1, visitor, stats, pb.boundary->arrays, setup,
-                                  setup);
+            go = BrickWalk<false>(pb, i, ray, tb0, tb1, visitor, stats, pb.boundary->arrays, setup,
+                                  setup)
+                     .run();
         }
         if (!go) break;
     }

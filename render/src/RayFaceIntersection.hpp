@@ -14,14 +14,14 @@
 // makes faces seen exactly edge-on (zero determinant) invisible.
 #pragma once
 
-#include "tsfsl/format/TsfslFormat.hpp"
+#include "tsfsl/format/FaceRecord.hpp"
 #include "tsfsl/mesh/Vec3.hpp"
-#include "tsfsl/render/BrickTraversal.hpp"
+#include "tsfsl/render/FaceHit.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <utility>
 
 namespace tsfsl::render::detail {
@@ -92,10 +92,11 @@ inline bool crossTriangle(const RayFrame& r, const double* pa, const double* pb,
     return true;
 }
 
-// A brick's array and positions, decoded inline (the walker's decoding is not inlined, and this
-// is the inner loop of the renderer).
+// A brick's array and positions. The records are decoded by format/FaceRecord.hpp, inline: this is
+// the inner loop of the renderer. The brick is validated (readTsfsl), so the trusted decoders do.
 struct BrickArrays {
     const std::uint32_t* words = nullptr;
+    std::uint32_t nWords = 0;
     const double* pos = nullptr; // 3 per vertex
     bool bits16 = true;
     // Added to each bounding-sphere radius: r2 may have been computed from positions before
@@ -103,32 +104,13 @@ struct BrickArrays {
     // much more than r2's own rounding for a face 10^4 times smaller than its brick.
     double sphereSlack = 0;
 
-    [[nodiscard]] std::uint32_t index(std::uint32_t stream, std::uint32_t i) const {
-        if (bits16) return (words[stream + (i >> 1)] >> ((i & 1u) * 16)) & 0xFFFFu;
-        return words[stream + i];
+    [[nodiscard]] format::FaceRecord record(std::uint32_t face) const {
+        return format::decodeRecord(words, face, bits16);
+    }
+    [[nodiscard]] std::uint32_t index(const format::FaceRecord& r, std::uint32_t i) const {
+        return format::recordIndex(words, r.stream, i, bits16);
     }
     [[nodiscard]] const double* vertex(std::uint32_t v) const { return pos + 3 * std::size_t(v); }
-    [[nodiscard]] std::uint32_t streamWords(std::uint32_t n) const {
-        return bits16 ? (n + 1) / 2 : n;
-    }
-    // The word after face's record (the next header, or the terminator).
-    [[nodiscard]] std::uint32_t recordEnd(std::uint32_t face) const {
-        const std::uint32_t shape = format::shapeOf(words[face]);
-        switch (shape) {
-        case 3:
-            return face + 1 + (bits16 ? 2 : 3);
-        case 4:
-            return face + 1 + (bits16 ? 2 : 4);
-        case format::kShapeLongFan:
-            return face + 3 + streamWords(1 + words[face + 1]);
-        case format::kShapeTriangulated: {
-            const std::uint32_t nt = words[face + 1];
-            return face + 3 + streamWords(1 + (nt & 0xFFFFu) + 3 * (nt >> 16));
-        }
-        default:
-            return face + 2 + streamWords(1 + shape);
-        }
-    }
 };
 
 // The ray's first crossing of `face` at t in [tMin, hit.t), oriented as for crossTriangle; on a
@@ -137,8 +119,7 @@ struct BrickArrays {
 template <bool ViewAligned = false>
 inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t face, bool frontCell,
                       double tMin, FaceHit& hit) {
-    const std::uint32_t* w = b.words;
-    const std::uint32_t shape = format::shapeOf(w[face]);
+    const format::FaceRecord rec = b.record(face);
     double t = 0, bw[3];
     bool found = false;
     auto test = [&](std::uint32_t i0, std::uint32_t i1, std::uint32_t i2) {
@@ -151,27 +132,17 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
             found = true;
         }
     };
-    if (shape == 3 || shape == 4) {
-        const std::uint32_t s = face + 1;
-        const std::uint32_t v0 = b.index(s, 0), v1 = b.index(s, 1), v2 = b.index(s, 2);
+    if (!format::hasCentroid(rec.shape)) { // triangle, quad
+        const std::uint32_t v0 = b.index(rec, 0), v1 = b.index(rec, 1), v2 = b.index(rec, 2);
         test(v0, v1, v2);
-        if (shape == 4) test(v0, v2, b.index(s, 3));
+        if (rec.shape == 4) test(v0, v2, b.index(rec, 3));
         return found;
     }
-    std::uint32_t n, nTri = 0, r2Word, stream;
-    if (shape == format::kShapeLongFan) {
-        n = w[face + 1], r2Word = face + 2, stream = face + 3;
-    } else if (shape == format::kShapeTriangulated) {
-        n = w[face + 1] & 0xFFFFu, nTri = w[face + 1] >> 16, r2Word = face + 2, stream = face + 3;
-    } else {
-        n = shape, r2Word = face + 1, stream = face + 2;
-    }
+    const std::uint32_t n = rec.nPolygon;
     // Bounding sphere about the centroid: squared distance of the centre from the ray's line.
-    const std::uint32_t c = b.index(stream, 0);
+    const std::uint32_t c = b.index(rec, 0);
     {
-        float r2f;
-        static_assert(sizeof r2f == sizeof w[r2Word]);
-        std::memcpy(&r2f, &w[r2Word], sizeof r2f);
+        const auto r2f = std::bit_cast<float>(b.words[rec.r2Word]);
         const double* pc = b.vertex(c);
         const double q[3] = {pc[0] - r.o[0], pc[1] - r.o[1], pc[2] - r.o[2]};
         double dist2, along;
@@ -188,11 +159,11 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
         if (dist2 > radius * radius) return false;
         if (along + radius < tMin || along - radius > hit.t) return false;
     }
-    if (shape == format::kShapeTriangulated) {
+    if (rec.shape == format::kShapeTriangulated) {
         const std::uint32_t t0 = 1 + n;
-        for (std::uint32_t k = 0; k < nTri; ++k)
-            test(b.index(stream, t0 + 3 * k), b.index(stream, t0 + 3 * k + 1),
-                 b.index(stream, t0 + 3 * k + 2));
+        for (std::uint32_t k = 0; k < rec.nTriangles; ++k)
+            test(b.index(rec, t0 + 3 * k), b.index(rec, t0 + 3 * k + 1),
+                 b.index(rec, t0 + 3 * k + 2));
         return found;
     }
     // A fan (c, v_k, v_k+1): each vertex is sheared once and each radial edge function (c, v_k)
@@ -201,13 +172,13 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
     // so the fan stays watertight with itself, with the other cell's view of the same face and
     // with the neighbouring faces.
     const Sheared sc = shear<ViewAligned>(r, b.vertex(c));
-    const std::uint32_t v0 = b.index(stream, 1);
+    const std::uint32_t v0 = b.index(rec, 1);
     Sheared s0 = shear<ViewAligned>(r, b.vertex(v0)), sa = s0;
     double radial0 = sa.x * sc.y - sa.y * sc.x, ra = radial0; // edge function of (c, v0)
     std::uint32_t ia = v0;
     for (std::uint32_t k = 1; k <= n; ++k) {
         const bool wrap = k == n;
-        const std::uint32_t ib = wrap ? v0 : b.index(stream, 1 + k);
+        const std::uint32_t ib = wrap ? v0 : b.index(rec, 1 + k);
         const Sheared sb = wrap ? s0 : shear<ViewAligned>(r, b.vertex(ib));
         const double rb = wrap ? radial0 : sb.x * sc.y - sb.y * sc.x;
         // triangle (c, a, b): U = edge (a, b), V = edge (b, c) = -rb, W = edge (c, a) = ra.

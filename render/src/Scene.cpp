@@ -29,27 +29,14 @@ RTCDevice embreeDevice() {
     return holder.device;
 }
 
-// The geometry record of a face: every vertex its triangles use (centroid included).
+// The geometry record of a face: every vertex its triangles use (centroid included; a
+// triangulated face's corners are polygon vertices).
 template <class F>
 void forEachRecordVertex(const detail::BrickArrays& b, std::uint32_t face, F&& f) {
-    const std::uint32_t* w = b.words;
-    const std::uint32_t shape = format::shapeOf(w[face]);
-    std::uint32_t n, stream;
-    if (shape == 3 || shape == 4) {
-        n = shape, stream = face + 1;
-        for (std::uint32_t k = 0; k < n; ++k)
-            f(b.index(stream, k));
-        return;
-    }
-    if (shape == format::kShapeLongFan) {
-        n = w[face + 1], stream = face + 3;
-    } else if (shape == format::kShapeTriangulated) {
-        n = w[face + 1] & 0xFFFFu, stream = face + 3;
-    } else {
-        n = shape, stream = face + 2;
-    }
-    for (std::uint32_t k = 0; k <= n; ++k)
-        f(b.index(stream, k));
+    const format::FaceRecord r = b.record(face);
+    const std::uint32_t n = r.nPolygon + (format::hasCentroid(r.shape) ? 1 : 0);
+    for (std::uint32_t k = 0; k < n; ++k)
+        f(b.index(r, k));
 }
 
 void boundsOf(const RTCBoundsFunctionArguments* args) {
@@ -199,6 +186,7 @@ PreparedBrick::PreparedBrick(const format::Brick& b) : brick(&b), walker(b) {
     boundary = std::make_unique<BoundaryIndex>();
     detail::BrickArrays arrays;
     arrays.words = b.words.data();
+    arrays.nWords = static_cast<std::uint32_t>(b.words.size());
     arrays.pos = positions.data();
     arrays.bits16 = b.indexBits == 16;
     arrays.sphereSlack = 1e-6 * scale;

@@ -1,5 +1,5 @@
-// The .tsfsl format: constants, the encoding of a brick's TSFSL word array, and the in-memory form
-// of a file. Standard library only: a renderer embeds formats/ and nothing else.
+// The .tsfsl format: constants, the in-memory form of a file, and (FaceRecord.hpp) the encoding of
+// a brick's TSFSL word array. Standard library only: a renderer embeds formats/ and nothing else.
 // The normative description is formats/tsfsl-format.md; this header and that text must agree.
 //
 // A brick's mesh is one array of 32-bit words (paper §3.3, §5.1). The faces of the sequence of
@@ -10,6 +10,8 @@
 // terminator is followed by a 32-bit int addressing the cell"). Sequences are stored in local cell
 // order, so the cell word of the i-th sequence is i. Links are word addresses of face headers.
 #pragma once
+
+#include "tsfsl/format/FaceRecord.hpp"
 
 #include <array>
 #include <cstddef>
@@ -25,40 +27,7 @@ inline constexpr std::uint16_t kVersionMajor = 1; // a reader refuses another ma
 inline constexpr std::uint16_t kVersionMinor = 0; // a reader accepts any minor version
 inline constexpr std::size_t kAlignment = 64;     // every section starts at a multiple of this
 
-// ---- face header word --------------------------------------------------------------------------
-//  bits  0..23  back link: word address of the face header the back side continues with, or
-//               kLinkOutsideMesh / kLinkOutsideBrick
-//  bit  24      back flag: the cell behind this face lies in front of the linked face
-//  bit  25      last: this face ends its sequence; its geometry is followed by the terminator
-//  bits 26..31  shape: kShapeTriangulated, 3 (triangle), 4 (quad), 5..62 (fan of that many
-//               vertices), kShapeLongFan (fan, vertex count in the first geometry word)
-//
-// terminator word: bits 0..23 front link, bit 24 front flag, bits 25..31 zero.
-inline constexpr std::uint32_t kLinkMask = (1u << 24) - 1;
-inline constexpr std::uint32_t kLinkOutsideMesh = kLinkMask;      // behind: outside the mesh
-inline constexpr std::uint32_t kLinkOutsideBrick = kLinkMask - 1; // behind: a cell of another brick
-inline constexpr std::uint32_t kMaxBrickWords = kLinkMask - 1;    // nWords <= this: addresses < it
-inline constexpr std::uint32_t kFlagBit = 1u << 24;
-inline constexpr std::uint32_t kLastBit = 1u << 25;
-inline constexpr unsigned kShapeShift = 26;
-inline constexpr std::uint32_t kShapeTriangulated = 0; // non-star face: explicit triangles
-inline constexpr std::uint32_t kShapeLongFan = 63;     // fan with >= 63 vertices
-inline constexpr std::uint32_t kMaxShortFan = 62;
-
-// ---- face geometry records (the words after a header) ----------------------------------------
-// Indices are brick-local vertex indices. indexBits 16: two per word, the first in the low half;
-// an odd count is padded with 0xFFFF. indexBits 32: one per word. Each record's index list is
-// one stream, padded once at its end.
-//   triangle (3):            indices v0 v1 v2
-//   quad (4):                indices v0 v1 v2 v3; intersected as (v0,v1,v2) and (v0,v2,v3)
-//   fan (5..62):             word r2 (float32 bits), indices c v0 .. v(n-1);
-//                            triangles (c, v_i, v_(i+1 mod n)), c the centroid vertex
-//   long fan (63):           word n, word r2, indices c v0 .. v(n-1)
-//   triangulated (0):        word n | (t << 16), word r2, indices c v0 .. v(n-1), then 3t
-//                            indices: the t triangles (brick vertex indices, each a face vertex)
-// r2 is the squared radius of the sphere about c that holds every vertex of the face. Vertices are
-// ordered so that the right-hand normal points toward the cell of the face's sequence (the cell
-// in front); every triangle above has that orientation.
+// The words of the TSFSL array (face headers, geometry records, terminators): FaceRecord.hpp.
 
 // A brick's geometry kind: the cheapest record set its faces need (paper §4.3.2).
 enum class GeometryKind : std::uint8_t {
@@ -109,27 +78,5 @@ struct TsfslFile {
     std::vector<KdNode> nodes; // nodes[0] is the root
     std::vector<Brick> bricks;
 };
-
-// ---- decoding helpers (no validation: see TsfslReader for that) -------------------------------
-[[nodiscard]] constexpr std::uint32_t linkOf(std::uint32_t word) {
-    return word & kLinkMask;
-}
-[[nodiscard]] constexpr bool flagOf(std::uint32_t word) {
-    return (word & kFlagBit) != 0;
-}
-[[nodiscard]] constexpr bool isLast(std::uint32_t header) {
-    return (header & kLastBit) != 0;
-}
-[[nodiscard]] constexpr std::uint32_t shapeOf(std::uint32_t header) {
-    return header >> kShapeShift;
-}
-[[nodiscard]] constexpr std::uint32_t makeHeader(std::uint32_t backLink, bool backFlag, bool last,
-                                                 std::uint32_t shape) {
-    return (backLink & kLinkMask) | (backFlag ? kFlagBit : 0u) | (last ? kLastBit : 0u) |
-           (shape << kShapeShift);
-}
-[[nodiscard]] constexpr std::uint32_t makeTerminator(std::uint32_t frontLink, bool frontFlag) {
-    return (frontLink & kLinkMask) | (frontFlag ? kFlagBit : 0u);
-}
 
 } // namespace tsfsl::format

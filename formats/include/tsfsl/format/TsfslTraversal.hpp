@@ -7,6 +7,7 @@
 // fit and throws std::invalid_argument otherwise.
 #pragma once
 
+#include "tsfsl/format/FaceCycle.hpp"
 #include "tsfsl/format/TsfslFormat.hpp"
 
 #include <array>
@@ -16,14 +17,6 @@
 #include <vector>
 
 namespace tsfsl::format {
-
-// One side of a face: the face's header address, and whether the cell meant is the one in front
-// of the face (whose sequence holds it) or the one behind.
-struct FaceSide {
-    std::uint32_t face = 0;
-    bool cellInFront = true;
-    friend bool operator==(const FaceSide&, const FaceSide&) = default;
-};
 
 class BrickWalker {
 public:
@@ -64,17 +57,19 @@ public:
     // f(header address) for every face, in array order.
     template <class F> void forEachFace(F&& f) const {
         const std::uint32_t n = static_cast<std::uint32_t>(brick_->words.size());
-        for (std::uint32_t pos = 0; pos < n;) {
+        for (std::uint32_t pos = 0; pos < n; pos = nextHeader(brick_->words.data(), pos, bits16_))
             f(pos);
-            const std::uint32_t end = recordEnd(pos);
-            pos = isLast(brick_->words[pos]) ? end + 2 : end;
-        }
     }
     [[nodiscard]] std::size_t faceCount() const { return faceCount_; }
     [[nodiscard]] std::size_t cellCount() const { return first_.size(); }
 
 private:
-    [[nodiscard]] std::uint32_t index(std::uint32_t streamWord, std::uint32_t i) const;
+    [[nodiscard]] FaceRecord record(std::uint32_t face) const {
+        return decodeRecord(brick_->words.data(), face, bits16_);
+    }
+    [[nodiscard]] std::uint32_t index(const FaceRecord& r, std::uint32_t i) const {
+        return recordIndex(brick_->words.data(), r.stream, i, bits16_);
+    }
 
     const Brick* brick_;
     bool bits16_;

@@ -6,6 +6,7 @@
 
 #include "tsfsl/format/TsfslTraversal.hpp"
 #include "tsfsl/render/Camera.hpp"
+#include "tsfsl/render/FaceHit.hpp"
 #include "tsfsl/render/Scene.hpp"
 
 #include <array>
@@ -15,15 +16,6 @@
 #include <vector>
 
 namespace tsfsl::render {
-
-// Where a ray crosses a face: the ray parameter and the point as barycentric weights of one of
-// the face's triangles (brick vertex ids; a fan's centroid is a brick vertex too).
-struct FaceHit {
-    double t = 0;
-    std::uint32_t face = 0; // header address
-    std::array<std::uint32_t, 3> vertices{};
-    std::array<double, 3> weights{}; // non-negative, sum 1
-};
 
 // One cell crossed by a ray within one brick.
 struct Segment {

@@ -24,6 +24,7 @@ tsfsl_add_test(test_field_interpolation test_field_interpolation.cpp LIBS tsfsl:
 find_library(TSFSL_XXHASH_LIB xxhash REQUIRED)
 tsfsl_add_test(test_format test_format.cpp LIBS tsfsl::format ${TSFSL_XXHASH_LIB})
 tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::format)
+tsfsl_add_test(test_face_record test_face_record.cpp LIBS tsfsl::format)
 
 # TSFSL core
 tsfsl_add_test(test_face_triangulation test_face_triangulation.cpp LIBS tsfsl::mesh)

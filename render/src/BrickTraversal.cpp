@@ -70,7 +70,8 @@ struct ZeroLengthRun {
     }
 };
 
-// The faces of one cell in the order of its cycle (paper Fig. 6, the inner loop, lines 13-23),
+// The faces of one cell in the order of its cycle (paper §4.3.1, Fig. 6: the inner loop, lines
+// 6-23, which advances by lines 13-22),
 // from `start` until the cycle comes back to it. A validated brick's cycles close; the bound on
 // the faces, and on links that leave the array, keeps a damaged one from hanging the walk, and
 // closed() tells the two endings apart.

@@ -1,6 +1,7 @@
 // The byte layout of a .tsfsl file (formats/tsfsl-format.md, "File layout"): section types and
 // the offsets of every fixed-size record. Little-endian throughout. The reader, the writer and
-// the tests share these so that the specification is written down in code exactly once.
+// the tests share these so that the specification is written down in code exactly once (the
+// words inside a brick's TSFSL array likewise: FaceRecord.hpp).
 #pragma once
 
 #include <cstddef>

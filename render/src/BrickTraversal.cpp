@@ -77,23 +77,41 @@ struct ZeroLengthRun {
 // closed() tells the two endings apart.
 class CellCycle {
 public:
+    // Hot (every face of every cell a ray crosses), so shaped for GCC: the side is two scalars,
+    // not a FaceSide (which it keeps packed in one register), and the brick's words, size and
+    // index width are copies, not read through `b` (the walk's uint32_t stores and crossFace
+    // calls would make each step reload them).
     CellCycle(const detail::BrickArrays& b, FaceSide start, std::size_t maxFaces)
-        : b_(&b), start_(start), side_(start), left_(maxFaces) {}
+        : w_(b.words), nWords_(b.nWords), bits16_(b.bits16), startFace_(start.face),
+          startInFront_(start.cellInFront), face_(start.face), inFront_(start.cellInFront),
+          left_(maxFaces) {}
     [[nodiscard]] bool done() const { return state_ != State::Going; }
     [[nodiscard]] bool closed() const { return state_ == State::Closed; }
-    [[nodiscard]] FaceSide side() const { return side_; }
+    [[nodiscard]] FaceSide side() const { return {face_, inFront_}; }
+    [[nodiscard]] std::uint32_t face() const { return face_; }
+    [[nodiscard]] bool cellInFront() const { return inFront_; }
     void advance() {
-        side_ = format::nextOnCycle(b_->words, side_, b_->bits16);
-        if (side_ == start_)
+        std::uint32_t face = face_;
+        bool inFront = inFront_;
+        format::stepOnCycle(w_, face, inFront, bits16_);
+        face_ = face, inFront_ = inFront;
+        // Compared through the locals: GCC folds a compare of two adjacent member pairs into one
+        // 40-bit compare of memory.
+        if (face == startFace_ && inFront == startInFront_)
             state_ = State::Closed;
-        else if (side_.face >= b_->nWords || --left_ == 0) // (an outside link is >= nWords)
+        else if (face >= nWords_ || --left_ == 0) // (an outside link is >= nWords)
             state_ = State::Broken;
     }
 
 private:
     enum class State { Going, Closed, Broken };
-    const detail::BrickArrays* b_;
-    FaceSide start_, side_;
+    const std::uint32_t* w_;
+    std::uint32_t nWords_;
+    bool bits16_;
+    std::uint32_t startFace_;
+    bool startInFront_;
+    std::uint32_t face_;
+    bool inFront_;
     std::size_t left_;
     State state_ = State::Going;
 };
@@ -187,14 +205,14 @@ private:
         bool found = false;
         CellCycle cycle(b_, cell, maxCellFaces_);
         for (; !cycle.done(); cycle.advance()) {
-            const FaceSide s = cycle.side();
-            if (detail::crossFace<ViewAligned>(b_, frame_, s.face, s.cellInFront, tEntry,
-                                               exit.hit)) {
+            const std::uint32_t face = cycle.face();
+            const bool inFront = cycle.cellInFront();
+            if (detail::crossFace<ViewAligned>(b_, frame_, face, inFront, tEntry, exit.hit)) {
                 found = true;
-                exit.cellInFront = s.cellInFront;
+                exit.cellInFront = inFront;
             }
-            if (s.cellInFront && format::isLast(b_.words[s.face]))
-                exit.cellIndex = format::sequenceCell(b_.words, s.face, b_.bits16);
+            if (inFront && format::isLast(b_.words[face]))
+                exit.cellIndex = format::sequenceCell(b_.words, face, b_.bits16);
         }
         if (!cycle.closed()) return false;
         return found || exitAtEntryPoint(cell, tEntry, exit);

@@ -22,11 +22,26 @@ struct FaceSide {
 // after its record) or, after the last face, the terminator's link and flag; behind a face, its
 // back link and flag. Behind a face whose back link is outside (no cell there), the result's face
 // is that outside value, which is no face (callers that may get there check isOutside first).
+// This form steps a side held as two scalars, in place: the renderer's walk uses it because GCC
+// keeps a FaceSide value in one 64-bit register and packs and unpacks its flag on every step.
+constexpr void stepOnCycle(const std::uint32_t* w, std::uint32_t& face, bool& cellInFront,
+                           bool bits16) {
+    std::uint32_t link = face; // behind a face: its header holds the back link and flag
+    if (cellInFront) {
+        const std::uint32_t end = recordEnd(w, face, bits16);
+        if (!isLast(w[face])) {
+            face = end;
+            return;
+        }
+        link = end; // the terminator
+    }
+    face = linkOf(w[link]);
+    cellInFront = flagOf(w[link]);
+}
+// The same step on a FaceSide.
 [[nodiscard]] constexpr FaceSide nextOnCycle(const std::uint32_t* w, FaceSide s, bool bits16) {
-    if (!s.cellInFront) return {linkOf(w[s.face]), flagOf(w[s.face])};
-    const std::uint32_t end = recordEnd(w, s.face, bits16);
-    if (!isLast(w[s.face])) return {end, true};
-    return {linkOf(w[end]), flagOf(w[end])}; // the terminator
+    stepOnCycle(w, s.face, s.cellInFront, bits16);
+    return s;
 }
 
 } // namespace tsfsl::format

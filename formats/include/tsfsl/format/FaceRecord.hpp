@@ -147,16 +147,25 @@ struct FaceRecord {
 }
 
 // ---- decoding, trusted (a validated brick) ----------------------------------------------------
+// One recordLayout call per shape, each with the counts and shape it can know as constants: inlined
+// in a hot loop (the renderer's cycle walk, crossFace), each branch then folds to a few additions
+// instead of the general arithmetic of wordsBeforeStream and indexCount.
 [[nodiscard]] constexpr FaceRecord decodeRecord(const std::uint32_t* w, std::uint32_t face,
                                                 bool bits16) {
     const std::uint32_t shape = shapeOf(w[face]);
-    std::uint32_t n = shape, t = 0; // triangle, quad, short fan: the shape is the count
-    if (shape == kShapeLongFan) n = w[face + 1];
-    if (shape == kShapeTriangulated) {
-        n = w[face + 1] & kCountMask;
-        t = w[face + 1] >> kTriangleCountShift;
+    switch (shape) {
+    case 3:
+        return recordLayout(face, 3, 3, 0, bits16);
+    case 4:
+        return recordLayout(face, 4, 4, 0, bits16);
+    case kShapeLongFan:
+        return recordLayout(face, kShapeLongFan, w[face + 1], 0, bits16);
+    case kShapeTriangulated:
+        return recordLayout(face, kShapeTriangulated, w[face + 1] & kCountMask,
+                            w[face + 1] >> kTriangleCountShift, bits16);
+    default: // short fan (a validated brick has no shape 1 or 2): the shape is the count
+        return recordLayout(face, shape, shape, 0, bits16);
     }
-    return recordLayout(face, shape, n, t, bits16);
 }
 [[nodiscard]] constexpr std::uint32_t recordEnd(const std::uint32_t* w, std::uint32_t face,
                                                 bool bits16) {

@@ -625,6 +625,22 @@ TEST(MeshCheckHostile, RandomCorruptionNeverCrashes) {
             EXPECT_TRUE(std::is_sorted(f.firstIds.begin(), f.firstIds.end()));
             EXPECT_LE(f.firstIds.size(), 10u);
         }
+        // The converter's gate (fatalOnly): the same fatal findings, nothing else run.
+        MeshCheckOptions gate = kAllChecks;
+        gate.fatalOnly = true;
+        const MeshCheckReport g = checkMesh(m, gate);
+        ASSERT_EQ(g.findings.size(), r.findings.size());
+        EXPECT_EQ(g.fatal(), fatal) << "iteration " << iter;
+        for (std::size_t i = 0; i < g.findings.size(); ++i) {
+            const CheckFinding &a = g.findings[i], &b = r.findings[i];
+            if (b.severity == CheckSeverity::Fatal) {
+                EXPECT_EQ(a.count, b.count) << a.name << ", iteration " << iter;
+                EXPECT_EQ(a.firstIds, b.firstIds) << a.name;
+            } else {
+                EXPECT_TRUE(a.skipped) << a.name;
+                EXPECT_EQ(a.count, 0) << a.name;
+            }
+        }
     }
 }
 

@@ -576,15 +576,21 @@ MeshCheckReport checkMesh(const PolyMesh& mesh, const MeshCheckOptions& options,
 
     timed(findings[kIndexRange], [&] { checkIndexRange(ctx, findings[kIndexRange]); });
     timed(findings[kSmallFaces], [&] { checkSmallFaces(ctx, findings[kSmallFaces]); });
-    timed(findings[kRepeatedVertices],
-          [&] { checkRepeatedVertices(ctx, findings[kRepeatedVertices]); });
-    timed(findings[kDuplicateFaces], [&] { checkDuplicateFaces(ctx, findings[kDuplicateFaces]); });
-    timed(findings[kUnusedPoints], [&] { checkUnusedPoints(ctx, findings[kUnusedPoints]); });
+    if (options.fatalOnly) {
+        findings[kRepeatedVertices].skipped = findings[kDuplicateFaces].skipped =
+            findings[kUnusedPoints].skipped = true;
+    } else {
+        timed(findings[kRepeatedVertices],
+              [&] { checkRepeatedVertices(ctx, findings[kRepeatedVertices]); });
+        timed(findings[kDuplicateFaces],
+              [&] { checkDuplicateFaces(ctx, findings[kDuplicateFaces]); });
+        timed(findings[kUnusedPoints], [&] { checkUnusedPoints(ctx, findings[kUnusedPoints]); });
+    }
     timed(findings[kFewFaceCells], [&] { checkFewFaceCells(ctx, findings[kFewFaceCells]); });
 
     // Geometry needs every label in range, faces that span an area and cells that can close.
     if (findings[kIndexRange].count > 0 || findings[kSmallFaces].count > 0 ||
-        findings[kFewFaceCells].count > 0 || !options.geometry) {
+        findings[kFewFaceCells].count > 0 || options.fatalOnly) {
         skipFrom(kOpenCells);
         return report;
     }

@@ -106,7 +106,7 @@ int reportingErrors(const std::filesystem::path& input, const std::string& outpu
 std::string unwritableMesh(const tsfsl::PolyMesh& mesh) {
     using namespace tsfsl;
     MeshCheckOptions o;
-    o.geometry = false;
+    o.fatalOnly = true;
     const MeshCheckReport report = checkMesh(mesh, o);
     std::string why;
     for (const CheckFinding& f : report.findings) {

@@ -75,9 +75,10 @@ struct MeshCheckOptions {
     // Also run warpedFaces and concaveCells, the checks checkMesh runs only with -allGeometry
     // (costly on large meshes; reported as skipped otherwise).
     bool allChecks = false;
-    // false: only the checks of labels and counts, which need no geometry (fast; what a
-    // converter asks before it writes); the geometric checks are reported as skipped.
-    bool geometry = true;
+    // Only the fatal checks (labels in range, faces of 3 or more vertices, cells of 4 or more
+    // faces), which need no geometry: what a converter asks before it writes, in one pass over
+    // the faces. The others are reported as skipped.
+    bool fatalOnly = false;
 };
 
 struct MeshCheckReport {

@@ -1,14 +1,12 @@
 // Small helpers shared by the tests: building meshes face by face, and scratch directories.
 #pragma once
 
+#include "ScratchDir.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <algorithm>
 #include <filesystem>
-#include <gtest/gtest.h>
 #include <string>
-#include <system_error>
-#include <unistd.h>
 #include <vector>
 
 namespace tsfsl::test {
@@ -31,32 +29,6 @@ inline PolyMesh singleCell(std::vector<Vec3> points, const std::vector<std::vect
     m.patches.push_back({"walls", "wall", 0, m.nFaces()});
     return m;
 }
-
-// A scratch directory under the working directory (the build tree when run by ctest), named
-// after the running test and removed at its end.
-class ScratchDir {
-public:
-    explicit ScratchDir(const std::string& prefix) {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::string name = std::string(info->test_suite_name()) + "." + info->name();
-        for (char& c : name)
-            if (c == '/') c = '_';
-        path_ = std::filesystem::current_path() /
-                (prefix + "-" + name + "-" + std::to_string(::getpid()));
-        std::filesystem::remove_all(path_);
-        std::filesystem::create_directories(path_);
-    }
-    ~ScratchDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    ScratchDir(const ScratchDir&) = delete;
-    ScratchDir& operator=(const ScratchDir&) = delete;
-    [[nodiscard]] const std::filesystem::path& path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
-};
 
 // The names in a directory, sorted (to show what a tool left behind).
 inline std::vector<std::string> fileNames(const std::filesystem::path& dir) {

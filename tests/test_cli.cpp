@@ -376,6 +376,12 @@ TEST(RenderCli, ThicknessCellsAndColorWithTheirJson) {
                                        " --time constant --field Cx --cell-to-point "
                                        "--max-brick-cells 300 -q");
     ASSERT_EQ(r.exitCode, 0) << r.err;
+    // the vector field C without --magnitude: refused, naming the flag to add
+    const RunResult vector =
+        runExe(gConvert, quoted(foam) + " -o " + quoted(dir.path() / "vector.tsfsl") +
+                             " --time constant --field C -q");
+    EXPECT_EQ(vector.exitCode, 2) << vector.err;
+    EXPECT_NE(vector.err.find("add --magnitude to store |C|"), std::string::npos) << vector.err;
 
     // thickness: float image, one value per ray, never longer than the bounds' diagonal
     const auto thick = dir.path() / "thick.pfm";

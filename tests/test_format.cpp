@@ -5,7 +5,7 @@
 #include "../formats/testing/BrickBuilder.hpp"
 #include "../formats/testing/FileEditor.hpp"
 #include "../formats/testing/SampleFiles.hpp"
-#include "../formats/testing/ScratchDir.hpp"
+#include "ScratchDir.hpp"
 #include "tsfsl/format/KdOrder.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/format/TsfslTraversal.hpp"
@@ -26,6 +26,7 @@
 namespace fs = std::filesystem;
 using namespace tsfsl::format;
 using namespace tsfsl::format::testing;
+using tsfsl::test::ScratchDir;
 
 namespace {
 

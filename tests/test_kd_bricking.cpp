@@ -490,7 +490,7 @@ TEST(KdBricking, CellAboveVertexLimitIsNamed) {
     } catch (const std::runtime_error& e) {
         const std::string msg = e.what();
         EXPECT_NE(msg.find("cell 9 alone has 14 vertices"), std::string::npos) << msg;
-        EXPECT_NE(msg.find("--brick-index-bits 32"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("TsfslBuildOptions::indexBits 32"), std::string::npos) << msg;
     }
 }
 
@@ -511,7 +511,7 @@ TEST(KdBricking, IdenticalBoxesCannotBeSplit) {
             const std::string msg = e.what();
             EXPECT_NE(msg.find(std::to_string(n) + " cells cannot be split"), std::string::npos)
                 << msg;
-            EXPECT_NE(msg.find("--max-brick-cells"), std::string::npos) << msg;
+            EXPECT_NE(msg.find("TsfslBuildOptions::maxBrickCells"), std::string::npos) << msg;
         }
     }
 }

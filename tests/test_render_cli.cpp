@@ -111,6 +111,8 @@ TEST_F(RenderCli, BadOptionsExitWith2WithAMessageAndWriteNothing) {
         {boxArg + o + " --field cellId --sampling adaptive --theta -1", ">= 0"},
         {boxArg + o + " --field cellId --theta 0.1", "adaptive"},
         {boxArg + o + " --field cellId --mv-samples 4", "mean-value"},
+        {boxArg + o + " --field cellId --sampling mean-value --mv-samples 0", "--mv-samples"},
+        {boxArg + o + " --field cellId --sampling linear", "tsfsl-convert --cell-to-point"},
         {boxArg + o + " --mode thickness --field cellId", "--mode color only"},
         {boxArg + o + " --mode cells --colormap jet", "--mode color only"},
         {boxArg + o + " --mode thickness --background 1 1 1", "--mode color only"},

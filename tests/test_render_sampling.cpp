@@ -14,6 +14,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
+#include <string>
 
 namespace tsfsl::render {
 namespace {
@@ -201,9 +202,23 @@ TEST(RenderSampling, OptionsTheFileCannotSatisfyAreRefused) {
     EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
     o.field = fieldIndex(file, "q");
     o.sampling = Sampling::MeanValue;
+    // a bad option value: the message names the option field (the tool maps it to its flag)
+    const auto expectRefusalNaming = [&](const std::string& field) {
+        try {
+            (void)renderFrame(scene, cam, o);
+            ADD_FAILURE() << "no error for " << field;
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+        }
+    };
     o.mvSamples = 0;
-    EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
+    expectRefusalNaming("RenderOptions::mvSamples");
     o.mvSamples = 1;
+    o.sampling = Sampling::Adaptive;
+    o.theta = -1;
+    expectRefusalNaming("RenderOptions::theta");
+    o.theta = 0;
+    o.sampling = Sampling::MeanValue;
     o.transfer = nullptr;
     EXPECT_THROW((void)renderFrame(scene, cam, o), std::invalid_argument);
 }

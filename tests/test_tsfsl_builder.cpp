@@ -137,7 +137,13 @@ TEST(TsfslBuilder, FieldsSelectedAndMagnitude) {
     o.fields = {"nope"};
     EXPECT_THROW(selectTsfslFields(mesh, o), std::invalid_argument);
     o.fields = {"position"};
-    EXPECT_THROW(selectTsfslFields(mesh, o), std::invalid_argument); // a vector without --magnitude
+    try { // a vector without magnitudes: the message names the option to set
+        (void)selectTsfslFields(mesh, o);
+        ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("TsfslBuildOptions::magnitudes"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(TsfslBuilder, SameMeshSameFile) {

@@ -6,15 +6,12 @@
 #include <chrono>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace tsfsl {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-// The names of FaceSplit values, in enum order (for reports).
-constexpr std::array<const char*, 7> kSplitNames = {
-    "triangles", "quads", "quadsRotated", "fans", "triangulated", "unresolved", "badQuads"};
 
 Json creationJson(const TsfslExportResult& r) {
     const TsfslBuildReport& b = r.build;
@@ -23,8 +20,8 @@ Json creationJson(const TsfslExportResult& r) {
         shapes[std::string(cellShapeName(static_cast<CellShape>(s)))] =
             b.cellShapes[static_cast<std::size_t>(s)];
     Json splits = Json::object();
-    for (std::size_t i = 0; i < kSplitNames.size(); ++i)
-        splits[kSplitNames[i]] = b.faceSplits[i];
+    for (std::size_t i = 0; i < kFaceSplitCount; ++i)
+        splits[std::string(faceSplitName(static_cast<FaceSplit>(i)))] = b.faceSplits[i];
     return Json{
         {"cells", b.cells},
         {"faces", b.faces},

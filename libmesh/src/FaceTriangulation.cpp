@@ -293,7 +293,7 @@ FaceTriangulation triangulateFaces(const PolyMesh& mesh) {
     const Vec3* pts = mesh.points.data();
     FaceSplit* split = out.split.data();
 
-    using Counts = std::array<std::int64_t, 7>;
+    using Counts = std::array<std::int64_t, kFaceSplitCount>;
     tbb::combinable<Counts> counts([] { return Counts{}; });
     tbb::combinable<std::vector<Label>> nonStar;
 

@@ -797,8 +797,8 @@ std::string limitsText(const BrickingOptions& o) {
     if (measured)
         msg += "; together they have " + std::to_string(measured->vertices) + " vertices and " +
                std::to_string(measured->words) + " words";
-    msg += ". Allow larger bricks (--max-brick-cells, or 32-bit brick indices: "
-           "--brick-index-bits 32)";
+    msg += ". Allow larger bricks (TsfslBuildOptions::maxBrickCells, or 32-bit brick indices: "
+           "TsfslBuildOptions::indexBits 32)";
     throw std::runtime_error(msg);
 }
 
@@ -807,7 +807,8 @@ std::string limitsText(const BrickingOptions& o) {
                       std::to_string(s.vertices) + " vertices and " + std::to_string(s.words) +
                       " words, more than a brick may hold (" + limitsText(ctx.opt) + ")";
     if (ctx.opt.maxVertices > 0 && s.vertices > ctx.opt.maxVertices)
-        msg += "; bricks with more vertices need 32-bit brick indices (--brick-index-bits 32)";
+        msg += "; bricks with more vertices need 32-bit brick indices "
+               "(TsfslBuildOptions::indexBits 32)";
     throw std::runtime_error(msg);
 }
 
@@ -949,7 +950,8 @@ void build(const Context& ctx, const Estimator& est, Node& n) {
             std::to_string(originalIds(ctx, n.cells)[0]) +
             ", ...): too many of them overlap the split planes for the limits (" +
             limitsText(ctx.opt) +
-            "). Allow larger bricks (--max-brick-cells, or --brick-index-bits 32)");
+            "). Allow larger bricks (TsfslBuildOptions::maxBrickCells, or "
+            "TsfslBuildOptions::indexBits 32)");
     const std::optional<Plan> plan = choosePlane(ctx, n, est);
     if (!plan) {
         // the estimate may have been pessimistic: the exact size decides

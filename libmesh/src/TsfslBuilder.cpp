@@ -485,7 +485,7 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
                 throw std::invalid_argument("field " + name + " has " +
                                             std::to_string(f.components) +
                                             " components; a .tsfsl file holds scalars: add "
-                                            "--magnitude to store |" +
+                                            "TsfslBuildOptions::magnitudes to store |" +
                                             name + "|");
         }
         if (!found) {

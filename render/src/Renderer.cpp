@@ -122,12 +122,11 @@ void checkOptions(const Scene& scene, const RenderOptions& o) {
         throw std::invalid_argument("cell sampling needs a cell-centred field; '" +
                                     fields[o.field].name + "' is point-centred");
     if (o.sampling != Sampling::Cell && cellField)
-        throw std::invalid_argument(
-            std::string(samplingName(o.sampling)) + " sampling needs a point-centred field; '" +
-            fields[o.field].name + "' is cell-centred (tsfsl-convert --cell-to-point adds '" +
-            fields[o.field].name + "_point')");
-    if (o.mvSamples < 1) throw std::invalid_argument("--mv-samples must be >= 1");
-    if (!(o.theta >= 0)) throw std::invalid_argument("--theta must be >= 0");
+        throw std::invalid_argument(std::string(samplingName(o.sampling)) +
+                                    " sampling needs a point-centred field; '" +
+                                    fields[o.field].name + "' is cell-centred");
+    if (o.mvSamples < 1) throw std::invalid_argument("RenderOptions::mvSamples must be >= 1");
+    if (!(o.theta >= 0)) throw std::invalid_argument("RenderOptions::theta must be >= 0");
 }
 
 } // namespace

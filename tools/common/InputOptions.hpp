@@ -1,39 +1,22 @@
 // addInputOptions: the command-line options every tool takes for reading its input mesh
 // (INPUT, --format, --time, --field, --skip-2d, --extrude), filled into MeshReadOptions; and
-// withFlagNames, which puts these flags into the readers' messages in place of the option fields
-// they name (the libraries know no command line).
+// kReadOptionFlags, the table withFlagNames puts these flags into the readers' messages with.
 #pragma once
 
+#include "FlagNames.hpp"
 #include "tsfsl/io/MeshReader.hpp"
 
 #include <CLI/CLI.hpp>
 #include <array>
 #include <string>
-#include <string_view>
 
 namespace tsfsl::tools {
 
-// The reader options that the readers' messages tell a user to set, and the flag that sets each.
-struct OptionFlag {
-    std::string_view field; // as the message names it
-    std::string_view flag;  // as the tool's user types it
-    std::string_view value; // what follows the flag, if anything
-};
+// The reader options that the readers' messages tell a user to set, and the flag that sets each
+// (for withFlagNames).
 inline constexpr OptionFlag kSkip2d{"VtkReadOptions::skip2d", "--skip-2d", ""};
 inline constexpr OptionFlag kExtrude{"FluentReadOptions::extrudeDepth", "--extrude", "DEPTH"};
 inline constexpr std::array<OptionFlag, 2> kReadOptionFlags = {kSkip2d, kExtrude};
-
-// An importer's message as the tools print it: option fields replaced by their flags.
-inline std::string withFlagNames(std::string message) {
-    for (const OptionFlag& o : kReadOptionFlags) {
-        std::string typed(o.flag);
-        if (!o.value.empty()) typed.append(" ").append(o.value);
-        for (std::size_t at = message.find(o.field); at != std::string::npos;
-             at = message.find(o.field, at + typed.size()))
-            message.replace(at, o.field.size(), typed);
-    }
-    return message;
-}
 
 inline void addInputOptions(CLI::App& app, std::string& input, MeshReadOptions& read) {
     app.add_option("INPUT", input,

@@ -31,6 +31,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <exception>
 #include <filesystem>
@@ -45,6 +46,15 @@
 namespace {
 
 constexpr const char* kPointSuffix = "_point";
+
+// The build options the bricking and field selection messages tell a user to set (withFlagNames).
+constexpr tsfsl::tools::OptionFlag kMaxBrickCells{"TsfslBuildOptions::maxBrickCells",
+                                                  "--max-brick-cells", ""};
+constexpr tsfsl::tools::OptionFlag kBrickIndexBits{"TsfslBuildOptions::indexBits",
+                                                   "--brick-index-bits", ""};
+constexpr tsfsl::tools::OptionFlag kMagnitude{"TsfslBuildOptions::magnitudes", "--magnitude", ""};
+constexpr std::array<tsfsl::tools::OptionFlag, 3> kBuildOptionFlags = {kMaxBrickCells,
+                                                                       kBrickIndexBits, kMagnitude};
 
 // Appends NAME_point for each cell field NAME (the average over the cells around each point).
 // An existing point field of that name and shape is kept (a file written with --cell-to-point,
@@ -96,7 +106,8 @@ int reportingErrors(const std::filesystem::path& input, const std::string& outpu
         fmt::print(stderr, "{}tsfsl-convert: error writing {}: out of memory\n", nl, output);
         return tsfsl::tools::kExitWriteFailed;
     } catch (const std::exception& e) {
-        fmt::print(stderr, "{}tsfsl-convert: error: {}: {}\n", nl, input.string(), e.what());
+        fmt::print(stderr, "{}tsfsl-convert: error: {}: {}\n", nl, input.string(),
+                   tsfsl::tools::withFlagNames(e.what(), kBuildOptionFlags));
         return tsfsl::tools::kExitBadInput;
     }
 }
@@ -220,14 +231,14 @@ int main(int argc, char** argv) {
                  "OpenFOAM case (its system/ files and all it holds besides are kept)");
     TsfslBuildOptions tsfsl;
     std::string reportPath;
-    app.add_option("--max-brick-cells", tsfsl.maxBrickCells,
+    app.add_option(std::string(kMaxBrickCells.flag), tsfsl.maxBrickCells,
                    "TSFSL: at most this many cells per brick (default 65536)")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
-    app.add_option("--brick-index-bits", tsfsl.indexBits,
+    app.add_option(std::string(kBrickIndexBits.flag), tsfsl.indexBits,
                    "TSFSL: brick-local vertex indices of 16 bits (at most 65,536 vertices per "
                    "brick, the default) or 32")
         ->check(CLI::IsMember({16, 32}));
-    app.add_flag("--magnitude", tsfsl.magnitudes,
+    app.add_flag(std::string(kMagnitude.flag), tsfsl.magnitudes,
                  "TSFSL: store |v| of vector fields as scalars (named |U|)");
     app.add_option("--report", reportPath, "TSFSL: write the creation report as JSON to this file");
     app.add_flag("--cell-to-point", cellToPoint,
@@ -263,7 +274,8 @@ int main(int argc, char** argv) {
     try {
         mesh = readMesh(input, readOptions, &source);
     } catch (const std::exception& e) {
-        fmt::print(stderr, "tsfsl-convert: error: {}\n", tools::withFlagNames(e.what()));
+        fmt::print(stderr, "tsfsl-convert: error: {}\n",
+                   tools::withFlagNames(e.what(), tools::kReadOptionFlags));
         return tools::kExitBadInput;
     }
     const double readSeconds = secondsSince(t0);

@@ -8,6 +8,7 @@
 // anything is written); 3 the output could not be written (nothing is left behind); 4 rendered,
 // but some rays were lost (the image is written; the JSON says how many).
 #include "CommandLine.hpp"
+#include "FlagNames.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/format/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
@@ -20,6 +21,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -41,6 +43,11 @@ using namespace tsfsl;
 using namespace tsfsl::render;
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+// The render options renderFrame's messages name (withFlagNames).
+constexpr tools::OptionFlag kTheta{"RenderOptions::theta", "--theta", ""};
+constexpr tools::OptionFlag kMvSamples{"RenderOptions::mvSamples", "--mv-samples", ""};
+constexpr std::array<tools::OptionFlag, 2> kRenderOptionFlags = {kTheta, kMvSamples};
 
 // A bad option or input: exit kExitBadInput with this message (nothing has been written).
 struct BadInput : std::runtime_error {
@@ -134,12 +141,12 @@ int main(int argc, char** argv) {
                        "cell | linear | mean-value | adaptive (default: cell for cell-centred "
                        "fields, mean-value for point-centred ones)")
             ->check(CLI::IsMember({"auto", "cell", "linear", "mean-value", "adaptive"}));
-    auto* thetaOpt = app.add_option("--theta", theta,
+    auto* thetaOpt = app.add_option(std::string(kTheta.flag), theta,
                                     "adaptive: a mean value sample only in segments longer than "
                                     "this (world units, >= 0; default: the mean cell size)");
-    auto* mvSamplesOpt =
-        app.add_option("--mv-samples", mvSamples, "mean-value: samples per cell segment")
-            ->check(CLI::Range(1, 1024));
+    auto* mvSamplesOpt = app.add_option(std::string(kMvSamples.flag), mvSamples,
+                                        "mean-value: samples per cell segment")
+                             ->check(CLI::Range(1, 1024));
     auto* colormapOpt =
         app.add_option("--colormap", colormap, "viridis | inferno | cool-warm | grayscale | jet");
     auto* windowOpt =
@@ -356,7 +363,13 @@ int main(int argc, char** argv) {
                 const bool magnitude = n.size() > 2 && n.front() == '|' && n.back() == '|';
                 const std::string pointName =
                     magnitude ? "|" + n.substr(1, n.size() - 2) + "_point|" : n + "_point";
-                if (const auto p = find(pointName)) fi = *p;
+                const auto p = find(pointName);
+                if (!p)
+                    throw std::invalid_argument(
+                        std::string(samplingName(s)) + " sampling needs a point-centred field; '" +
+                        n + "' is cell-centred (tsfsl-convert --cell-to-point adds '" + pointName +
+                        "')");
+                fi = *p;
             }
             options.sampling = s;
             options.field = fi;
@@ -450,7 +463,8 @@ int main(int argc, char** argv) {
             if (tty) std::fputc('\n', stderr);
         }
     } catch (const std::exception& e) {
-        fmt::print(stderr, "tsfsl-render: {}\n", e.what());
+        fmt::print(stderr, "tsfsl-render: {}\n",
+                   tools::withFlagNames(e.what(), kRenderOptionFlags));
         return tools::kExitBadInput;
     }
     const RenderStats& st = result.stats;

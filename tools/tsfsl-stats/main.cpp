@@ -94,7 +94,8 @@ int main(int argc, char** argv) {
         return report.checks.fatal() || !report.quality.meshOk() ? tools::kExitMeshFindings
                                                                  : tools::kExitOk;
     } catch (const std::exception& e) { // ImportError (bad input) and anything unexpected
-        fmt::print(stderr, "tsfsl-stats: error: {}\n", tools::withFlagNames(e.what()));
+        fmt::print(stderr, "tsfsl-stats: error: {}\n",
+                   tools::withFlagNames(e.what(), tools::kReadOptionFlags));
         return tools::kExitBadInput;
     }
 }

@@ -39,6 +39,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace tsfsl {
@@ -53,6 +54,13 @@ enum class FaceSplit : std::uint8_t {
                       // repeats a point: fan kept
     BadQuad = 6,      // quad with both diagonals outside (bow-tie): kept as v0-v2
 };
+inline constexpr std::size_t kFaceSplitCount = 7;
+// The names of FaceSplit values, in enum order (for reports).
+inline constexpr std::array<std::string_view, kFaceSplitCount> kFaceSplitNames = {
+    "triangles", "quads", "quadsRotated", "fans", "triangulated", "unresolved", "badQuads"};
+[[nodiscard]] constexpr std::string_view faceSplitName(FaceSplit s) {
+    return kFaceSplitNames[static_cast<std::size_t>(s)];
+}
 
 struct FaceFan {
     Vec3 centroid;      // vertex mean
@@ -75,7 +83,7 @@ struct FaceTriangulation {
     std::vector<std::array<Label, 3>> triangles;
 
     // counts per FaceSplit value
-    std::array<std::int64_t, 7> counts{};
+    std::array<std::int64_t, kFaceSplitCount> counts{};
 
     // The triangles of Triangulated face f (empty for other faces); binary search in
     // triangulatedFaces.

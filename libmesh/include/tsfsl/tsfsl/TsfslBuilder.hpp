@@ -11,6 +11,7 @@
 #include "tsfsl/format/TsfslFormat.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
+#include "tsfsl/tsfsl/FaceTriangulation.hpp"
 
 #include <array>
 #include <cmath>
@@ -44,7 +45,7 @@ struct TsfslFieldSource {
 };
 
 // The fields `options` select, in output order. Throws std::invalid_argument for a name the mesh
-// does not have or a vector field asked for by name without --magnitude.
+// does not have or a vector field asked for by name without `magnitudes`.
 std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
                                                 const TsfslBuildOptions& options);
 
@@ -56,7 +57,7 @@ struct TsfslBuildReport {
     // centroids), of a boundary face one
     std::int64_t equivalentTetrahedra = 0;
     // face triangulation, per FaceSplit value
-    std::array<std::int64_t, 7> faceSplits{};
+    std::array<std::int64_t, kFaceSplitCount> faceSplits{};
     // bricking (paper Fig. 7: bricks / cell overhead)
     std::int64_t bricks = 0, brickCells = 0, brickFaces = 0, brickVertices = 0, brickWords = 0;
     int kdDepth = 0;
@@ -89,7 +90,6 @@ struct TsfslBuild {
 TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink);
 
-// The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
 // The grid every stored position is snapped to: spacing 2^-23 of the mesh's extent rounded up to
 // a power of two, about an anchor on the grid near the mesh's centre; brick origins lie on it
 // too. Every stored float32 offset is then exact, so a vertex shared by bricks is the same point
@@ -104,6 +104,7 @@ struct PositionGrid {
 };
 [[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);
 
+// The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
 format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,
                                  TsfslBuildReport* report = nullptr, std::string metadata = "{}");
 

@@ -1,16 +1,17 @@
-// Test support: a scratch directory under the working directory (the build tree under ctest),
-// named after the running test, removed at its end. Like tests/TestSupport.hpp's, but without
-// libmesh (the format tests link tsfsl::format alone). Header-only.
+// ScratchDir: a test's own directory, the one every test that writes files uses. Needs gtest and
+// the standard library only, so that the format tests (tsfsl::format alone) use it too.
 #pragma once
 
 #include <filesystem>
 #include <gtest/gtest.h>
-#include <random>
 #include <string>
 #include <system_error>
+#include <unistd.h>
 
-namespace tsfsl::format::testing {
+namespace tsfsl::test {
 
+// A scratch directory under the working directory (the build tree when run by ctest), named
+// after the running test and removed at its end.
 class ScratchDir {
 public:
     explicit ScratchDir(const std::string& prefix) {
@@ -19,7 +20,7 @@ public:
         for (char& c : name)
             if (c == '/') c = '_';
         path_ = std::filesystem::current_path() /
-                (prefix + "-" + name + "-" + std::to_string(std::random_device{}()));
+                (prefix + "-" + name + "-" + std::to_string(::getpid()));
         std::filesystem::remove_all(path_);
         std::filesystem::create_directories(path_);
     }
@@ -35,4 +36,4 @@ private:
     std::filesystem::path path_;
 };
 
-} // namespace tsfsl::format::testing
+} // namespace tsfsl::test

@@ -43,7 +43,7 @@ struct CheckMeshLog {
     bool boundaryOpen = false;
     double maxCellOpenness = NAN; // absent when checkMesh reports high aspect ratio cells
     std::int64_t openCells = 0;
-    double maxAspectRatio = NAN;  // absent when checkMesh reports open cells
+    double maxAspectRatio = NAN; // absent when checkMesh reports open cells
     std::int64_t highAspectRatioCells = 0;
     double minFaceArea = NAN, maxFaceArea = NAN; // (only the minimum when zero areas are found)
     double minVolume = NAN, maxVolume = NAN;     // (only the minimum when bad volumes are found)
@@ -93,8 +93,10 @@ inline std::optional<double> numberAfter(const std::string& line, std::string_vi
 inline void parseQualityLine(const std::string& line, CheckMeshLog& log) {
     const auto count = [](std::optional<double> v) { return static_cast<std::int64_t>(*v); };
     if (const auto n = numberAfter(line, "Mesh has "); n) {
-        if (line.find(" geometric ") != std::string::npos) log.geometricDirections = static_cast<int>(*n);
-        if (line.find(" solution ") != std::string::npos) log.solutionDirections = static_cast<int>(*n);
+        if (line.find(" geometric ") != std::string::npos)
+            log.geometricDirections = static_cast<int>(*n);
+        if (line.find(" solution ") != std::string::npos)
+            log.solutionDirections = static_cast<int>(*n);
     }
     if (const auto n = numberAfter(line, "Number of regions: ")) log.regions = count(n);
     if (line.find("***Faces not in upper triangular order") != std::string::npos)
@@ -130,7 +132,8 @@ inline void parseQualityLine(const std::string& line, CheckMeshLog& log) {
         log.maxNonOrthogonality = *v;
         log.averageNonOrthogonality = *numberAfter(line, " average: ");
     }
-    if (const auto n = numberAfter(line, "degrees) faces: ")) log.severelyNonOrthogonalFaces = count(n);
+    if (const auto n = numberAfter(line, "degrees) faces: "))
+        log.severelyNonOrthogonalFaces = count(n);
     if (const auto n = numberAfter(line, "Number of non-orthogonality errors: "))
         log.nonOrthogonalityErrors = count(n);
     if (const auto v = numberAfter(line, "Max skewness = ")) {
@@ -145,7 +148,8 @@ inline void parseQualityLine(const std::string& line, CheckMeshLog& log) {
         log.warpedFaces = 0;
     }
     if (line.find("All face flatness OK.") != std::string::npos) log.warpedFaces = 0;
-    if (const auto n = numberAfter(line, "*There are "); n && line.find("projected") != std::string::npos)
+    if (const auto n = numberAfter(line, "*There are ");
+        n && line.find("projected") != std::string::npos)
         log.warpedFaces = count(n);
     if (const auto v = numberAfter(line, "Cell determinant (wellposedness) : minimum: ")) {
         log.minDeterminant = *v;
@@ -155,7 +159,8 @@ inline void parseQualityLine(const std::string& line, CheckMeshLog& log) {
     if (const auto n = numberAfter(line, "determinant (< 0.001) found, number of cells: "))
         log.lowDeterminantCells = count(n);
     if (line.find("Concave cell check OK.") != std::string::npos) log.concaveCells = 0;
-    if (const auto n = numberAfter(line, "Concave cells (using face planes) found, number of cells: "))
+    if (const auto n =
+            numberAfter(line, "Concave cells (using face planes) found, number of cells: "))
         log.concaveCells = count(n);
     if (const auto v = numberAfter(line, "Face interpolation weight : minimum: ")) {
         log.minFaceWeight = *v;

@@ -119,7 +119,8 @@ void expectFigure(double ours, double foam, const char* what) {
         ADD_FAILURE() << what << ": not in the checkMesh log";
         return;
     }
-    const double tol = 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(foam), 1e-300);
+    const double tol =
+        4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(foam), 1e-300);
     EXPECT_NEAR(ours, foam, tol) << what << " (checkMesh printed " << foam << ")";
 }
 
@@ -172,9 +173,9 @@ TEST_F(OpenFoamConformance, VerdictEqualsCheckMesh) {
     ASSERT_GE(log_.failedChecks, 0) << "log.checkMesh has no verdict";
     EXPECT_EQ(q.failedChecks(), log_.failedChecks);
     EXPECT_EQ(q.meshOk(), log_.meshOk);
-    EXPECT_EQ(q.verdict(), log_.meshOk ? std::string("Mesh OK.")
-                                       : "Failed " + std::to_string(log_.failedChecks) +
-                                             " mesh checks.");
+    EXPECT_EQ(q.verdict(), log_.meshOk
+                               ? std::string("Mesh OK.")
+                               : "Failed " + std::to_string(log_.failedChecks) + " mesh checks.");
 }
 
 TEST_F(OpenFoamConformance, AllGeometryFiguresEqualCheckMesh) {

@@ -51,7 +51,8 @@ const Vec3& at(std::span<const Vec3> points, Label v) {
 // faces, each in increasing face order (primitiveMesh::calcCells). Sums over a cell's faces in
 // that order round as checkMesh's do.
 template <typename Visit>
-void forCellFacesFoamOrder(const PolyMesh& mesh, const CellFaces& cellFaces, Label c, Visit&& visit) {
+void forCellFacesFoamOrder(const PolyMesh& mesh, const CellFaces& cellFaces, Label c,
+                           Visit&& visit) {
     const std::span<const Label> faces = cellFaces.of(c);
     for (const Label f : faces)
         if (mesh.owner[static_cast<size_t>(f)] == c) visit(f, true);
@@ -60,13 +61,13 @@ void forCellFacesFoamOrder(const PolyMesh& mesh, const CellFaces& cellFaces, Lab
 }
 
 // Up to `maxIds` ids of the set entries, ascending, and their number.
-template <typename IsSet>
-void collect(QualityCheck& check, size_t n, IsSet isSet, size_t maxIds) {
+template <typename IsSet> void collect(QualityCheck& check, size_t n, IsSet isSet, size_t maxIds) {
     check.count = 0;
     check.firstIds.clear();
     for (size_t i = 0; i < n; ++i)
         if (isSet(i)) {
-            if (check.firstIds.size() < maxIds) check.firstIds.push_back(static_cast<std::int64_t>(i));
+            if (check.firstIds.size() < maxIds)
+                check.firstIds.push_back(static_cast<std::int64_t>(i));
             ++check.count;
         }
 }
@@ -130,8 +131,7 @@ std::uint8_t faceTetErrors(std::span<const Vec3> points, std::span<const Label> 
     const size_t n = f.size();
     std::uint8_t errors = 0;
     for (size_t i = 0; i < n; ++i)
-        if (tetQuality(at(points, f[i]), at(points, f[i + 1 == n ? 0 : i + 1]), fc, ownCc) >
-            -tol) {
+        if (tetQuality(at(points, f[i]), at(points, f[i + 1 == n ? 0 : i + 1]), fc, ownCc) > -tol) {
             ++errors;
             break;
         }
@@ -197,7 +197,8 @@ std::int64_t misalignedEdges(const PolyMesh& mesh, const std::array<bool, 3>& va
                 d /= magD;
                 int nEmpty = 0, nNonEmpty = 0;
                 for (int i = 0; i < 3; ++i)
-                    if (std::abs(d[i]) > 1e-6) (valid[static_cast<size_t>(i)] ? nNonEmpty : nEmpty)++;
+                    if (std::abs(d[i]) > 1e-6)
+                        (valid[static_cast<size_t>(i)] ? nNonEmpty : nEmpty)++;
                 if ((nEmpty == 1 && nNonEmpty > 0) || nEmpty > 1)
                     out.push_back((std::uint64_t{static_cast<std::uint32_t>(p0)} << 32) |
                                   static_cast<std::uint32_t>(p1));
@@ -287,7 +288,8 @@ void meshDirections(const PolyMesh& mesh, std::span<const FaceGeometry> faceGeom
     Vec3 emptyDir, wedgeDir;
     for (const Patch& p : mesh.patches) {
         if (p.size <= 0) continue;
-        const auto faces = faceGeom.subspan(static_cast<size_t>(p.start), static_cast<size_t>(p.size));
+        const auto faces =
+            faceGeom.subspan(static_cast<size_t>(p.start), static_cast<size_t>(p.size));
         if (p.type == "empty") {
             ++nEmpty;
             Vec3 sum;
@@ -321,10 +323,10 @@ void meshDirections(const PolyMesh& mesh, std::span<const FaceGeometry> faceGeom
         for (int i = 0; i < 3; ++i)
             figures.geometricDirections[static_cast<size_t>(i)] = !(wedgeDir[i] > 1e-6);
     }
-    figures.nSolutionDirections = static_cast<int>(std::count(
-        figures.solutionDirections.begin(), figures.solutionDirections.end(), true));
-    figures.nGeometricDirections = static_cast<int>(std::count(
-        figures.geometricDirections.begin(), figures.geometricDirections.end(), true));
+    figures.nSolutionDirections = static_cast<int>(
+        std::count(figures.solutionDirections.begin(), figures.solutionDirections.end(), true));
+    figures.nGeometricDirections = static_cast<int>(
+        std::count(figures.geometricDirections.begin(), figures.geometricDirections.end(), true));
 }
 
 std::string MeshQualityReport::verdict() const {
@@ -359,21 +361,23 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         add("regions", "", "more than one region (cells not connected through faces)");
     const size_t iEdges = add("edgeAlignment", "edge",
                               "edges not aligned with or normal to the non-empty directions (2D)");
-    const size_t iBoundary =
-        add("boundaryOpenness", "", "boundary not closed (|sum of area vectors| / sum |area| > 1e-6)");
-    const size_t iClosed = add("cellClosedness", "cell",
-                               "open cells (openness > 1e-6) or aspect ratio > 1000");
+    const size_t iBoundary = add("boundaryOpenness", "",
+                                 "boundary not closed (|sum of area vectors| / sum |area| > 1e-6)");
+    const size_t iClosed =
+        add("cellClosedness", "cell", "open cells (openness > 1e-6) or aspect ratio > 1000");
     const size_t iAreas = add("faceAreas", "face", "faces with zero area (< 1e-300)");
-    const size_t iVolumes = add("cellVolumes", "cell", "cells with zero or negative volume (< 1e-300)");
+    const size_t iVolumes =
+        add("cellVolumes", "cell", "cells with zero or negative volume (< 1e-300)");
     const size_t iOrtho = add("nonOrthogonality", "face",
                               "faces at 90 degrees or more (failed), above 70 degrees (warning)");
     const size_t iPyramids =
         add("facePyramids", "face", "incorrectly oriented faces (face pyramid volume sign)");
     const size_t iSkew = add("skewness", "face", "faces with skewness > 4");
-    const size_t iTets = add("faceTets", "face",
-                             "faces with low-quality or negative decomposition tets (-allGeometry)");
+    const size_t iTets = add(
+        "faceTets", "face", "faces with low-quality or negative decomposition tets (-allGeometry)");
     const size_t iFlat = add("faceFlatness", "face", "warped faces (flatness < 0.8; a warning)");
-    const size_t iDet = add("cellDeterminant", "cell", "cells with determinant < 0.001 (-allGeometry)");
+    const size_t iDet =
+        add("cellDeterminant", "cell", "cells with determinant < 0.001 (-allGeometry)");
     const size_t iConcave =
         add("concaveCells", "cell", "concave cells, using face planes (-allGeometry)");
     const size_t iWeights =
@@ -407,7 +411,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
             list[iAreas].count = f->count;
             list[iAreas].firstIds = f->firstIds;
         }
-        report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return report;
     }
     report.computed = true;
@@ -420,15 +425,19 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
     const auto nFaces = static_cast<size_t>(mesh.nFaces());
     const auto nCells = static_cast<size_t>(mesh.nCells);
     const auto nInternal = static_cast<size_t>(mesh.nInternalFaces);
-    const auto centre = [&](Label c) -> const Vec3& { return cellGeom[static_cast<size_t>(c)].centre; };
+    const auto centre = [&](Label c) -> const Vec3& {
+        return cellGeom[static_cast<size_t>(c)].centre;
+    };
 
     // --- topology -------------------------------------------------------------------------
     {
         const std::vector<std::uint8_t> bad = faceOrderFlags(mesh, cellFaces);
         QualityCheck& q = list[iOrder];
-        collect(q, nFaces, [&](size_t f) { return bad[f] != 0; }, maxIds);
-        q.status = q.count == 0 ? QualityStatus::Ok
-                                : (options.countFaceOrder ? QualityStatus::Failed : QualityStatus::Warning);
+        collect(
+            q, nFaces, [&](size_t f) { return bad[f] != 0; }, maxIds);
+        q.status = q.count == 0
+                       ? QualityStatus::Ok
+                       : (options.countFaceOrder ? QualityStatus::Failed : QualityStatus::Warning);
     }
     fig.regions = countRegions(mesh);
     list[iRegions].count = fig.regions > 1 ? fig.regions : 0;
@@ -493,12 +502,14 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         fig.minFaceArea = kGreat, fig.maxFaceArea = -kGreat;
         for (size_t f = 0; f < nFaces; ++f) {
             const double a = norm(faceGeom[f].area);
-            if (a < fig.minFaceArea) fig.minFaceArea = a, fig.minFaceAreaFace = static_cast<std::int64_t>(f);
+            if (a < fig.minFaceArea)
+                fig.minFaceArea = a, fig.minFaceAreaFace = static_cast<std::int64_t>(f);
             fig.maxFaceArea = std::max(fig.maxFaceArea, a);
         }
         if (nFaces == 0) fig.minFaceArea = fig.maxFaceArea = kNaN;
         QualityCheck& q = list[iAreas];
-        collect(q, nFaces, [&](size_t f) { return norm(faceGeom[f].area) < kVSmall; }, maxIds);
+        collect(
+            q, nFaces, [&](size_t f) { return norm(faceGeom[f].area) < kVSmall; }, maxIds);
         q.status = fig.minFaceArea < kVSmall ? QualityStatus::Failed : QualityStatus::Ok;
     }
     {
@@ -507,7 +518,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         const double severe = std::cos(degToRad(quality::kNonOrthThreshold));
         double minDDotS = kGreat, sumDDotS = 0;
         for (size_t f = 0; f < nInternal; ++f) {
-            if (ortho[f] < minDDotS) minDDotS = ortho[f], fig.maxNonOrthogonalityFace = static_cast<std::int64_t>(f);
+            if (ortho[f] < minDDotS)
+                minDDotS = ortho[f], fig.maxNonOrthogonalityFace = static_cast<std::int64_t>(f);
             sumDDotS += ortho[f];
         }
         if (nInternal > 0) {
@@ -522,14 +534,16 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         for (size_t f = 0; f < nInternal; ++f)
             nSevere += ortho[f] < severe && ortho[f] > kSmall;
         fig.severelyNonOrthogonalFaces = nSevere;
-        collect(q, nInternal, [&](size_t f) { return ortho[f] < severe && !(ortho[f] > kSmall); },
-                maxIds);
+        collect(
+            q, nInternal, [&](size_t f) { return ortho[f] < severe && !(ortho[f] > kSmall); },
+            maxIds);
         fig.nonOrthogonalityErrors = q.count;
         if (q.count > 0) {
             q.status = QualityStatus::Failed;
         } else if (nSevere > 0) {
             q.status = QualityStatus::Warning;
-            collect(q, nInternal, [&](size_t f) { return ortho[f] < severe; }, maxIds);
+            collect(
+                q, nInternal, [&](size_t f) { return ortho[f] < severe; }, maxIds);
         }
     }
     setFromFinding(iPyramids, {"facePyramids"});
@@ -537,9 +551,11 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         // Skewness over every face (boundary faces by the boundary formula).
         fig.maxSkewness = nFaces ? -kVGreat : 0;
         for (size_t f = 0; f < nFaces; ++f)
-            if (skew[f] > fig.maxSkewness) fig.maxSkewness = skew[f], fig.maxSkewnessFace = static_cast<std::int64_t>(f);
+            if (skew[f] > fig.maxSkewness)
+                fig.maxSkewness = skew[f], fig.maxSkewnessFace = static_cast<std::int64_t>(f);
         QualityCheck& q = list[iSkew];
-        collect(q, nFaces, [&](size_t f) { return skew[f] > kSkewThreshold; }, maxIds);
+        collect(
+            q, nFaces, [&](size_t f) { return skew[f] > kSkewThreshold; }, maxIds);
         q.status = q.count > 0 ? QualityStatus::Failed : QualityStatus::Ok;
     }
     {
@@ -558,8 +574,9 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         fig.minFlatness = nSummed ? minFlat : kNaN;
         fig.averageFlatness = nSummed ? sumFlat / static_cast<double>(nSummed) : kNaN;
         QualityCheck& q = list[iFlat];
-        collect(q, nFaces, [&](size_t f) { return counted(f) && flatness[f] < quality::kWarnFlatness; },
-                maxIds);
+        collect(
+            q, nFaces, [&](size_t f) { return counted(f) && flatness[f] < quality::kWarnFlatness; },
+            maxIds);
         q.status = q.count > 0 ? QualityStatus::Warning : QualityStatus::Ok;
     }
 
@@ -586,7 +603,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
                 });
                 double maxOpen = 0;
                 for (int k = 0; k < 3; ++k)
-                    maxOpen = std::max(maxOpen, std::abs(sumClosed[k]) / (sumMagClosed[k] + kRootVSmall));
+                    maxOpen =
+                        std::max(maxOpen, std::abs(sumClosed[k]) / (sumMagClosed[k] + kRootVSmall));
                 openness[ci] = maxOpen;
                 double minCmpt = kVGreat, maxCmpt = -kVGreat;
                 for (int k = 0; k < 3; ++k)
@@ -597,7 +615,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
                 double ar = maxCmpt / (minCmpt + kRootVSmall);
                 if (nDims == 3) {
                     const double v = std::max(kRootVSmall, cellGeom[ci].volume);
-                    ar = std::max(ar, 1.0 / 6.0 * (sumMagClosed.x + sumMagClosed.y + sumMagClosed.z) /
+                    ar = std::max(ar, 1.0 / 6.0 *
+                                          (sumMagClosed.x + sumMagClosed.y + sumMagClosed.z) /
                                           std::pow(v, 2.0 / 3.0));
                 }
                 aspect[ci] = ar;
@@ -636,12 +655,15 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         fig.maxAspectRatio = 0;
         for (size_t c = 0; c < nCells; ++c)
             if (c == 0 || aspect[c] > fig.maxAspectRatio)
-                fig.maxAspectRatio = aspect[c], fig.maxAspectRatioCell = static_cast<std::int64_t>(c);
+                fig.maxAspectRatio = aspect[c],
+                fig.maxAspectRatioCell = static_cast<std::int64_t>(c);
         QualityCheck& q = list[iClosed];
-        collect(q, nCells, [&](size_t c) { return openness[c] > kClosedThreshold; }, maxIds);
+        collect(
+            q, nCells, [&](size_t c) { return openness[c] > kClosedThreshold; }, maxIds);
         fig.openCells = q.count;
         QualityCheck high = q;
-        collect(high, nCells, [&](size_t c) { return aspect[c] > kAspectThreshold; }, maxIds);
+        collect(
+            high, nCells, [&](size_t c) { return aspect[c] > kAspectThreshold; }, maxIds);
         fig.highAspectRatioCells = high.count;
         if (fig.openCells == 0) q = std::move(high); // checkMesh reports open cells first
         q.status = q.count > 0 ? QualityStatus::Failed : QualityStatus::Ok;
@@ -650,26 +672,32 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
         fig.minVolume = kGreat, fig.maxVolume = -kGreat, fig.totalVolume = 0;
         for (size_t c = 0; c < nCells; ++c) {
             const double v = cellGeom[c].volume;
-            if (v < fig.minVolume) fig.minVolume = v, fig.minVolumeCell = static_cast<std::int64_t>(c);
+            if (v < fig.minVolume)
+                fig.minVolume = v, fig.minVolumeCell = static_cast<std::int64_t>(c);
             fig.maxVolume = std::max(fig.maxVolume, v);
             fig.totalVolume += v;
         }
         if (nCells == 0) fig.minVolume = fig.maxVolume = kNaN;
         QualityCheck& q = list[iVolumes];
-        collect(q, nCells, [&](size_t c) { return cellGeom[c].volume < kVSmall; }, maxIds);
+        collect(
+            q, nCells, [&](size_t c) { return cellGeom[c].volume < kVSmall; }, maxIds);
         q.status = fig.minVolume < kVSmall ? QualityStatus::Failed : QualityStatus::Ok;
     }
     {
         double minDet = kVGreat, sumDet = 0;
         for (size_t c = 0; c < nCells; ++c) {
-            if (determinant[c] < minDet) minDet = determinant[c], fig.minDeterminantCell = static_cast<std::int64_t>(c);
+            if (determinant[c] < minDet)
+                minDet = determinant[c], fig.minDeterminantCell = static_cast<std::int64_t>(c);
             sumDet += determinant[c];
         }
         fig.minDeterminant = nCells ? minDet : kNaN;
         fig.averageDeterminant = nCells ? sumDet / static_cast<double>(nCells) : kNaN;
         QualityCheck& q = list[iDet];
-        collect(q, nCells, [&](size_t c) { return determinant[c] < quality::kWarnDeterminant; }, maxIds);
-        q.status = q.count == 0 ? QualityStatus::Ok : (all ? QualityStatus::Failed : QualityStatus::Warning);
+        collect(
+            q, nCells, [&](size_t c) { return determinant[c] < quality::kWarnDeterminant; },
+            maxIds);
+        q.status = q.count == 0 ? QualityStatus::Ok
+                                : (all ? QualityStatus::Failed : QualityStatus::Warning);
     }
 
     // --- -allGeometry ------------------------------------------------------------------------
@@ -681,7 +709,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
     } else {
         {
             QualityCheck& q = list[iTets];
-            collect(q, nFaces, [&](size_t f) { return tetErrors[f] != 0; }, maxIds);
+            collect(
+                q, nFaces, [&](size_t f) { return tetErrors[f] != 0; }, maxIds);
             q.count = 0;
             for (const std::uint8_t e : tetErrors)
                 q.count += e; // checkMesh counts errors, up to three per face
@@ -696,7 +725,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
                 sum += x;
             }
             if (!v.empty()) minOut = mn, avgOut = sum / static_cast<double>(v.size());
-            collect(q, v.size(), [&](size_t f) { return v[f] < threshold; }, maxIds);
+            collect(
+                q, v.size(), [&](size_t f) { return v[f] < threshold; }, maxIds);
             q.status = q.count > 0 ? QualityStatus::Failed : QualityStatus::Ok;
         };
         minAverage(weight, quality::kMinFaceWeight, list[iWeights], fig.minFaceWeight,

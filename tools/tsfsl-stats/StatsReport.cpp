@@ -30,10 +30,14 @@ const char* centringName(FieldCentring c) {
 
 const char* statusName(QualityStatus s) {
     switch (s) {
-    case QualityStatus::Ok: return "ok";
-    case QualityStatus::Warning: return "warning";
-    case QualityStatus::Failed: return "failed";
-    case QualityStatus::Skipped: return "skipped";
+    case QualityStatus::Ok:
+        return "ok";
+    case QualityStatus::Warning:
+        return "warning";
+    case QualityStatus::Failed:
+        return "failed";
+    case QualityStatus::Skipped:
+        return "skipped";
     }
     return "?";
 }
@@ -72,13 +76,13 @@ void qualityTable(const StatsReport& r, std::string& out) {
         out += fmt::format("  {:<26} {}\n", "regions", f.regions);
         out += fmt::format("  {:<26} {}\n", "boundary openness", vecText(f.boundaryOpenness));
         // figure, min, average, max, unit, threshold, entities beyond it, where the worst is
-        out += fmt::format("  {:<20} {:>12} {:>12} {:>12}  {:<9} {:<10} {:>9}  {}\n", "figure", "min",
-                           "average", "max", "unit", "threshold", "beyond", "worst at");
+        out += fmt::format("  {:<20} {:>12} {:>12} {:>12}  {:<9} {:<10} {:>9}  {}\n", "figure",
+                           "min", "average", "max", "unit", "threshold", "beyond", "worst at");
         const auto row = [&](std::string_view name, double mn, double avg, double mx,
-                             std::string_view unit, std::string_view threshold,
-                             std::int64_t beyond, std::string_view entity, std::int64_t at) {
-            std::string l = fmt::format("  {:<20} {:>12} {:>12} {:>12}  {:<9} {:<10} {:>9}  {}", name,
-                                        num(mn), num(avg), num(mx), unit, threshold, beyond,
+                             std::string_view unit, std::string_view threshold, std::int64_t beyond,
+                             std::string_view entity, std::int64_t at) {
+            std::string l = fmt::format("  {:<20} {:>12} {:>12} {:>12}  {:<9} {:<10} {:>9}  {}",
+                                        name, num(mn), num(avg), num(mx), unit, threshold, beyond,
                                         at >= 0 ? fmt::format("{} {}", entity, at) : std::string());
             l.erase(l.find_last_not_of(' ') + 1);
             out += l + "\n";
@@ -89,8 +93,8 @@ void qualityTable(const StatsReport& r, std::string& out) {
             countOf(q, "faceAreas"), "face", f.minFaceAreaFace);
         row("cell volume", f.minVolume, kNone, f.maxVolume, "length^3", "< 1e-300",
             countOf(q, "cellVolumes"), "cell", f.minVolumeCell);
-        row("non-orthogonality", kNone, f.averageNonOrthogonality, f.maxNonOrthogonality,
-            "degrees", "> 70", f.severelyNonOrthogonalFaces, "face", f.maxNonOrthogonalityFace);
+        row("non-orthogonality", kNone, f.averageNonOrthogonality, f.maxNonOrthogonality, "degrees",
+            "> 70", f.severelyNonOrthogonalFaces, "face", f.maxNonOrthogonalityFace);
         row("skewness", kNone, kNone, f.maxSkewness, "-", "> 4", countOf(q, "skewness"), "face",
             f.maxSkewnessFace);
         row("aspect ratio", kNone, kNone, f.maxAspectRatio, "-", "> 1000", f.highAspectRatioCells,
@@ -117,10 +121,10 @@ void qualityTable(const StatsReport& r, std::string& out) {
                        "first ids");
     for (const QualityCheck& c : q.checks) {
         const bool skipped = c.status == QualityStatus::Skipped;
-        std::string l = fmt::format("  {:<20} {:<6} {:<8} {:>10}  {}", c.name, c.entity,
-                                    statusName(c.status),
-                                    skipped ? std::string("-") : std::to_string(c.count),
-                                    skipped ? std::string() : idList(c));
+        std::string l =
+            fmt::format("  {:<20} {:<6} {:<8} {:>10}  {}", c.name, c.entity, statusName(c.status),
+                        skipped ? std::string("-") : std::to_string(c.count),
+                        skipped ? std::string() : idList(c));
         l.erase(l.find_last_not_of(' ') + 1);
         out += l + "\n";
     }
@@ -269,12 +273,14 @@ nlohmann::ordered_json qualityJson(const StatsReport& r) {
                                   {"lowDeterminantCells", countOf(q, "cellDeterminant")}};
         fig["faceWeight"] = {{"min", jnum(f.minFaceWeight)},
                              {"average", jnum(f.averageFaceWeight)},
-                             {"lowWeightFaces", r.allGeometry ? ordered_json(countOf(q, "faceWeights"))
-                                                              : ordered_json(nullptr)}};
+                             {"lowWeightFaces", r.allGeometry
+                                                    ? ordered_json(countOf(q, "faceWeights"))
+                                                    : ordered_json(nullptr)}};
         fig["volumeRatio"] = {{"min", jnum(f.minVolumeRatio)},
                               {"average", jnum(f.averageVolumeRatio)},
-                              {"lowVolumeRatioFaces", r.allGeometry ? ordered_json(countOf(q, "volumeRatio"))
-                                                                    : ordered_json(nullptr)}};
+                              {"lowVolumeRatioFaces", r.allGeometry
+                                                          ? ordered_json(countOf(q, "volumeRatio"))
+                                                          : ordered_json(nullptr)}};
         j["figures"] = fig;
     }
     ordered_json checks = ordered_json::array();

@@ -28,7 +28,7 @@ struct MeshReadOptions {
 struct MeshSource {
     std::filesystem::path path;
     MeshFormat format = MeshFormat::OpenFoam;
-    std::string detail;            // e.g. "ascii, label=32, scalar=64, fields from 0.5"
+    std::string detail;              // e.g. "ascii, label=32, scalar=64, fields from 0.5"
     std::filesystem::path caseDir{}; // OpenFOAM: the case directory (empty for a bare polyMesh)
 };
 

@@ -17,7 +17,8 @@
 //                                 indexRange and repeatedVertices)
 //   regions             topology  more than one region (cells connected through internal faces):
 //                                 a warning, as checkMesh's "*Number of regions"
-//   edgeAlignment       geometry  2D meshes (empty patches) only: edges neither in nor normal to the
+//   edgeAlignment       geometry  2D meshes (empty patches) only: edges neither in nor normal to
+//   the
 //                                 non-empty directions (checkEdgeAlignment)
 //   boundaryOpenness    geometry  |component| of sum(boundary area vectors) / sum|area| > 1e-6
 //   cellClosedness      geometry  per-component cell openness > 1e-6, or aspect ratio > 1000
@@ -56,8 +57,8 @@
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <array>
-#include <span>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,15 +67,15 @@ namespace tsfsl {
 
 // checkMesh's thresholds (primitiveMesh's static defaults and checkGeometry's arguments).
 namespace quality {
-inline constexpr double kClosedThreshold = 1e-6;   // boundary and cell openness
-inline constexpr double kAspectThreshold = 1000;   // aspect ratio
-inline constexpr double kNonOrthThreshold = 70;    // degrees: "severely non-orthogonal"
-inline constexpr double kSkewThreshold = 4;        // skewness
-inline constexpr double kWarnFlatness = 0.8;       // face flatness
-inline constexpr double kWarnDeterminant = 1e-3;   // cell determinant
-inline constexpr double kMinFaceWeight = 0.05;     // face interpolation weight
-inline constexpr double kMinVolumeRatio = 0.01;    // neighbour volume ratio
-inline constexpr double kMinTetQuality = 1e-30;    // SMALL^2, face decomposition tets
+inline constexpr double kClosedThreshold = 1e-6; // boundary and cell openness
+inline constexpr double kAspectThreshold = 1000; // aspect ratio
+inline constexpr double kNonOrthThreshold = 70;  // degrees: "severely non-orthogonal"
+inline constexpr double kSkewThreshold = 4;      // skewness
+inline constexpr double kWarnFlatness = 0.8;     // face flatness
+inline constexpr double kWarnDeterminant = 1e-3; // cell determinant
+inline constexpr double kMinFaceWeight = 0.05;   // face interpolation weight
+inline constexpr double kMinVolumeRatio = 0.01;  // neighbour volume ratio
+inline constexpr double kMinTetQuality = 1e-30;  // SMALL^2, face decomposition tets
 } // namespace quality
 
 enum class QualityStatus : std::uint8_t {
@@ -137,10 +138,10 @@ struct MeshQualityOptions {
 };
 
 struct MeshQualityReport {
-    bool computed = false;             // false: fatal findings, only topology checks judged
-    MeshQualityFigures figures;        // meaningful when computed
-    std::vector<QualityCheck> checks;  // every check, in checkMesh's order
-    double seconds = 0;                // wall time of the quality pass
+    bool computed = false;            // false: fatal findings, only topology checks judged
+    MeshQualityFigures figures;       // meaningful when computed
+    std::vector<QualityCheck> checks; // every check, in checkMesh's order
+    double seconds = 0;               // wall time of the quality pass
 
     [[nodiscard]] int failedChecks() const {
         int n = 0;
@@ -179,8 +180,7 @@ void meshDirections(const PolyMesh& mesh, std::span<const FaceGeometry> faceGeom
 double faceOrthogonality(const Vec3& ownerCentre, const Vec3& neighbourCentre, const Vec3& area);
 // primitiveMeshTools::faceSkewness (internal faces) and boundaryFaceSkewness.
 double faceSkewness(std::span<const Vec3> points, std::span<const Label> face,
-                    const FaceGeometry& geom, const Vec3& ownerCentre,
-                    const Vec3& neighbourCentre);
+                    const FaceGeometry& geom, const Vec3& ownerCentre, const Vec3& neighbourCentre);
 double boundaryFaceSkewness(std::span<const Vec3> points, std::span<const Label> face,
                             const FaceGeometry& geom, const Vec3& ownerCentre);
 // tetrahedron::quality(): signed volume over that of the regular tet with the same circumradius.

@@ -212,6 +212,20 @@ std::int64_t misalignedEdges(const PolyMesh& mesh, const std::array<bool, 3>& va
     return std::unique(edges.begin(), edges.end()) - edges.begin();
 }
 
+// checkMesh's skewness (primitiveMeshTools::faceSkewness) for a face whose centre is `cpf` from
+// the owner's and whose centre line is `d`: the skewness vector, from where that line meets the
+// face plane to the face centre, normalised by the distance from the face centre to the face's
+// edge along it (at least `fdFloor` |d|).
+double skewnessAlong(std::span<const Vec3> points, std::span<const Label> face,
+                     const FaceGeometry& geom, const Vec3& cpf, const Vec3& d, double fdFloor) {
+    const Vec3 sv = cpf - (dot(geom.area, cpf) / (dot(geom.area, d) + kRootVSmall)) * d;
+    const Vec3 svHat = sv / (norm(sv) + kRootVSmall);
+    double fd = fdFloor * norm(d) + kRootVSmall;
+    for (const Label v : face)
+        fd = std::max(fd, std::abs(dot(svHat, at(points, v) - geom.centre)));
+    return norm(sv) / fd;
+}
+
 } // namespace
 
 double faceOrthogonality(const Vec3& ownerCentre, const Vec3& neighbourCentre, const Vec3& area) {
@@ -224,15 +238,7 @@ double faceSkewness(std::span<const Vec3> points, std::span<const Label> face,
                     const Vec3& neighbourCentre) {
     const Vec3 cpf = geom.centre - ownerCentre;
     const Vec3 d = neighbourCentre - ownerCentre;
-    // Skewness vector: from where the line between the centres meets the face plane to the
-    // face centre.
-    const Vec3 sv = cpf - (dot(geom.area, cpf) / (dot(geom.area, d) + kRootVSmall)) * d;
-    const Vec3 svHat = sv / (norm(sv) + kRootVSmall);
-    // Normalised by the distance from the face centre to the face's edge along sv.
-    double fd = 0.2 * norm(d) + kRootVSmall;
-    for (const Label v : face)
-        fd = std::max(fd, std::abs(dot(svHat, at(points, v) - geom.centre)));
-    return norm(sv) / fd;
+    return skewnessAlong(points, face, geom, cpf, d, 0.2);
 }
 
 double boundaryFaceSkewness(std::span<const Vec3> points, std::span<const Label> face,
@@ -242,12 +248,7 @@ double boundaryFaceSkewness(std::span<const Vec3> points, std::span<const Label>
     Vec3 normal = geom.area;
     normal /= norm(normal) + kRootVSmall;
     const Vec3 d = normal * dot(normal, cpf);
-    const Vec3 sv = cpf - (dot(geom.area, cpf) / (dot(geom.area, d) + kRootVSmall)) * d;
-    const Vec3 svHat = sv / (norm(sv) + kRootVSmall);
-    double fd = 0.4 * norm(d) + kRootVSmall;
-    for (const Label v : face)
-        fd = std::max(fd, std::abs(dot(svHat, at(points, v) - geom.centre)));
-    return norm(sv) / fd;
+    return skewnessAlong(points, face, geom, cpf, d, 0.4);
 }
 
 double tetQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

@@ -13,6 +13,7 @@ runs=5
 [ $# -ge 2 ] || { echo "usage: $0 [-n RUNS] BEFORE_CONVERT CASE_DIR..." >&2; exit 2; }
 before=$1; shift
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+. "$root/bench/lib.sh"
 after=${BUILD:-$root/build/release}/tools/tsfsl-convert/tsfsl-convert
 for exe in "$before" "$after"; do
     [ -x "$exe" ] || { echo "$exe: not an executable (build it first)" >&2; exit 2; }
@@ -25,8 +26,6 @@ seconds() { # EXE CASE OUT: wall seconds of one conversion
     /usr/bin/time -f %e -o "$tmp/time" "$1" "$2" -o "$3" -q || { echo "$1 $2 -o $3 failed" >&2; exit 1; }
     cat "$tmp/time"
 }
-median() { sort -g | awk '{v[NR] = $1} END {printf "%.3f (%.3f-%.3f)", (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2, v[1], v[NR]}'; }
-mid() { sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'; }
 
 echo "| case | output | before (s) | after (s) | after / before |"
 echo "|---|---|---:|---:|---:|"

@@ -12,6 +12,7 @@ runs=5
 [ $# -ge 2 ] || { echo "usage: $0 [-n RUNS] BEFORE_CONVERT CASE_DIR..." >&2; exit 2; }
 before=$1; shift
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+. "$root/bench/lib.sh"
 after=${BUILD:-$root/build/release}/tools/tsfsl-convert/tsfsl-convert
 for exe in "$before" "$after"; do
     [ -x "$exe" ] || { echo "$exe: not an executable (build it first)" >&2; exit 2; }
@@ -24,8 +25,6 @@ writeSeconds() { # EXE CASE OUT: the write time tsfsl-convert reports (OUT is re
     rm -rf "$3" "${3%.*}"
     "$1" "$2" -o "$3" 2>/dev/null | sed -n 's/.* wrote .* in \([0-9.]*\) s$/\1/p'
 }
-# "median (min-max)"
-median() { sort -g | awk '{v[NR] = $1} END {printf "%.3f (%.3f-%.3f)", (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2, v[1], v[NR]}'; }
 bytes() { du -sb "$@" | awk '{s += $1} END {printf "%.1f", s / 1e6}'; }
 
 echo "| case | cells | before: .vtu (s) | after: .vtu (s) | after: .vtm (s) | .vtu MB before / after |"

@@ -46,7 +46,8 @@ if(TSFSL_BUILD_BENCH)
 endif()
 find_package(VTK 9 REQUIRED COMPONENTS ${tsfsl_vtk_modules})
 
-# Dependencies point one way: tools -> converters -> libmesh -> formats, tools -> render -> formats;
+# Dependencies point one way: tools -> {converters, render}; converters -> mesh; builder -> {mesh, formats};
+# render -> {formats, math}; mesh -> math;
 # formats depends on nothing.
 add_subdirectory(formats)
 add_subdirectory(libmesh)

@@ -7,8 +7,8 @@
 // Readers: tsfsl (ours, any format, detected from the path), and VTK's peers: vtk-openfoam
 // (vtkOpenFOAMReader), vtk-fluent (vtkFLUENTReader), vtk-xml (vtkXMLUnstructuredGridReader),
 // vtk-legacy (vtkUnstructuredGridReader).
-#include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/io/VtkReader.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
+#include "tsfsl/converters/VtkReader.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>

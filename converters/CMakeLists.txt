@@ -1,4 +1,5 @@
-# converters: one importer/exporter per file format, all producing or consuming tsfsl::PolyMesh.
+# converters: one reader or writer per mesh file format, each producing or consuming a
+# tsfsl::PolyMesh (the .tsfsl file is written by tsfsl::builder, read back here through formats).
 add_library(tsfsl_converters
   src/ImportError.cpp
   src/FileBuffer.cpp
@@ -15,15 +16,13 @@ add_library(tsfsl_converters
   src/VtkReader.cpp
   src/VtuWriter.cpp
   src/MeshReader.cpp
-  src/TsfslExporter.cpp
   src/TsfslImporter.cpp
 )
 add_library(tsfsl::converters ALIAS tsfsl_converters)
-target_compile_definitions(tsfsl_converters PRIVATE TSFSL_VERSION="${PROJECT_VERSION}")
 target_include_directories(tsfsl_converters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tsfsl_converters
   PUBLIC tsfsl::mesh
-  PRIVATE ZLIB::ZLIB FastFloat::fast_float fmt::fmt TBB::tbb nlohmann_json::nlohmann_json tsfsl_warnings
+  PRIVATE tsfsl::formats ZLIB::ZLIB FastFloat::fast_float fmt::fmt TBB::tbb nlohmann_json::nlohmann_json tsfsl_warnings
           VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
 vtk_module_autoinit(TARGETS tsfsl_converters
                     MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)

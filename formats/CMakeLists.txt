@@ -1,6 +1,6 @@
 # formats: the .tsfsl reader/writer. The C++ standard library is its only dependency (no libmesh,
 # no third-party library), so a renderer can copy this directory alone.
-add_library(tsfsl_format
+add_library(tsfsl_formats
   src/Xxh64.cpp
   src/Utf8.cpp
   src/KdCheck.cpp
@@ -10,9 +10,9 @@ add_library(tsfsl_format
   src/TsfslTraversal.cpp
   src/KdOrder.cpp
 )
-add_library(tsfsl::format ALIAS tsfsl_format)
-target_include_directories(tsfsl_format PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(tsfsl_format PUBLIC cxx_std_20)
+add_library(tsfsl::formats ALIAS tsfsl_formats)
+target_include_directories(tsfsl_formats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(tsfsl_formats PUBLIC cxx_std_20)
 if(TARGET tsfsl_warnings)
-  target_link_libraries(tsfsl_format PRIVATE tsfsl_warnings)
+  target_link_libraries(tsfsl_formats PRIVATE tsfsl_warnings)
 endif()

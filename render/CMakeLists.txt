@@ -1,6 +1,6 @@
 # render: the reference ray caster over .tsfsl files (paper §4): camera, ray setup and traversal,
-# sampling, transfer functions, compositing, images. Depends on formats (the file), libmesh (only
-# its Vec3), Embree (the BVH of the ray setup) and oneTBB (tiles).
+# sampling, transfer functions, compositing, images. Depends on formats (the file), math (Vec3),
+# Embree (the BVH of the ray setup) and oneTBB (tiles).
 add_library(tsfsl_render
   src/Camera.cpp
   src/Scene.cpp
@@ -21,5 +21,5 @@ target_include_directories(tsfsl_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 # negatives of each other in both triangles: no contraction into fused multiply-adds.
 target_compile_options(tsfsl_render PRIVATE -ffp-contract=off)
 target_link_libraries(tsfsl_render
-  PUBLIC tsfsl::format tsfsl::mesh
+  PUBLIC tsfsl::formats tsfsl::math
   PRIVATE embree TBB::tbb PNG::PNG nlohmann_json::nlohmann_json fmt::fmt tsfsl_warnings)

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test support lives in tests/support/ (included as "support/..."): generated meshes, the hard
+# cases, the independent .tsfsl encoder (the format tests' oracle), scratch directories, tool runs.
+add_library(tsfsl_test_support STATIC support/MeshGenerators.cpp)
+target_include_directories(tsfsl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tsfsl_test_support PUBLIC tsfsl::mesh PRIVATE tsfsl_warnings)
+
 # tsfsl_add_test(NAME SOURCES... [LIBS libs...])
 function(tsfsl_add_test name)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
@@ -10,52 +16,52 @@ function(tsfsl_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-# libmesh
-tsfsl_add_test(test_geometry test_geometry.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_cell_shape test_cell_shape.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_mesh_check test_mesh_check.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_mesh_quality test_mesh_quality.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_mesh_generators test_mesh_generators.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_face_ordering test_face_ordering.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_cell_face_matching test_cell_face_matching.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_field_interpolation test_field_interpolation.cpp LIBS tsfsl::mesh)
+# the mesh model
+tsfsl_add_test(test_geometry test_geometry.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_cell_shape test_cell_shape.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_mesh_check test_mesh_check.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_mesh_quality test_mesh_quality.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_mesh_generators test_mesh_generators.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_face_ordering test_face_ordering.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_cell_face_matching test_cell_face_matching.cpp LIBS tsfsl_test_support)
+tsfsl_add_test(test_field_interpolation test_field_interpolation.cpp LIBS tsfsl_test_support)
 
 # formats (xxhash: the reference the hand-written, dependency-free XXH64 is checked against)
 find_library(TSFSL_XXHASH_LIB xxhash REQUIRED)
-tsfsl_add_test(test_format test_format.cpp LIBS tsfsl::format ${TSFSL_XXHASH_LIB})
-tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::format)
-tsfsl_add_test(test_face_record test_face_record.cpp LIBS tsfsl::format)
+tsfsl_add_test(test_format test_format.cpp LIBS tsfsl::formats ${TSFSL_XXHASH_LIB})
+tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::formats)
+tsfsl_add_test(test_face_record test_face_record.cpp LIBS tsfsl::formats)
 
-# TSFSL core
-tsfsl_add_test(test_face_triangulation test_face_triangulation.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_face_sequences test_face_sequences.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_kd_bricking test_kd_bricking.cpp LIBS tsfsl::mesh)
-tsfsl_add_test(test_tsfsl_builder test_tsfsl_builder.cpp LIBS tsfsl::mesh)
+# the TSFSL build
+tsfsl_add_test(test_face_triangulation test_face_triangulation.cpp LIBS tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_face_sequences test_face_sequences.cpp LIBS tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_kd_bricking test_kd_bricking.cpp LIBS tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_tsfsl_builder test_tsfsl_builder.cpp LIBS tsfsl::builder tsfsl_test_support)
 
 # render (the reference ray caster)
-tsfsl_add_test(test_ray_traversal test_ray_traversal.cpp LIBS tsfsl::render tsfsl::mesh)
-tsfsl_add_test(test_mean_value test_mean_value.cpp LIBS tsfsl::render tsfsl::mesh)
+tsfsl_add_test(test_ray_traversal test_ray_traversal.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_mean_value test_mean_value.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
 tsfsl_add_test(test_transfer_function test_transfer_function.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_image_io test_image_io.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_color_legend test_color_legend.cpp LIBS tsfsl::render)
-tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::mesh)
+tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
 # the numerical stability suite: >= 1e5 rays per hard case against exact chord lengths (CGAL)
-tsfsl_add_test(test_render_hard_cases test_render_hard_cases.cpp ExactChord.cpp
-               LIBS tsfsl::render tsfsl::mesh CGAL::CGAL)
+tsfsl_add_test(test_render_hard_cases test_render_hard_cases.cpp support/ExactChord.cpp
+               LIBS tsfsl::render tsfsl::builder tsfsl_test_support CGAL::CGAL)
 
 # tsfsl-render's command line: exit codes, legend, scale, warnings (inputs written by the test)
 add_executable(test_render_cli test_render_cli.cpp)
-target_link_libraries(test_render_cli PRIVATE tsfsl::converters tsfsl::render GTest::gtest
+target_link_libraries(test_render_cli PRIVATE tsfsl::converters tsfsl::render tsfsl::builder tsfsl_test_support GTest::gtest
                                               nlohmann_json::nlohmann_json tsfsl_warnings)
 target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME tools.render-cli COMMAND test_render_cli $<TARGET_FILE:tsfsl-render>)
 set_tests_properties(tools.render-cli PROPERTIES TIMEOUT 300)
 
 # converters
-tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::converters)
+tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::converters tsfsl_test_support)
 tsfsl_add_test(test_foam_dimensions test_foam_dimensions.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_openfoam_bad_input test_openfoam_bad_input.cpp LIBS tsfsl::converters)
-tsfsl_add_test(test_fluent_reader test_fluent_reader.cpp LIBS tsfsl::converters)
+tsfsl_add_test(test_fluent_reader test_fluent_reader.cpp LIBS tsfsl::converters tsfsl_test_support)
 # the importers' shared internals (converters/src): lexing and byte order
 tsfsl_add_test(test_text_scanner test_text_scanner.cpp LIBS tsfsl::converters FastFloat::fast_float)
 tsfsl_add_test(test_byte_order test_byte_order.cpp)
@@ -63,12 +69,12 @@ target_include_directories(test_text_scanner PRIVATE ${PROJECT_SOURCE_DIR}/conve
 target_include_directories(test_byte_order PRIVATE ${PROJECT_SOURCE_DIR}/converters/src)
 # (writes its inputs with VTK itself, in every flavour VTK's writers have)
 set(vtk_test_modules VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
-tsfsl_add_test(test_vtk_reader test_vtk_reader.cpp LIBS tsfsl::converters ${vtk_test_modules})
+tsfsl_add_test(test_vtk_reader test_vtk_reader.cpp LIBS tsfsl::converters tsfsl_test_support ${vtk_test_modules})
 vtk_module_autoinit(TARGETS test_vtk_reader MODULES ${vtk_test_modules})
 # the VTU/VTM writer and the .tsfsl importer as VTK sees their meshes (own main: with "foam CASE"
 # the comparison with foamToVTK, registered with the import cases below)
 add_executable(test_vtu_writer test_vtu_writer.cpp)
-target_link_libraries(test_vtu_writer PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings
+target_link_libraries(test_vtu_writer PRIVATE tsfsl::converters tsfsl::builder tsfsl_test_support GTest::gtest tsfsl_warnings
                                               ${vtk_test_modules} VTK::FiltersVerdict)
 target_include_directories(test_vtu_writer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_vtu_writer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -209,7 +215,7 @@ if(TSFSL_OPENFOAM_TESTS)
   # the TSFSL core on each generated case (TsfslCheck.hpp: sequences, links, orientation,
   # triangles, closure, round trip), whole and bricked
   add_executable(test_tsfsl_openfoam test_tsfsl_openfoam.cpp)
-  target_link_libraries(test_tsfsl_openfoam PRIVATE tsfsl::converters GTest::gtest tsfsl_warnings)
+  target_link_libraries(test_tsfsl_openfoam PRIVATE tsfsl::converters tsfsl::builder GTest::gtest tsfsl_warnings)
   foreach(entry IN LISTS import_cases)
     string(REPLACE "|" ";" parts "${entry}")
     list(GET parts 0 name)

@@ -1,10 +1,10 @@
 // CellFaceMatching: cells written as face loops (each face twice, in any rotation, order and
 // direction) come back as the face-based mesh they were made from.
+#include "support/MeshGenerators.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

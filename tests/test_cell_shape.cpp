@@ -1,7 +1,7 @@
-#include "TestSupport.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <array>
 #include <cmath>

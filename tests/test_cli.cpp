@@ -3,11 +3,11 @@
 // sibling cases hex-ascii, skewed and twoblocks next to CASE_DIR (the same ctest fixtures).
 // Usage: test_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE CASE_DIR TSFSL_RENDER_EXE
 // (registered by tests/CMakeLists.txt)
-#include "CheckMeshLog.hpp"
-#include "TestSupport.hpp"
-#include "ToolRun.hpp"
-#include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
+#include "support/CheckMeshLog.hpp"
+#include "support/TestSupport.hpp"
+#include "support/ToolRun.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/render/ImageIO.hpp"

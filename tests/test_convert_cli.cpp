@@ -5,9 +5,9 @@
 // case.foam is the case, and every tool has --version and the one exit-code convention.
 // Usage: test_convert_cli TSFSL_STATS_EXE TSFSL_CONVERT_EXE TSFSL_RENDER_EXE CASE_DIR
 // (CASE_DIR: an ASCII blockMesh case, one point and one face per line; tests/CMakeLists.txt)
-#include "TestSupport.hpp"
-#include "ToolRun.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
+#include "support/TestSupport.hpp"
+#include "support/ToolRun.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
 
 #include <filesystem>
 #include <fstream>

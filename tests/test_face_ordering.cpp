@@ -1,9 +1,9 @@
 // FaceOrdering: any face order and orientation goes to OpenFOAM's upper-triangular order with the
 // same geometry, and an ordered mesh is left alone.
+#include "support/MeshGenerators.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

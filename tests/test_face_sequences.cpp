@@ -3,8 +3,8 @@
 // and phase 2 agree face by face with a straightforward re-implementation written from the
 // paper's text; inputs built to leave empty sequences after phase 1 are repaired as the paper
 // says, and inputs that cannot be repaired or are malformed are refused.
-#include "tsfsl/mesh/MeshGenerators.hpp"
-#include "tsfsl/tsfsl/FaceSequences.hpp"
+#include "support/MeshGenerators.hpp"
+#include "tsfsl/builder/FaceSequences.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

@@ -4,11 +4,11 @@
 // property is checked independently of the implementation (faceGeometry's area vector, a long
 // double fan test, an O(n^2) simplicity test of the projection), and the checks themselves are
 // shown to fail on broken triangulations.
-#include "TestSupport.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
+#include "tsfsl/builder/FaceTriangulation.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
-#include "tsfsl/tsfsl/FaceTriangulation.hpp"
 
 #include <algorithm>
 #include <array>

@@ -2,9 +2,9 @@
 // value at interior points (the mean of the 8 cells around), each cell counts once however many
 // of its faces hold a point, unused points get 0, polyhedral meshes match a plain serial
 // reference exactly, and bad input is refused.
-#include "TestSupport.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>

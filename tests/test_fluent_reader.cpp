@@ -4,12 +4,12 @@
 // a 2D TGrid mesh, extruded), read back and compared with their source. Then bad input, each
 // refused with an ImportError that names the file, the line or byte and what was expected; and
 // truncated and corrupted files, which must give an ImportError or a valid mesh, never a crash.
-#include "TestSupport.hpp"
-#include "tsfsl/io/FluentReader.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
+#include "tsfsl/converters/FluentReader.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <array>

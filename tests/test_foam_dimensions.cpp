@@ -1,6 +1,6 @@
 // OpenFOAM dimension sets as units (FoamDimensions.hpp): the exponents of kg m s K mol A cd, in
 // OpenFOAM's order, each with its base unit; what is not a dimension set has no units.
-#include "tsfsl/io/FoamDimensions.hpp"
+#include "tsfsl/converters/FoamDimensions.hpp"
 
 #include <array>
 #include <gtest/gtest.h>

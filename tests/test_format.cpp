@@ -2,15 +2,15 @@
 // kind pass validation; write -> read is exact; the traversal API enumerates each cell's faces
 // and crosses faces as encoded; kD front-to-back order against brute-force visibility; the
 // writer's atomicity.
-#include "../formats/testing/BrickBuilder.hpp"
-#include "../formats/testing/FileEditor.hpp"
-#include "../formats/testing/SampleFiles.hpp"
-#include "ScratchDir.hpp"
-#include "tsfsl/format/KdOrder.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
-#include "tsfsl/format/TsfslTraversal.hpp"
-#include "tsfsl/format/TsfslWriter.hpp"
-#include "tsfsl/format/Xxh64.hpp"
+#include "support/BrickBuilder.hpp"
+#include "support/FileEditor.hpp"
+#include "support/SampleFiles.hpp"
+#include "support/ScratchDir.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
+#include "tsfsl/formats/TsfslWriter.hpp"
+#include "tsfsl/formats/Xxh64.hpp"
 
 #include <algorithm>
 #include <bit>

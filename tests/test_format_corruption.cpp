@@ -2,13 +2,13 @@
 // crash, a hang or an allocation beyond the file (this suite runs under ASan + UBSan). Byte-level
 // damage is caught by the checksums and the padding rule; structural damage is planted with the
 // checksums recomputed, so that only the structural checks can catch it.
-#include "../formats/testing/BrickBuilder.hpp"
-#include "../formats/testing/FileEditor.hpp"
-#include "../formats/testing/SampleFiles.hpp"
-#include "ScratchDir.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
-#include "tsfsl/format/TsfslTraversal.hpp"
-#include "tsfsl/format/TsfslWriter.hpp"
+#include "support/BrickBuilder.hpp"
+#include "support/FileEditor.hpp"
+#include "support/SampleFiles.hpp"
+#include "support/ScratchDir.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
+#include "tsfsl/formats/TsfslWriter.hpp"
 
 #include <bit>
 #include <cmath>

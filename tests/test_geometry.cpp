@@ -1,6 +1,6 @@
-#include "TestSupport.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Image I/O: PNG and PFM round trips, PFM orientation and byte order, malformed and truncated
 // files refused with offsets, huge declared sizes refused without allocating, atomic writes.
-#include "TestSupport.hpp"
+#include "support/ScratchDir.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 
 #include <algorithm>

@@ -22,11 +22,11 @@
 // INPUT: openfoam (CASE itself), vtm, vtu, vtk, fluent (CASE's exports, named as OpenFOAM v1912
 // names them), or a mesh file, compared with CASE unrounded; with --extrude the file is a 2D
 // Fluent mesh, extruded by the z extent of CASE (fluentMeshToFoam's extrusion of it).
-#include "CheckMeshLog.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
-#include "tsfsl/io/OpenFoamWriter.hpp"
+#include "support/CheckMeshLog.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
+#include "tsfsl/converters/OpenFoamWriter.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"

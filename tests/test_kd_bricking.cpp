@@ -1,7 +1,7 @@
 // kD-tree bricking: property tests on hex grids (regular, jittered, with polyhedral cells) and
 // random boxes, against an exact measure written here; limits, errors and determinism.
-#include "tsfsl/mesh/MeshGenerators.hpp"
-#include "tsfsl/tsfsl/KdBricking.hpp"
+#include "support/MeshGenerators.hpp"
+#include "tsfsl/builder/KdBricking.hpp"
 
 #include <algorithm>
 #include <atomic>

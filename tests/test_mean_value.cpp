@@ -4,12 +4,12 @@
 // non-convex cells: an L-shaped prism, a star prism, a cube with dimpled faces, random star-shaped
 // polyhedra) at interior points, on faces, at vertices and at every distance from the surface;
 // then on every cell of bricks built by TsfslBuilder, gathered through the TSFSL links alone.
-#include "HardCaseMeshes.hpp"
+#include "support/HardCaseMeshes.hpp"
+#include "support/MeshGenerators.hpp"
+#include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 #include "tsfsl/render/CellSampling.hpp"
 #include "tsfsl/render/MeanValueCoordinates.hpp"
-#include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
 #include <algorithm>
 #include <bit>

@@ -1,6 +1,6 @@
+#include "support/MeshGenerators.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <cmath>

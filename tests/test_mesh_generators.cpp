@@ -1,7 +1,7 @@
+#include "support/MeshGenerators.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <cmath>
 #include <cstdint>

@@ -3,10 +3,10 @@
 // boxes (determinants nx ny nz / 8), two disjoint boxes (two regions), faces out of order, and
 // the verdict: which checks fail, which only warn. The comparison with checkMesh itself is
 // test_openfoam_conformance's.
-#include "TestSupport.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 #include "tsfsl/mesh/MeshQuality.hpp"
 
 #include <cmath>

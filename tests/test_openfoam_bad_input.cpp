@@ -2,10 +2,10 @@
 // the line (ASCII) or byte offset (binary) and what was expected, never as a crash, a hang or a
 // huge allocation. Inputs are valid cases written by writeOpenFoam into a directory under the
 // working directory, then damaged.
-#include "TestSupport.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
-#include "tsfsl/io/OpenFoamWriter.hpp"
+#include "support/TestSupport.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
+#include "tsfsl/converters/OpenFoamWriter.hpp"
 
 #include <algorithm>
 #include <atomic>

@@ -4,8 +4,8 @@
 // reproduced: counts, volumes, the quality figures, which checks fail and the verdict.
 //
 // Usage: test_openfoam_conformance CASE_DIR   (registered by tests/CMakeLists.txt per variant)
-#include "CheckMeshLog.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
+#include "support/CheckMeshLog.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"

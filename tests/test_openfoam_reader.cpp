@@ -2,13 +2,13 @@
 // polyhedral mesh with faces of more than 10 vertices, time directory selection, and hand-written
 // files in the less common forms OpenFOAM accepts (comments, multi-line faces, odd whitespace,
 // `N{value}` lists). Inputs are generated into a directory under the working directory.
-#include "TestSupport.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
-#include "tsfsl/io/OpenFoamWriter.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
+#include "tsfsl/converters/OpenFoamWriter.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
 // The ray caster's traversal on simple domains whose chords are known in closed form (boxes), the
 // camera, and the segment bookkeeping. The numerical stability suite with exact chords of hard
 // cases is test_render_hard_cases.
-#include "tsfsl/format/KdOrder.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
+#include "support/MeshGenerators.hpp"
+#include "tsfsl/builder/TsfslBuilder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/Camera.hpp"
 #include "tsfsl/render/Scene.hpp"
-#include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
 #include <cmath>
 #include <gtest/gtest.h>

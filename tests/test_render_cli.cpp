@@ -4,10 +4,10 @@
 // files are written here with the library (a generated hexahedral box), nothing is read from
 // outside the build tree.
 // Usage: test_render_cli TSFSL_RENDER_EXE (registered by tests/CMakeLists.txt)
-#include "TestSupport.hpp"
-#include "ToolRun.hpp"
-#include "tsfsl/io/TsfslExporter.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
+#include "support/ToolRun.hpp"
+#include "tsfsl/builder/TsfslExporter.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 #include "tsfsl/render/TransferFunction.hpp"
 
@@ -53,8 +53,7 @@ fs::path writeBox(const fs::path& dir) {
     constant.values.assign(static_cast<std::size_t>(mesh.nCells), 2.5);
     mesh.fields.push_back(constant);
     const fs::path path = dir / "box.tsfsl";
-    tsfsl::MeshSource source;
-    source.path = "generated-box";
+    const tsfsl::TsfslSourceInfo source{"generated-box", "generated", ""};
     tsfsl::TsfslBuildOptions options;
     options.maxBrickCells = 40; // several bricks
     (void)tsfsl::exportTsfsl(mesh, source, path, options);

@@ -15,15 +15,15 @@
 // Failures are counted per case, file variant and check, and the first few printed with the ray
 // (%.17g), the lengths (also the exact chord of the stored float geometry, which tells a
 // traversal error from the float32 rounding of positions) and the step counts.
-#include "ExactChord.hpp"
-#include "HardCaseMeshes.hpp"
-#include "tsfsl/format/KdOrder.hpp"
-#include "tsfsl/format/TsfslTraversal.hpp"
+#include "support/ExactChord.hpp"
+#include "support/HardCaseMeshes.hpp"
+#include "tsfsl/builder/FaceTriangulation.hpp"
+#include "tsfsl/builder/TsfslBuilder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/Scene.hpp"
-#include "tsfsl/tsfsl/FaceTriangulation.hpp"
-#include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
 #include <algorithm>
 #include <array>

@@ -2,13 +2,13 @@
 // with an opacity-only transfer function gives 1 - exp(-sigma * thickness) per pixel; on
 // tetrahedra the mean value samples equal linear interpolation; the option checks refuse what a
 // file cannot give.
-#include "HardCaseMeshes.hpp"
-#include "tsfsl/format/KdOrder.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
+#include "support/HardCaseMeshes.hpp"
+#include "support/MeshGenerators.hpp"
+#include "tsfsl/builder/TsfslBuilder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/CellSampling.hpp"
 #include "tsfsl/render/Renderer.hpp"
-#include "tsfsl/tsfsl/TsfslBuilder.hpp"
 
 #include <algorithm>
 #include <cmath>

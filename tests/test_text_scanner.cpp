@@ -4,7 +4,7 @@
 // number is reported at its line (text) or byte offset (binary) with what was expected.
 #include "FoamTokenizer.hpp"
 #include "TextScanner.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 
 #include <bit>
 #include <cinttypes>

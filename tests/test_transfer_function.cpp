@@ -1,7 +1,7 @@
 // Transfer functions: the colour maps against their published values, the opacity ramp, the
 // window and clamping, sigma = density * opacity, and the JSON form (round trip, every malformed
 // case refused with the file and the key named).
-#include "TestSupport.hpp"
+#include "support/ScratchDir.hpp"
 #include "tsfsl/render/TransferFunction.hpp"
 
 #include <algorithm>

@@ -1,10 +1,10 @@
 // TsfslBuilder: property tests on many generated meshes (regular, perturbed and tetrahedral
 // grids, fan-split and polygon-faced polyhedra with non-planar and non-star faces, non-convex
 // cells, concave and disconnected domains), each checked brick by brick by checkTsfsl.
-#include "HardCaseMeshes.hpp"
-#include "TsfslCheck.hpp"
+#include "support/HardCaseMeshes.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TsfslCheck.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #include <map>
 #include <random>

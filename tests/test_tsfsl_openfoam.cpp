@@ -4,8 +4,8 @@
 // indices, and checked brick by brick (TsfslCheck.hpp).
 //
 // Usage: test_tsfsl_openfoam CASE_DIR [gtest options]
-#include "TsfslCheck.hpp"
-#include "tsfsl/io/MeshReader.hpp"
+#include "support/TsfslCheck.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 
 #include <algorithm>
 #include <string>

@@ -2,13 +2,13 @@
 // binary; XML ASCII, inline binary, appended, compressed; multiblock with patch polydata) and by
 // writeVtu, read back and compared with their source; then bad input, each refused with an
 // ImportError that names the file, and without VTK printing anything.
-#include "TestSupport.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/VtkReader.hpp"
-#include "tsfsl/io/VtuWriter.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/VtkReader.hpp"
+#include "tsfsl/converters/VtuWriter.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
-#include "tsfsl/mesh/MeshGenerators.hpp"
 
 #if !__has_include(<vtkUnstructuredGrid.h>)
 #error                                                                                             \

@@ -12,16 +12,16 @@
 //   test_vtu_writer foam CASE   CASE as written by us and by foamToVTK (CASE/VTK/CASE_0.vtm,
 //                               scripts/export-sample-case.sh): the same VTK type per cell,
 //                               volumes per cell and in total, patch blocks and their faces.
-#include "CheckMeshLog.hpp"
-#include "HardCaseMeshes.hpp"
-#include "TestSupport.hpp"
-#include "VtkCellVolumes.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/io/TsfslExporter.hpp"
-#include "tsfsl/io/TsfslImporter.hpp"
-#include "tsfsl/io/VtkReader.hpp"
-#include "tsfsl/io/VtuWriter.hpp"
+#include "support/CheckMeshLog.hpp"
+#include "support/HardCaseMeshes.hpp"
+#include "support/TestSupport.hpp"
+#include "support/VtkCellVolumes.hpp"
+#include "tsfsl/builder/TsfslExporter.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
+#include "tsfsl/converters/TsfslImporter.hpp"
+#include "tsfsl/converters/VtkReader.hpp"
+#include "tsfsl/converters/VtuWriter.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 
@@ -340,7 +340,7 @@ PolyMesh tsfslSource() {
 fs::path writeTsfsl(const PolyMesh& m, const fs::path& file) {
     TsfslBuildOptions o;
     o.maxBrickCells = 20;
-    exportTsfsl(m, {"generated", MeshFormat::OpenFoam, ""}, file, o);
+    exportTsfsl(m, {"generated", "generated", ""}, file, o);
     return file;
 }
 

@@ -1,6 +1,6 @@
 #include "FileBuffer.hpp"
 
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -26,14 +26,14 @@
 // binary Fluent file was found in the searched repositories. The machine-configuration section's
 // first number gives the byte order: 60 is little-endian (as vtkFLUENTReader reads it), anything
 // else big-endian (UG_IO writes 23 or 10 on big-endian machines).
-#include "tsfsl/io/FluentReader.hpp"
+#include "tsfsl/converters/FluentReader.hpp"
 
 #include "ByteOrder.hpp"
 #include "Extrude2D.hpp"
 #include "FileBuffer.hpp"
 #include "FluentScanner.hpp"
 #include "NumberText.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
 

@@ -2,7 +2,7 @@
 #include "FluentScanner.hpp"
 
 #include "NumberText.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 
 #include <cstdio>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "tsfsl/io/FoamDimensions.hpp"
+#include "tsfsl/converters/FoamDimensions.hpp"
 
 #include <array>
 #include <charconv>

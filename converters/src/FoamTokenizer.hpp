@@ -11,7 +11,7 @@
 #pragma once
 
 #include "TextScanner.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 
 #include <utility>
 

@@ -1,10 +1,10 @@
-#include "tsfsl/io/MeshReader.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 
-#include "tsfsl/io/FluentReader.hpp"
-#include "tsfsl/io/ImportError.hpp"
-#include "tsfsl/io/OpenFoamReader.hpp"
-#include "tsfsl/io/TsfslImporter.hpp"
-#include "tsfsl/io/VtkReader.hpp"
+#include "tsfsl/converters/FluentReader.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
+#include "tsfsl/converters/TsfslImporter.hpp"
+#include "tsfsl/converters/VtkReader.hpp"
 
 #include <cmath>
 #include <fmt/core.h>

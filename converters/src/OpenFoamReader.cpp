@@ -4,14 +4,14 @@
 // and cross-check those sizes and the boundary patches before anything big is allocated. Then
 // points, faces, owner and neighbour are parsed concurrently (one task per file), each checking
 // its labels as it goes, and finally the fields of the chosen time directory (one task each).
-#include "tsfsl/io/OpenFoamReader.hpp"
+#include "tsfsl/converters/OpenFoamReader.hpp"
 
 #include "ByteOrder.hpp"
 #include "FileBuffer.hpp"
 #include "FoamTokenizer.hpp"
 #include "NumberText.hpp"
-#include "tsfsl/io/FoamDimensions.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/FoamDimensions.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
 
 #include <algorithm>

@@ -5,7 +5,7 @@
 // binary lists as `N(<raw little-endian bytes>)`, an empty binary list as its size alone.
 // Every file goes to a temporary name in its directory first and is renamed into place, so a
 // reader never sees half a file and a failed write leaves the old file intact.
-#include "tsfsl/io/OpenFoamWriter.hpp"
+#include "tsfsl/converters/OpenFoamWriter.hpp"
 
 #include "tsfsl/mesh/FaceOrdering.hpp"
 

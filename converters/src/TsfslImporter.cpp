@@ -4,12 +4,12 @@
 // formats/tsfsl-format.md): the faces of its sequence point into it, the faces it lies behind out
 // of it. Those loops, in global point ids, go to matchCellFaces, which pairs the faces two cells
 // share.
-#include "tsfsl/io/TsfslImporter.hpp"
+#include "tsfsl/converters/TsfslImporter.hpp"
 
 #include "CoordTable.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
-#include "tsfsl/format/TsfslTraversal.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 
 #include <algorithm>

@@ -9,14 +9,14 @@
 //
 // The legacy reader is wrapped (CheckedLegacyReader.hpp): VTK 9.1 decomposes polyhedron face
 // streams without bounds checks. Cell types and raw cell arrays are decoded by VtkCells.hpp.
-#include "tsfsl/io/VtkReader.hpp"
+#include "tsfsl/converters/VtkReader.hpp"
 
 #include "CheckedLegacyReader.hpp"
 #include "CoordTable.hpp"
 #include "NumberText.hpp"
 #include "VtkCells.hpp"
 #include "VtkMessages.hpp"
-#include "tsfsl/io/ImportError.hpp"
+#include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/HugePages.hpp"
 

@@ -4,7 +4,7 @@
 // polyhedron) face stream (in parallel), then a prefix sum, then the fill, again in parallel.
 // Points and fields are handed to VTK without a copy (VTK arrays over the mesh's own memory,
 // which outlives the write).
-#include "tsfsl/io/VtuWriter.hpp"
+#include "tsfsl/converters/VtuWriter.hpp"
 
 #include "NumberText.hpp"
 #include "tsfsl/mesh/CellShape.hpp"

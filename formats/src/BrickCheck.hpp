@@ -3,7 +3,7 @@
 // Internal to formats/.
 #pragma once
 
-#include "tsfsl/format/TsfslFormat.hpp"
+#include "tsfsl/formats/TsfslFormat.hpp"
 
 #include <cstdint>
 #include <string>

@@ -9,9 +9,9 @@
 //   4. the boundary face list (paper §4.2, §5.1) is exactly the faces with an outside back link.
 #include "BrickCheck.hpp"
 #include "NumberText.hpp"
-#include "tsfsl/format/FaceRecord.hpp"
-#include "tsfsl/format/TsfslLayout.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
+#include "tsfsl/formats/FaceRecord.hpp"
+#include "tsfsl/formats/TsfslLayout.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
 
 #include <algorithm>
 #include <bit>

@@ -2,7 +2,7 @@
 // Internal to formats/.
 #pragma once
 
-#include "tsfsl/format/TsfslFormat.hpp"
+#include "tsfsl/formats/TsfslFormat.hpp"
 
 #include <array>
 #include <cstdint>

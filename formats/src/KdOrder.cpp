@@ -1,7 +1,7 @@
 // Front-to-back order: a depth-first walk of the kD-tree with an explicit stack, the near child
 // pushed last so that it is popped first (paper §4.1). The reached-marks make a malformed tree an
 // exception, not a hang.
-#include "tsfsl/format/KdOrder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -4,15 +4,15 @@
 // parsed. Every count is compared with the bytes present before anything is allocated from it, so
 // no allocation exceeds the file. Payloads are read straight into the arrays handed out (a file
 // is not held twice in memory).
-#include "tsfsl/format/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
 
 #include "BrickCheck.hpp"
 #include "ByteOrder.hpp"
 #include "KdCheck.hpp"
 #include "NumberText.hpp"
 #include "Utf8.hpp"
-#include "tsfsl/format/TsfslLayout.hpp"
-#include "tsfsl/format/Xxh64.hpp"
+#include "tsfsl/formats/TsfslLayout.hpp"
+#include "tsfsl/formats/Xxh64.hpp"
 
 #include <algorithm>
 #include <cerrno>

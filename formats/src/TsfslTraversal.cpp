@@ -1,7 +1,7 @@
 // The walker follows the paper's Fig. 6 to the letter: in front of a face, continue along the
 // sequence (the next record) or, after the last face, through the terminator; behind a face,
 // through its back link. The only precomputation is the first face of each cell (one scan).
-#include "tsfsl/format/TsfslTraversal.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
 
 #include <algorithm>
 #include <bit>

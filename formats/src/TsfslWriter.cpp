@@ -4,14 +4,14 @@
 // never see a half-written file, and a failure leaves the target untouched. Only std::FILE and
 // std::filesystem are used (formats/ is standard C++ only), so there is no fsync: the rename is
 // atomic, not durable across a power failure.
-#include "tsfsl/format/TsfslWriter.hpp"
+#include "tsfsl/formats/TsfslWriter.hpp"
 
 #include "ByteOrder.hpp"
 #include "KdCheck.hpp"
 #include "Utf8.hpp"
-#include "tsfsl/format/TsfslLayout.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
-#include "tsfsl/format/Xxh64.hpp"
+#include "tsfsl/formats/TsfslLayout.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
+#include "tsfsl/formats/Xxh64.hpp"
 
 #include <cerrno>
 #include <cstdio>

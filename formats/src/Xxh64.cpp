@@ -1,7 +1,7 @@
 // XXH64 after xxHash's doc/xxhash_spec.md: four 64-bit lanes over 32-byte stripes, then the tail
 // in 8-, 4- and 1-byte steps, then the avalanche. Loads go through memcpy (any alignment, no
 // aliasing questions) and are byte-swapped on big-endian hosts: the hash is of the bytes.
-#include "tsfsl/format/Xxh64.hpp"
+#include "tsfsl/formats/Xxh64.hpp"
 
 #include <bit>
 #include <cstring>

@@ -2,7 +2,7 @@
 
 #include "BoundaryIndex.hpp"
 #include "RayFaceIntersection.hpp"
-#include "tsfsl/format/KdOrder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
 
 #include <algorithm>
 #include <array>

@@ -14,8 +14,8 @@
 // makes faces seen exactly edge-on (zero determinant) invisible.
 #pragma once
 
-#include "tsfsl/format/FaceRecord.hpp"
-#include "tsfsl/mesh/Vec3.hpp"
+#include "tsfsl/formats/FaceRecord.hpp"
+#include "tsfsl/math/Vec3.hpp"
 #include "tsfsl/render/FaceHit.hpp"
 
 #include <algorithm>

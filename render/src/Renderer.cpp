@@ -1,6 +1,6 @@
 #include "tsfsl/render/Renderer.hpp"
 
-#include "tsfsl/format/KdOrder.hpp"
+#include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/CellSampling.hpp"
 #include "tsfsl/render/EmissionAbsorption.hpp"

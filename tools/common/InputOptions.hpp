@@ -4,7 +4,7 @@
 #pragma once
 
 #include "FlagNames.hpp"
-#include "tsfsl/io/MeshReader.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 
 #include <CLI/CLI.hpp>
 #include <array>

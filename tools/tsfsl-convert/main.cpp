@@ -22,10 +22,10 @@
 #include "InputOptions.hpp"
 #include "OutputTarget.hpp"
 #include "Stopwatch.hpp"
-#include "tsfsl/io/MeshReader.hpp"
-#include "tsfsl/io/OpenFoamWriter.hpp"
-#include "tsfsl/io/TsfslExporter.hpp"
-#include "tsfsl/io/VtuWriter.hpp"
+#include "tsfsl/builder/TsfslExporter.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
+#include "tsfsl/converters/OpenFoamWriter.hpp"
+#include "tsfsl/converters/VtuWriter.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 
@@ -159,7 +159,13 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
     TsfslExportResult r;
     const bool progress = static_cast<bool>(options.progress);
     const int rc = reportingErrors(
-        source.path, output, [&] { r = exportTsfsl(mesh, source, output, options); }, progress);
+        source.path, output,
+        [&] {
+            const TsfslSourceInfo info{source.path.string(), std::string(formatName(source.format)),
+                                       source.detail};
+            r = exportTsfsl(mesh, info, output, options);
+        },
+        progress);
     if (rc != tools::kExitOk) return rc;
     if (progress) std::fputc('\n', stderr);
     if (!reportPath.empty()) {

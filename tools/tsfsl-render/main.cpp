@@ -10,7 +10,7 @@
 #include "CommandLine.hpp"
 #include "FlagNames.hpp"
 #include "Stopwatch.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
 #include "tsfsl/render/Camera.hpp"
 #include "tsfsl/render/ColorLegend.hpp"

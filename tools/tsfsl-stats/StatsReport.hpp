@@ -3,7 +3,7 @@
 // documented in docs/stats-json.md).
 #pragma once
 
-#include "tsfsl/io/MeshReader.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/mesh/MeshQuality.hpp"
 #include "tsfsl/mesh/MeshStats.hpp"

@@ -1,7 +1,7 @@
 #include "TsfslFileReport.hpp"
 
-#include "tsfsl/format/TsfslFormat.hpp"
-#include "tsfsl/format/TsfslReader.hpp"
+#include "tsfsl/formats/TsfslFormat.hpp"
+#include "tsfsl/formats/TsfslReader.hpp"
 
 #include <algorithm>
 #include <chrono>

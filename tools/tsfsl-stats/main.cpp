@@ -18,7 +18,7 @@
 #include "StatsReport.hpp"
 #include "Stopwatch.hpp"
 #include "TsfslFileReport.hpp"
-#include "tsfsl/io/MeshReader.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/mesh/MeshQuality.hpp"

@@ -4,7 +4,7 @@
 // the ray inside its box, so straddling cells (stored in several bricks) are counted once.
 #pragma once
 
-#include "tsfsl/format/TsfslTraversal.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
 #include "tsfsl/render/Camera.hpp"
 #include "tsfsl/render/FaceHit.hpp"
 #include "tsfsl/render/Scene.hpp"

@@ -5,7 +5,7 @@
 // VTK's default of 30 degrees. Pixel (0, 0) is the top-left pixel.
 #pragma once
 
-#include "tsfsl/mesh/Vec3.hpp"
+#include "tsfsl/math/Vec3.hpp"
 
 #include <cstdint>
 #include <limits>

@@ -3,8 +3,8 @@
 // value interpolation of a point-centred field over it.
 #pragma once
 
-#include "tsfsl/format/TsfslTraversal.hpp"
-#include "tsfsl/mesh/Vec3.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
+#include "tsfsl/math/Vec3.hpp"
 
 #include <array>
 #include <cstdint>

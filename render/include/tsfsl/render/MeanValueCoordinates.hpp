@@ -8,7 +8,7 @@
 // the barycentric coordinates.
 #pragma once
 
-#include "tsfsl/mesh/Vec3.hpp"
+#include "tsfsl/math/Vec3.hpp"
 
 #include <array>
 #include <cstdint>

@@ -5,9 +5,9 @@
 // for the face where a ray enters the brick's submesh.
 #pragma once
 
-#include "tsfsl/format/TsfslFormat.hpp"
-#include "tsfsl/format/TsfslTraversal.hpp"
-#include "tsfsl/mesh/Vec3.hpp"
+#include "tsfsl/formats/TsfslFormat.hpp"
+#include "tsfsl/formats/TsfslTraversal.hpp"
+#include "tsfsl/math/Vec3.hpp"
 
 #include <cstddef>
 #include <memory>

@@ -1,0 +1,111 @@
+// TsfslBuilder: a PolyMesh in, the bricks of a .tsfsl file out (paper §3.2–§3.3, §4.1).
+//
+// Pipeline: classify every face's triangulation (FaceTriangulation), split the mesh into kD-tree
+// bricks (KdBricking), then per brick, in parallel: the brick's submesh (its cells and their
+// faces; faces to cells of other bricks become submesh boundary faces), its face sequences
+// (FaceSequences, two-phase §3.2.2), and its 1D TSFSL array (§3.3) with local vertices (points
+// used, then one centroid per fan face), fields and ranges. Bricks are handed to the sink in brick
+// order, so the same mesh always gives the same file.
+#pragma once
+
+#include "tsfsl/builder/FaceTriangulation.hpp"
+#include "tsfsl/formats/TsfslFormat.hpp"
+#include "tsfsl/mesh/CellShape.hpp"
+#include "tsfsl/mesh/PolyMesh.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tsfsl {
+
+struct TsfslBuildOptions {
+    std::int64_t maxBrickCells = 65536;
+    int indexBits = 16;              // 16: at most 65,536 vertices per brick; 32: no vertex limit
+    std::vector<std::string> fields; // empty: every scalar field of the mesh
+    bool magnitudes = false;         // also |v| of each vector field (selected or all), "|U|"
+    // Run the format's validateBrick on each brick as it is built (in parallel), so that nothing
+    // invalid reaches the sink.
+    bool validate = true;
+    // Renumber a copy of the mesh for memory locality first (MeshLocality.hpp): several times
+    // faster on meshes numbered in no spatial order, at the cost of a second copy of the mesh.
+    bool renumber = true;
+    // Progress: stage name, work done, work total (called from one thread at a time).
+    std::function<void(const char* stage, std::int64_t done, std::int64_t total)> progress;
+};
+
+// A field of the output and where it comes from.
+struct TsfslFieldSource {
+    format::FieldInfo info;
+    std::size_t meshField = 0; // index into PolyMesh::fields
+    bool magnitude = false;    // |v| of a vector field, else the scalar itself
+};
+
+// The fields `options` select, in output order. Throws std::invalid_argument for a name the mesh
+// does not have or a vector field asked for by name without `magnitudes`.
+std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
+                                                const TsfslBuildOptions& options);
+
+struct TsfslBuildReport {
+    // the mesh
+    std::int64_t cells = 0, faces = 0, internalFaces = 0, boundaryFaces = 0, points = 0;
+    std::array<std::int64_t, kCellShapeCount> cellShapes{}; // per CellShape, as checkMesh counts
+    // paper §5.2: each sub-triangle of an internal face gives two tetrahedra (with the two cell
+    // centroids), of a boundary face one
+    std::int64_t equivalentTetrahedra = 0;
+    // face triangulation, per FaceSplit value
+    std::array<std::int64_t, kFaceSplitCount> faceSplits{};
+    // bricking (paper Fig. 7: bricks / cell overhead)
+    std::int64_t bricks = 0, brickCells = 0, brickFaces = 0, brickVertices = 0, brickWords = 0;
+    int kdDepth = 0;
+    std::array<std::int64_t, 4> bricksByKind{}; // index: format::GeometryKind
+    double cellOverhead = 0;                    // (brickCells - cells) / cells
+    // face sequences (§3.2.2), summed over bricks
+    std::int64_t repairedCells = 0, longestChain = 0;
+    std::int64_t links = 0; // stored links: internal back links + terminators (= f + c per brick)
+    // the bytes the standard cell-face / face-cell representation (paper Fig. 2a) needs for the
+    // same mesh and fields: face->cell 2(f+b), cell->face (b+2f)+c+1, face->vertex refs + F+1
+    // offsets, all 4-byte; float32 positions and field values
+    std::int64_t standardBytes = 0;
+    // wall time per stage, seconds
+    double renumberSeconds = 0, triangulateSeconds = 0, brickingSeconds = 0, bricksSeconds = 0,
+           totalSeconds = 0;
+};
+
+using TsfslBrickSink = std::function<void(std::uint32_t index, format::Brick&& brick)>;
+
+struct TsfslBuild {
+    std::vector<format::FieldInfo> fields;
+    std::vector<format::KdNode> nodes;
+    TsfslBuildReport report;
+};
+
+// Builds every brick and passes it to `sink` (in brick order, from one thread at a time).
+// The mesh must be valid (checkMesh without fatal findings, faces oriented out of their owner).
+// Throws std::runtime_error when a brick cannot be made to fit (e.g. one cell with more than
+// 65,536 vertices and 16-bit indices), std::invalid_argument for bad options.
+TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
+                      const TsfslBrickSink& sink);
+
+// The grid every stored position is snapped to: spacing 2^-23 of the mesh's extent rounded up to
+// a power of two, about an anchor on the grid near the mesh's centre; brick origins lie on it
+// too. Every stored float32 offset is then exact, so a vertex shared by bricks is the same point
+// in each of them (no cracks between bricks), at a precision of 2^-24 of the mesh's extent.
+struct PositionGrid {
+    double spacing = 1;
+    Vec3 anchor;
+    [[nodiscard]] Vec3 snap(const Vec3& p) const {
+        auto s = [&](double x, double a) { return a + spacing * std::round((x - a) / spacing); };
+        return {s(p.x, anchor.x), s(p.y, anchor.y), s(p.z, anchor.z)};
+    }
+};
+[[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);
+
+// The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
+format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,
+                                 TsfslBuildReport* report = nullptr, std::string metadata = "{}");
+
+} // namespace tsfsl

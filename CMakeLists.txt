@@ -46,14 +46,38 @@ if(TSFSL_BUILD_BENCH)
 endif()
 find_package(VTK 9 REQUIRED COMPONENTS ${tsfsl_vtk_modules})
 
-# Dependencies point one way: tools -> {converters, render}; converters -> mesh; builder -> {mesh, formats};
-# render -> {formats, math}; mesh -> math;
-# formats depends on nothing.
+# The layers (docs/architecture.md), the one table of them: each library of ours as
+# NAME:FOLDER:USES, where target tsfsl::NAME lives in FOLDER, its headers are included as
+# <tsfsl/NAME/...>, and USES lists the libraries of ours it may link and include ("-": none).
+# Dependencies point one way; tools may use all of them. Checked below against what each target
+# links, and by the test architecture.layering against what each folder includes.
+set(tsfsl_layers
+  "formats:formats:-"
+  "math:libmesh/math:-"
+  "mesh:libmesh/mesh:math"
+  "builder:libmesh/builder:mesh,math,formats"
+  "converters:converters:mesh,math,formats"
+  "render:render:formats,math")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
 add_subdirectory(render)
 add_subdirectory(tools)
+
+foreach(layer IN LISTS tsfsl_layers)
+  string(REPLACE ":" ";" layer "${layer}")
+  list(GET layer 0 name)
+  list(GET layer 2 uses)
+  string(REPLACE "," ";" uses "${uses}")
+  foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+    get_target_property(linked tsfsl_${name} ${property})
+    foreach(lib IN LISTS linked)
+      if(lib MATCHES "^tsfsl::(.+)$" AND NOT CMAKE_MATCH_1 IN_LIST uses)
+        message(FATAL_ERROR "tsfsl::${name} links ${lib}, which its layer may not use (${uses})")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
 
 if(TSFSL_BUILD_TESTS)
   enable_testing()

@@ -9,8 +9,8 @@ packages=(
     # libraries
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
     libvtk9-dev libcgal-dev libembree-dev libpng-dev
-    # tests
-    libgtest-dev libxxhash-dev
+    # tests (python3: the layering check, tests/check_layering.py)
+    libgtest-dev libxxhash-dev python3
     # OpenFOAM and TetGen: the demo mesh and the conformance tests are generated with them
     # (openfoam-examples: the tutorial Fluent mesh elbow.msh)
     openfoam openfoam-examples tetgen

@@ -16,6 +16,12 @@ function(tsfsl_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# the layers of docs/architecture.md, on the sources (the table: tsfsl_layers, root CMakeLists.txt)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture.layering
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py
+                 ${PROJECT_SOURCE_DIR} ${tsfsl_layers})
+
 # the mesh model
 tsfsl_add_test(test_geometry test_geometry.cpp LIBS tsfsl_test_support)
 tsfsl_add_test(test_cell_shape test_cell_shape.cpp LIBS tsfsl_test_support)

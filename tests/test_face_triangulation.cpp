@@ -329,7 +329,7 @@ FaceSplit checkFace(const PolyMesh& m, const FaceTriangulation& t, Label f) {
 // The structure of the result: counts, increasing triangulated faces, offsets.
 void checkStructure(const PolyMesh& m, const FaceTriangulation& t) {
     ASSERT_EQ(t.split.size(), static_cast<std::size_t>(m.nFaces()));
-    std::array<std::int64_t, 7> counts{};
+    std::array<std::int64_t, kFaceSplitCount> counts{};
     for (const FaceSplit s : t.split)
         ++counts[static_cast<std::size_t>(s)];
     EXPECT_EQ(counts, t.counts);
@@ -350,9 +350,9 @@ void checkStructure(const PolyMesh& m, const FaceTriangulation& t) {
         EXPECT_EQ(t.split[static_cast<std::size_t>(f)], FaceSplit::Triangulated);
 }
 
-std::array<std::int64_t, 7> checkAll(const PolyMesh& m, const FaceTriangulation& t) {
+std::array<std::int64_t, kFaceSplitCount> checkAll(const PolyMesh& m, const FaceTriangulation& t) {
     checkStructure(m, t);
-    std::array<std::int64_t, 7> counts{};
+    std::array<std::int64_t, kFaceSplitCount> counts{};
     for (Label f = 0; f < m.nFaces(); ++f)
         ++counts[static_cast<std::size_t>(checkFace(m, t, f))];
     return counts;

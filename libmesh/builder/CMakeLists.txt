@@ -1,9 +1,13 @@
-# builder: the TSFSL build (paper §3): face triangulation, face sequences, kD bricking, the brick
-# builder, and the exporter that streams its bricks through the format's writer into a file.
+# builder: the TSFSL build (paper §3) as a pipeline of stages: face triangulation, face record and
+# cell sizes, kD bricking, the brick builder (submesh, face sequences, TSFSL array), and the
+# exporter that streams its bricks through the format's writer into a file.
 add_library(tsfsl_builder
   src/FaceTriangulation.cpp
   src/FaceSequences.cpp
+  src/CellSizes.cpp
   src/KdBricking.cpp
+  src/BrickSubmesh.cpp
+  src/BrickBuilder.cpp
   src/TsfslBuilder.cpp
   src/TsfslExporter.cpp
 )

@@ -1,11 +1,18 @@
 // TsfslBuilder: a PolyMesh in, the bricks of a .tsfsl file out (paper §3.2–§3.3, §4.1).
 //
-// Pipeline: classify every face's triangulation (FaceTriangulation), split the mesh into kD-tree
-// bricks (KdBricking), then per brick, in parallel: the brick's submesh (its cells and their
-// faces; faces to cells of other bricks become submesh boundary faces), its face sequences
-// (FaceSequences, two-phase §3.2.2), and its 1D TSFSL array (§3.3) with local vertices (points
-// used, then one centroid per fan face), fields and ranges. Bricks are handed to the sink in brick
-// order, so the same mesh always gives the same file.
+// buildTsfsl is a pipeline of stages, each handing plain data to the next:
+//  1. renumber for locality (MeshLocality.hpp): a PolyMesh;
+//  2. triangulate (FaceTriangulation.hpp): per face its FaceSplit and explicit triangles;
+//  3. sizes (CellSizes.hpp): per face its record words (FaceRecordSizes), per cell its box and
+//     vertex weight (CellSizes);
+//  4. kD tree (KdBricking.hpp): the split planes and each brick's cells (KdBricks). The exact size
+//     of a candidate leaf is no sum of per-cell figures (shared faces and points count once), so
+//     the split asks measureBrick (BrickBuilder.hpp) for it;
+//  5. bricks, in parallel (BrickBuilder.hpp): per brick its submesh, face sequences (two-phase
+//     §3.2.2), and 1D TSFSL array (§3.3) with local vertices (points used, then one centroid per
+//     fan face), fields and ranges: a format::Brick;
+//  6. the sink (TsfslExporter.hpp: the file), which gets the bricks in brick order, so the same
+//     mesh always gives the same file.
 #pragma once
 
 #include "tsfsl/builder/FaceTriangulation.hpp"
@@ -97,9 +104,11 @@ TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
 struct PositionGrid {
     double spacing = 1;
     Vec3 anchor;
+    [[nodiscard]] double snap(double x, int axis) const {
+        return anchor[axis] + spacing * std::round((x - anchor[axis]) / spacing);
+    }
     [[nodiscard]] Vec3 snap(const Vec3& p) const {
-        auto s = [&](double x, double a) { return a + spacing * std::round((x - a) / spacing); };
-        return {s(p.x, anchor.x), s(p.y, anchor.y), s(p.z, anchor.z)};
+        return {snap(p.x, 0), snap(p.y, 1), snap(p.z, 2)};
     }
 };
 [[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);

@@ -1,12 +1,17 @@
 // TsfslBuilder: property tests on many generated meshes (regular, perturbed and tetrahedral
 // grids, fan-split and polygon-faced polyhedra with non-planar and non-star faces, non-convex
-// cells, concave and disconnected domains), each checked brick by brick by checkTsfsl.
+// cells, concave and disconnected domains), each checked brick by brick by checkTsfsl; and the
+// build's stages (CellSizes.hpp, BrickBuilder.hpp) run on their own.
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "support/TsfslCheck.hpp"
+#include "tsfsl/builder/BrickBuilder.hpp"
+#include "tsfsl/builder/CellSizes.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 
 #include <map>
+#include <mutex>
+#include <numeric>
 #include <random>
 
 namespace tsfsl {
@@ -179,6 +184,90 @@ TEST(TsfslBuilder, HugeOffsetKeepsRelativePrecision) {
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t i = 0; i < a.size(); ++i)
         EXPECT_NEAR(a[i], b[i], 1e-6f);
+}
+
+// ---- the stages on their own ------------------------------------------------------------------
+
+// Polyhedra with non-planar and non-star polygon faces: every record shape, fan centroids.
+PolyMesh polygonMesh() {
+    return subdivideEdges(hexBox(4, 4, 3, 0.15, 2), 0.6, 0.6, 2);
+}
+
+// The stages of buildTsfsl before the bricks, run by hand (no renumbering).
+struct StageTables {
+    explicit StageTables(const PolyMesh& m) : mesh(m) {}
+    const PolyMesh& mesh;
+    TsfslBuildOptions options;
+    std::vector<TsfslFieldSource> fields = selectTsfslFields(mesh, options);
+    FaceTriangulation tri = triangulateFaces(mesh);
+    CellFaces cellFaces = buildCellFaces(mesh);
+    FaceRecordSizes records = measureFaceRecords(mesh, tri, options.indexBits);
+    CellSizes cellSizes = measureCells(mesh, cellFaces, tri);
+    BrickTables tables{mesh,   cellFaces,         tri,     records.words,
+                       fields, options.indexBits, nullptr, tsfslPositionGrid(mesh)};
+};
+
+TEST(TsfslBuildStages, CellWeightsSumToTheWholeMeshAsOneBrick) {
+    const PolyMesh mesh = polygonMesh();
+    const StageTables s(mesh);
+    ASSERT_EQ(s.cellSizes.boxes.size(), static_cast<std::size_t>(mesh.nCells));
+    std::vector<Label> all(static_cast<std::size_t>(mesh.nCells));
+    std::iota(all.begin(), all.end(), 0);
+    BrickScratch scratch;
+    const BrickSize whole = measureBrick(s.tables, all, scratch);
+    // every point and fan centroid is shared out over the cells that use it
+    const double weights =
+        std::accumulate(s.cellSizes.vertexWeight.begin(), s.cellSizes.vertexWeight.end(), 0.0);
+    EXPECT_GT(whole.vertices, mesh.nPoints()); // fan centroids too
+    EXPECT_NEAR(weights, static_cast<double>(whole.vertices), 1e-9 * weights);
+    // every face once, and a terminator and cell word per cell
+    const std::int64_t faceWords =
+        std::accumulate(s.records.words.begin(), s.records.words.end(), std::int64_t{0});
+    EXPECT_EQ(whole.words, faceWords + 2 * mesh.nCells);
+    for (Label c = 0; c < mesh.nCells; ++c) {
+        BoundingBox box;
+        for (const Label f : s.cellFaces.of(c))
+            for (const Label p : mesh.face(f))
+                box.add(mesh.points[static_cast<std::size_t>(p)]);
+        ASSERT_EQ(s.cellSizes.boxes[static_cast<std::size_t>(c)].lo, box.lo) << c;
+        ASSERT_EQ(s.cellSizes.boxes[static_cast<std::size_t>(c)].hi, box.hi) << c;
+    }
+}
+
+TEST(TsfslBuildStages, MeasureIsTheBuiltBrickSizeAndStagesMakeTheFile) {
+    const PolyMesh mesh = polygonMesh();
+    StageTables s(mesh);
+    s.options.maxBrickCells = 10;
+    s.options.renumber = false;
+    BrickingOptions bo;
+    bo.maxCells = s.options.maxBrickCells;
+    bo.maxWords = format::kMaxBrickWords - 1;
+    std::mutex m;
+    BrickScratch scratch;
+    const KdBricks kd = buildKdBricks(s.cellSizes.boxes, s.cellSizes.vertexWeight, bo,
+                                      [&](std::span<const Label> cells) {
+                                          const std::lock_guard lock(m);
+                                          return measureBrick(s.tables, cells, scratch);
+                                      });
+    ASSERT_GT(kd.nBricks(), 4u);
+    format::TsfslFile file;
+    file.metadata = "{}";
+    for (const TsfslFieldSource& f : s.fields)
+        file.fields.push_back(f.info);
+    for (const KdTreeNode& n : kd.nodes)
+        file.nodes.push_back(
+            {n.axis, n.axis < 3 ? s.tables.grid.snap(n.split, n.axis) : n.split, n.low, n.high});
+    for (std::size_t b = 0; b < kd.nBricks(); ++b) {
+        SCOPED_TRACE(b);
+        BrickStats stats;
+        format::Brick brick = buildBrick(s.tables, kd, b, scratch, stats);
+        const BrickSize size = measureBrick(s.tables, kd.cellsOf(b), scratch);
+        EXPECT_EQ(size.vertices, brick.nVertices);
+        EXPECT_EQ(size.words, static_cast<std::int64_t>(brick.words.size()));
+        EXPECT_EQ(stats.words, size.words);
+        file.bricks.push_back(std::move(brick));
+    }
+    expectSameFile(file, buildTsfslFile(mesh, s.options));
 }
 
 } // namespace

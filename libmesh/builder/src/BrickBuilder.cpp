@@ -71,28 +71,31 @@ struct BrickLayout {
 BrickLayout layOutBrick(const BrickTables& t, const BrickSubmesh& sub, const SequenceOrder& o,
                         Label nLocalCells, BrickScratch& s) {
     const std::uint32_t epoch = s.epoch;
-    BrickLayout l;
-    l.address.resize(sub.faceGlobal.size());
+    // (locals, moved into the result: no reloads of members after each store)
+    std::vector<std::uint32_t> address(sub.faceGlobal.size());
+    std::vector<Label> vertexGlobal;
+    Label nCentroids = 0;
+    const std::span<const Label> faceGlobal = sub.faceGlobal, seqFaces = o.seqFaces;
+    const std::span<const Offset> seqOff = o.seqOff;
     std::uint64_t pos = 0;
     for (Label c = 0; c < nLocalCells; ++c) {
-        for (Offset j = o.seqOff[static_cast<std::size_t>(c)];
-             j < o.seqOff[static_cast<std::size_t>(c) + 1]; ++j) {
-            const auto k = static_cast<std::size_t>(o.seqFaces[static_cast<std::size_t>(j)]);
-            const Label f = sub.faceGlobal[k];
-            l.address[k] = static_cast<std::uint32_t>(pos);
+        for (Offset j = seqOff[static_cast<std::size_t>(c)];
+             j < seqOff[static_cast<std::size_t>(c) + 1]; ++j) {
+            const auto k = static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(j)]);
+            const Label f = faceGlobal[k];
+            address[k] = static_cast<std::uint32_t>(pos);
             pos += t.recordWords[static_cast<std::size_t>(f)];
-            if (detail::hasCentroid(t.tri.split[static_cast<std::size_t>(f)])) ++l.nCentroids;
+            if (detail::hasCentroid(t.tri.split[static_cast<std::size_t>(f)])) ++nCentroids;
             for (const Label p : t.mesh.face(f)) {
                 const auto pi = static_cast<std::size_t>(p);
                 if (s.points[pi].stamp == epoch) continue;
-                s.points[pi] = {epoch, static_cast<Label>(l.vertexGlobal.size())};
-                l.vertexGlobal.push_back(p);
+                s.points[pi] = {epoch, static_cast<Label>(vertexGlobal.size())};
+                vertexGlobal.push_back(p);
             }
         }
         pos += 2; // terminator + cell word
     }
-    l.words = pos;
-    return l;
+    return {std::move(address), std::move(vertexGlobal), nCentroids, pos};
 }
 
 // Step 4: the brick's box and origin on the position grid; positions as whole grid steps from
@@ -147,6 +150,14 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
     const PolyMesh& mesh = t.mesh;
     const Label nLocalCells = static_cast<Label>(cells.size());
     const Label nPoints = static_cast<Label>(l.vertexGlobal.size());
+    // Local views of the tables: a view's pointer stays in a register, where a member of the
+    // structs behind references would be reloaded after each store into the brick's vectors.
+    const std::span<const Label> faceGlobal = sub.faceGlobal, behind = o.behind,
+                                 seqFaces = o.seqFaces, behFaces = o.behFaces,
+                                 behIndex = o.behIndex;
+    const std::span<const Offset> seqOff = o.seqOff, behOff = o.behOff;
+    const std::span<const std::uint32_t> address = l.address;
+    const std::span<const std::uint8_t> outsideBrick = sub.outsideBrick;
     std::vector<std::uint32_t>& w = brick.words;
     std::vector<Label> centroidFace;
     centroidFace.reserve(static_cast<std::size_t>(l.nCentroids));
@@ -158,28 +169,26 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
     auto link = [&](Label k, bool& flag) -> std::uint32_t {
         // The face that follows face k in the cycle of the cell behind it.
         const auto ku = static_cast<std::size_t>(k);
-        const Label bc = o.behind[ku];
+        const Label bc = behind[ku];
         if (bc == kNoCell) {
             flag = false;
-            return sub.outsideBrick[ku] ? format::kLinkOutsideBrick : format::kLinkOutsideMesh;
+            return outsideBrick[ku] ? format::kLinkOutsideBrick : format::kLinkOutsideMesh;
         }
         const auto bcu = static_cast<std::size_t>(bc);
-        const Offset nextPos = o.behOff[bcu] + o.behIndex[ku] + 1;
-        if (nextPos < o.behOff[bcu + 1]) {
+        const Offset nextPos = behOff[bcu] + behIndex[ku] + 1;
+        if (nextPos < behOff[bcu + 1]) {
             flag = false;
-            return l
-                .address[static_cast<std::size_t>(o.behFaces[static_cast<std::size_t>(nextPos)])];
+            return l.address[static_cast<std::size_t>(behFaces[static_cast<std::size_t>(nextPos)])];
         }
         flag = true;
-        return l
-            .address[static_cast<std::size_t>(o.seqFaces[static_cast<std::size_t>(o.seqOff[bcu])])];
+        return l.address[static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(seqOff[bcu])])];
     };
 
     for (Label c = 0; c < nLocalCells; ++c) {
         const auto cu = static_cast<std::size_t>(c);
-        for (Offset j = o.seqOff[cu]; j < o.seqOff[cu + 1]; ++j) {
-            const auto k = static_cast<std::size_t>(o.seqFaces[static_cast<std::size_t>(j)]);
-            const Label f = sub.faceGlobal[k];
+        for (Offset j = seqOff[cu]; j < seqOff[cu + 1]; ++j) {
+            const auto k = static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(j)]);
+            const Label f = faceGlobal[k];
             const auto fu = static_cast<std::size_t>(f);
             const FaceSplit split = t.tri.split[fu];
             const std::span<const Label> face = mesh.face(f);
@@ -187,7 +196,7 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
             // stored orientation: the right-hand normal points toward this sequence's cell; the
             // mesh's normal points out of the owner, so a face in its owner's sequence is reversed
             const bool reversed = cells[cu] == mesh.owner[fu];
-            if (o.behind[k] != kNoCell) ++internalFaces;
+            if (behind[k] != kNoCell) ++internalFaces;
             verts.assign(face.begin(), face.end());
             if (split == FaceSplit::QuadRotated)
                 std::rotate(verts.begin(), verts.begin() + 1, verts.end());
@@ -199,7 +208,7 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
 
             bool backFlag = false;
             const std::uint32_t back = link(static_cast<Label>(k), backFlag);
-            const bool last = j + 1 == o.seqOff[cu + 1];
+            const bool last = j + 1 == seqOff[cu + 1];
             idx.clear();
             std::uint32_t r2Bits = 0;
             if (detail::hasCentroid(split)) {
@@ -229,20 +238,20 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
             const auto nTriangles =
                 static_cast<std::uint32_t>(split == FaceSplit::Triangulated ? tris.size() : 0);
             std::size_t at = format::encodeRecord(
-                w.data(), l.address[k], format::makeHeader(back, backFlag, last, shape),
+                w.data(), address[k], format::makeHeader(back, backFlag, last, shape),
                 static_cast<std::uint32_t>(n), nTriangles, r2Bits, idx.data(), t.indexBits == 16);
             if (last) {
                 // terminator: the first face the cell lies behind, else back to its first face
-                const bool none = o.behOff[cu] == o.behOff[cu + 1];
-                const std::uint32_t to =
-                    none ? l.address[static_cast<std::size_t>(
-                               o.seqFaces[static_cast<std::size_t>(o.seqOff[cu])])]
-                         : l.address[static_cast<std::size_t>(
-                               o.behFaces[static_cast<std::size_t>(o.behOff[cu])])];
+                const bool none = behOff[cu] == behOff[cu + 1];
+                const std::uint32_t to = none
+                                             ? address[static_cast<std::size_t>(
+                                                   seqFaces[static_cast<std::size_t>(seqOff[cu])])]
+                                             : address[static_cast<std::size_t>(
+                                                   behFaces[static_cast<std::size_t>(behOff[cu])])];
                 w[at++] = format::makeTerminator(to, none);
                 w[at++] = static_cast<std::uint32_t>(c);
             }
-            if (o.behind[k] == kNoCell) brick.boundaryFaces.push_back(l.address[k]);
+            if (behind[k] == kNoCell) brick.boundaryFaces.push_back(address[k]);
         }
     }
     std::sort(brick.boundaryFaces.begin(), brick.boundaryFaces.end());

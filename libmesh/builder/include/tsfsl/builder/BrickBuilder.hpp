@@ -66,7 +66,7 @@ struct BrickStats {
 BrickSize measureBrick(const BrickTables& t, std::span<const Label> cells, BrickScratch& s);
 
 // Brick `b` of `kd`. Throws std::runtime_error when it needs more words than 24-bit links
-// address or a field value is not finite.
+// address, a field value is not finite, or its face sequences cannot be made (FaceSequences.hpp).
 format::Brick buildBrick(const BrickTables& t, const KdBricks& kd, std::size_t b, BrickScratch& s,
                          BrickStats& stats);
 

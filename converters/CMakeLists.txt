@@ -4,7 +4,9 @@ add_library(tsfsl_converters
   src/ImportError.cpp
   src/FileBuffer.cpp
   src/FoamTokenizer.cpp
+  src/FoamLists.cpp
   src/OpenFoamReader.cpp
+  src/OpenFoamFields.cpp
   src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp
   src/FluentScanner.cpp

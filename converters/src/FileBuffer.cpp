@@ -11,6 +11,7 @@
 #include <string>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <system_error>
 #include <unistd.h>
 #include <utility>
 #include <zlib.h>
@@ -260,6 +261,20 @@ std::optional<FileBuffer> FileBuffer::open(const std::filesystem::path& path,
     }
     buf.data_ = buf.heap_, buf.size_ = outPos;
     return buf;
+}
+
+bool isFile(const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec);
+}
+bool isDir(const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_directory(p, ec);
+}
+bool fileOrGz(const std::filesystem::path& p) {
+    std::filesystem::path gz = p;
+    gz += ".gz";
+    return isFile(p) || isFile(gz);
 }
 
 FileBuffer FileBuffer::require(const std::filesystem::path& path) {

@@ -2,7 +2,8 @@
 //
 // Plain files are memory-mapped read-only (no copy); `NAME.gz` is stream-inflated with zlib into a
 // heap buffer that grows as needed, bounded by the machine's physical memory so a corrupt or
-// hostile archive fails with an ImportError instead of exhausting memory.
+// hostile archive fails with an ImportError instead of exhausting memory. isFile, isDir and
+// fileOrGz probe for such files without throwing.
 #pragma once
 
 #include <cstddef>
@@ -58,5 +59,12 @@ private:
     bool compressed_ = false;
     bool truncated_ = false;
 };
+
+// Whether `p` is a regular file, or a directory; false on any error (a missing path, say), so
+// that probing for the files of a case never throws.
+bool isFile(const std::filesystem::path& p);
+bool isDir(const std::filesystem::path& p);
+// Whether `p` or `p.gz` is a regular file: the names FileBuffer::open(p) tries.
+bool fileOrGz(const std::filesystem::path& p);
 
 } // namespace tsfsl::detail

@@ -10,6 +10,7 @@ add_library(tsfsl_converters
   src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp
   src/FluentScanner.cpp
+  src/FluentSections.cpp
   src/FluentReader.cpp
   src/Extrude2D.cpp
   src/VtkMessages.cpp

@@ -1,7 +1,8 @@
 // The lexical level of a Fluent mesh file: Scheme-like S-expressions "(index (header) (data))"
 // with hex numbers, strings and binary sections that end in "End of Binary Section N)". Where a
 // position is and how it is named in errors (a line in text, a byte offset once binary data have
-// started) lives here too, so that FluentReader.cpp is about the sections only.
+// started) lives here too, so that FluentSections.cpp and FluentReader.cpp are about the sections
+// only.
 // Internal to converters/.
 #pragma once
 

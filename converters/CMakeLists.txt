@@ -4,10 +4,13 @@ add_library(tsfsl_converters
   src/ImportError.cpp
   src/FileBuffer.cpp
   src/FoamTokenizer.cpp
+  src/FoamLists.cpp
   src/OpenFoamReader.cpp
+  src/OpenFoamFields.cpp
   src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp
   src/FluentScanner.cpp
+  src/FluentSections.cpp
   src/FluentReader.cpp
   src/Extrude2D.cpp
   src/VtkMessages.cpp

@@ -2,9 +2,10 @@
 // decode round trips on generated records of every shape and both index widths, the extreme
 // sizes the specification allows (formats/tsfsl-format.md, "Geometry records": long fans up to
 // the brick's word limit, triangulated faces with 65535 vertices and triangles), the checked
-// decoder's refusals, and agreement with the independent encoder formats/testing/BrickBuilder.hpp
-// (the codec re-encodes the oracle's words exactly, and its cycle step walks the oracle's cycles).
-#include "support/BrickBuilder.hpp"
+// decoder's refusals, and agreement with the independent encoder
+// tests/support/ReferenceBrickEncoder.hpp (the codec re-encodes the oracle's words exactly, and its
+// cycle step walks the oracle's cycles).
+#include "support/ReferenceBrickEncoder.hpp"
 #include "tsfsl/formats/FaceCycle.hpp"
 #include "tsfsl/formats/FaceRecord.hpp"
 

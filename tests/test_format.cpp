@@ -2,8 +2,8 @@
 // kind pass validation; write -> read is exact; the traversal API enumerates each cell's faces
 // and crosses faces as encoded; kD front-to-back order against brute-force visibility; the
 // writer's atomicity.
-#include "support/BrickBuilder.hpp"
 #include "support/FileEditor.hpp"
+#include "support/ReferenceBrickEncoder.hpp"
 #include "support/SampleFiles.hpp"
 #include "support/ScratchDir.hpp"
 #include "tsfsl/formats/KdOrder.hpp"

@@ -2,8 +2,8 @@
 // crash, a hang or an allocation beyond the file (this suite runs under ASan + UBSan). Byte-level
 // damage is caught by the checksums and the padding rule; structural damage is planted with the
 // checksums recomputed, so that only the structural checks can catch it.
-#include "support/BrickBuilder.hpp"
 #include "support/FileEditor.hpp"
+#include "support/ReferenceBrickEncoder.hpp"
 #include "support/SampleFiles.hpp"
 #include "support/ScratchDir.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"

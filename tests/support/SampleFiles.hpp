@@ -1,7 +1,7 @@
 // Test support: small sample bricks and files shared by the format tests. Header-only.
 #pragma once
 
-#include "BrickBuilder.hpp"
+#include "ReferenceBrickEncoder.hpp"
 
 #include <cmath>
 #include <numbers>

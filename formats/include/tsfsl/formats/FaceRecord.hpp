@@ -2,7 +2,8 @@
 // the terminator (formats/tsfsl-format.md, "The TSFSL array": "Layout" and "Geometry records";
 // paper §3.3, §4.3.2, §5.1). This header is the one place in code that encodes and decodes them:
 // the builder (libmesh), the validator and the walker (formats) and the renderer all use it. Only
-// tests/support/BrickBuilder.hpp encodes records on its own, on purpose: it is the tests' oracle.
+// tests/support/ReferenceBrickEncoder.hpp encodes records on its own, on purpose: it is the tests'
+// oracle.
 //
 // Every function is inline, allocation-free and works on plain 32-bit words with unsigned integer
 // operations (masks, shifts, additions) and the constants below, so that a GLSL decoder can be a

@@ -35,13 +35,7 @@ PolyMesh tetBox(int n) {
 
 // An L-shaped (concave) domain: a box without one quarter column.
 PolyMesh concaveBox(int n) {
-    const PolyMesh box = hexBox(n, n, n, 0.2, 3);
-    std::vector<std::uint8_t> keep(static_cast<std::size_t>(box.nCells), 1);
-    for (int k = 0; k < n; ++k)
-        for (int j = n / 2; j < n; ++j)
-            for (int i = n / 2; i < n; ++i)
-                keep[static_cast<std::size_t>(i + n * (j + n * k))] = 0;
-    return extractCells(box, keep);
+    return test::hard::concaveBox(n, 0.2, 3);
 }
 
 // Two boxes apart: a disconnected domain.

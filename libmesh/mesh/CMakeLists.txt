@@ -15,4 +15,4 @@ add_library(tsfsl_mesh
 )
 add_library(tsfsl::mesh ALIAS tsfsl_mesh)
 target_include_directories(tsfsl_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tsfsl_mesh PUBLIC tsfsl::math TBB::tbb PRIVATE CGAL::CGAL tsfsl_warnings)
+target_link_libraries(tsfsl_mesh PUBLIC tsfsl::math TBB::tbb PRIVATE tsfsl_warnings)

@@ -256,8 +256,5 @@ void readVectors(Source& s, const ListStart& ls, std::string_view noun, std::str
     }
     s.buf.release(s.offsetOf(block) + n * 3 * sb);
 }
-// Reads `count` scalars into out[0, count).
-void readScalars(Source& s, const ListStart& ls, std::string_view noun, std::string_view item,
-                 std::int64_t maxUniform, double* out);
 
 } // namespace tsfsl::detail::foam

@@ -95,6 +95,48 @@ std::string fieldInConstantHint(const fs::path& caseDir, const std::vector<std::
     return {};
 }
 
+// Reads `count` scalars into out[0, count): the values of a scalar field (readField, below).
+void readScalars(Source& s, const ListStart& ls, std::string_view noun, std::string_view item,
+                 std::int64_t maxUniform, double* out) {
+    FoamTokenizer& tok = s.tok;
+    const FoamHeader& h = s.hdr;
+    const bool single = h.scalarBits == 32;
+    const auto n = static_cast<std::size_t>(ls.count);
+    if (ls.uniform) {
+        openUniformList(tok, ls, noun, maxUniform);
+        double v = 0;
+        if (!tok.tryScalar(v))
+            tok.failExpected("the value of the uniform list of " + std::string(noun));
+        if (single) v = roundToFloat(v);
+        std::fill(out, out + n, v);
+        closeUniformList(tok, noun);
+        return;
+    }
+    if (!h.binary) {
+        openList(tok, ls, noun);
+        const char* e = tok.dataEnd();
+        for (std::size_t i = 0; i < n; ++i) {
+            double v;
+            const char* p = detail::skipBlanks(tok.cursor(), e);
+            if (const char* q = detail::scanDouble(p, e, v, detail::kFoamDelim)) [[likely]] {
+                tok.setCursor(q);
+            } else {
+                tok.setCursor(p);
+                if (!tok.tryScalar(v)) [[unlikely]]
+                    missingItem(tok, static_cast<std::int64_t>(i), ls, noun, item);
+            }
+            out[i] = single ? roundToFloat(v) : v;
+        }
+        closeList(tok, ls, noun);
+        return;
+    }
+    const std::size_t sb = h.scalarBytes();
+    const char* block = tok.readBinaryBlock(ls.count, sb, noun, scalarArch(h.scalarBits),
+                                            sb == 8 ? 4 : 8, scalarArch(sb == 8 ? 32 : 64));
+    for (std::size_t i = 0; i < n; ++i)
+        out[i] = loadScalar(block + sb * i, h);
+}
+
 } // namespace
 
 fs::path chooseTimeDir(const fs::path& caseDir, const OpenFoamReadOptions& options) {

@@ -178,10 +178,10 @@ std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cel
         const Offset nextPos = behOff[bcu] + behIndex[ku] + 1;
         if (nextPos < behOff[bcu + 1]) {
             flag = false;
-            return l.address[static_cast<std::size_t>(behFaces[static_cast<std::size_t>(nextPos)])];
+            return address[static_cast<std::size_t>(behFaces[static_cast<std::size_t>(nextPos)])];
         }
         flag = true;
-        return l.address[static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(seqOff[bcu])])];
+        return address[static_cast<std::size_t>(seqFaces[static_cast<std::size_t>(seqOff[bcu])])];
     };
 
     for (Label c = 0; c < nLocalCells; ++c) {

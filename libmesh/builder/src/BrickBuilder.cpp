@@ -58,6 +58,11 @@ using detail::BrickSubmesh;
 using detail::SequenceOrder;
 using format::Brick;
 
+// Steps 3, 5 and 6 are forced inline into buildBrick, their one caller: compiled apart, GCC 12
+// gave the TSFSL creation of a 30k-polyhedra mesh 1.2 % more instructions than the single
+// function they were cut from (callgrind, docs/benchmarks.md "Issue 12: the split"); inlined,
+// 0.3 % fewer.
+
 // Step 3: where each record goes and which vertices the brick has.
 struct BrickLayout {
     std::vector<std::uint32_t> address; // per local face: its record's first word
@@ -68,8 +73,9 @@ struct BrickLayout {
 
 // Word addresses and local vertices, all in sequence order; marks the points in `s`'s epoch
 // with their local numbers.
-BrickLayout layOutBrick(const BrickTables& t, const BrickSubmesh& sub, const SequenceOrder& o,
-                        Label nLocalCells, BrickScratch& s) {
+[[gnu::always_inline]] inline BrickLayout layOutBrick(const BrickTables& t, const BrickSubmesh& sub,
+                                                      const SequenceOrder& o, Label nLocalCells,
+                                                      BrickScratch& s) {
     const std::uint32_t epoch = s.epoch;
     // (locals, moved into the result: no reloads of members after each store)
     std::vector<std::uint32_t> address(sub.faceGlobal.size());
@@ -143,10 +149,10 @@ private:
 // Step 5: every face's record in sequence order, with the back links (§3.3), the cells'
 // terminators and the boundary face list; sets the centroids' positions. Returns, per centroid
 // vertex, its mesh face.
-std::vector<Label> writeRecords(const BrickTables& t, std::span<const Label> cells,
-                                const BrickSubmesh& sub, const SequenceOrder& o,
-                                const BrickLayout& l, const BrickScratch& s, BrickFrame& frame,
-                                Brick& brick, BrickStats& stats) {
+[[gnu::always_inline]] inline std::vector<Label>
+writeRecords(const BrickTables& t, std::span<const Label> cells, const BrickSubmesh& sub,
+             const SequenceOrder& o, const BrickLayout& l, const BrickScratch& s, BrickFrame& frame,
+             Brick& brick, BrickStats& stats) {
     const PolyMesh& mesh = t.mesh;
     const Label nLocalCells = static_cast<Label>(cells.size());
     const Label nPoints = static_cast<Label>(l.vertexGlobal.size());
@@ -273,9 +279,9 @@ float fieldValue(const Field& field, bool magnitude, std::size_t i) {
 
 // Step 6: cell fields per local cell, point fields per local vertex (a centroid gets the mean
 // of its face's vertices, so interpolation on fan triangles needs nothing else), and ranges.
-void writeFields(const BrickTables& t, std::span<const Label> cells,
-                 std::span<const Label> vertexGlobal, std::span<const Label> centroidFace,
-                 Brick& brick) {
+[[gnu::always_inline]] inline void writeFields(const BrickTables& t, std::span<const Label> cells,
+                                               std::span<const Label> vertexGlobal,
+                                               std::span<const Label> centroidFace, Brick& brick) {
     const PolyMesh& mesh = t.mesh;
     const Label nPoints = static_cast<Label>(vertexGlobal.size());
     for (const TsfslFieldSource& src : t.fields) {

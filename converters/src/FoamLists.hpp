@@ -182,9 +182,13 @@ void readLabels(Source& s, const ListStart& ls, std::string_view noun, std::stri
 }
 
 // Reads `count` vectors (3 scalars in brackets in ASCII) and hands each to store(i, x, y, z).
+// Forced inline into its callers (the points, a vector field), as it was before this file was
+// split from OpenFoamReader.cpp: called, it made reading a case with fields 0.3 % more
+// instructions (callgrind, docs/benchmarks.md "Issue 12: the split").
 template <class Store>
-void readVectors(Source& s, const ListStart& ls, std::string_view noun, std::string_view item,
-                 std::int64_t maxUniform, Store&& store) {
+[[gnu::always_inline]] inline void readVectors(Source& s, const ListStart& ls,
+                                               std::string_view noun, std::string_view item,
+                                               std::int64_t maxUniform, Store&& store) {
     FoamTokenizer& tok = s.tok;
     const FoamHeader& h = s.hdr;
     const bool single = h.scalarBits == 32;

@@ -18,6 +18,14 @@ target_compile_definitions(tsfsl_tools_common PRIVATE TSFSL_VERSION="${PROJECT_V
 target_link_libraries(tsfsl_tools_common PUBLIC CLI11::CLI11 fmt::fmt
                       PRIVATE VTK::CommonCore CGAL::CGAL embree TBB::tbb tsfsl_warnings)
 
+# What the renderers' tools share (tsfsl-render; the GL viewer to come, docs/viewer.md): their
+# command line, its checks, the render setup it asks for, and OUT.json's camera and options.
+add_library(tsfsl_render_common STATIC render-common/RenderCommandLine.cpp)
+target_include_directories(tsfsl_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render-common)
+target_link_libraries(tsfsl_render_common PUBLIC tsfsl::render tsfsl_tools_common CLI11::CLI11
+                                                 nlohmann_json::nlohmann_json
+                                          PRIVATE fmt::fmt tsfsl_warnings)
+
 add_subdirectory(tsfsl-stats)
 add_subdirectory(tsfsl-convert)
 add_subdirectory(tsfsl-render)

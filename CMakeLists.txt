@@ -34,6 +34,11 @@ find_package(CGAL REQUIRED)
 # Embree: the BVH over each brick's submesh boundary that the renderer's ray setup queries.
 find_package(embree 3 REQUIRED)
 find_package(PNG REQUIRED)
+# GLFW and libepoxy: the viewer's OpenGL 4.3 core context (a window, hidden when headless) and GL
+# loader; its tests run under xvfb-run on Mesa's llvmpipe.
+find_package(glfw3 3.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # VTK 9: the VTK importer and the VTU writer go through VTK's own readers and writers; only the
 # modules they need are linked. The benchmarks add VTK's OpenFOAM and Fluent readers (IOGeometry)
 # as peers. (One find_package for all: VTK's config cannot be loaded twice with other modules.)
@@ -57,11 +62,13 @@ set(tsfsl_layers
   "mesh:libmesh/mesh:math"
   "builder:libmesh/builder:mesh,math,formats"
   "converters:converters:mesh,math,formats"
-  "render:render:formats,math")
+  "render:render:formats,math"
+  "viewer:viewer:formats,math")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
 add_subdirectory(render)
+add_subdirectory(viewer)
 add_subdirectory(tools)
 
 foreach(layer IN LISTS tsfsl_layers)

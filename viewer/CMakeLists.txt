@@ -1,0 +1,54 @@
+# viewer: the GL side of tsfsl-view, which ray casts a .tsfsl on the GPU (paper §4): a headless or
+# windowed OpenGL 4.3 core context (GLFW), shader programs, and the GLSL copy of the face-record
+# decoder (shaders/FaceRecord.glsl), tested against formats' FaceRecord.hpp on the same words
+# (tests/test_glsl_face_record.cpp). Depends on formats (the codec) and math; GLFW and libepoxy
+# (the GL loader) are private.
+
+# The GLSL constants are generated from FaceRecord.hpp (and the decode kernel's layout from
+# DecodeFaceRecords.hpp) by a host program, never retyped: a change of the word layout changes the
+# shaders with it.
+add_executable(tsfsl_glsl_constants src/GenerateGlslConstants.cpp)
+target_include_directories(tsfsl_glsl_constants PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tsfsl_glsl_constants PRIVATE tsfsl::formats tsfsl_warnings)
+set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${generated}/FaceRecordConstants.glsl ${generated}/DecodeFaceRecordsLayout.glsl
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
+  COMMAND tsfsl_glsl_constants ${generated}/FaceRecordConstants.glsl
+                               ${generated}/DecodeFaceRecordsLayout.glsl
+  DEPENDS tsfsl_glsl_constants
+  COMMENT "Generating the GLSL constants from FaceRecord.hpp and DecodeFaceRecords.hpp"
+  VERBATIM)
+
+# Every shader, as NAME=FILE: embedded into the library as a C++ raw string literal named
+# tsfsl::viewer::shaders::NAME (declared in Shaders.hpp), so the viewer needs no files at run time.
+set(shaders
+  kFaceRecordConstants=${generated}/FaceRecordConstants.glsl
+  kFaceRecord=${CMAKE_CURRENT_SOURCE_DIR}/shaders/FaceRecord.glsl
+  kDecodeFaceRecordsLayout=${generated}/DecodeFaceRecordsLayout.glsl
+  kDecodeFaceRecords=${CMAKE_CURRENT_SOURCE_DIR}/shaders/DecodeFaceRecords.comp)
+set(shader_files "")
+foreach(shader IN LISTS shaders)
+  string(REGEX REPLACE "^[^=]*=" "" file "${shader}")
+  list(APPEND shader_files ${file})
+endforeach()
+list(JOIN shaders "|" shaders_arg) # (a ; would split the argument)
+add_custom_command(
+  OUTPUT ${generated}/Shaders.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${generated}/Shaders.cpp "-DSHADERS=${shaders_arg}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+  DEPENDS ${shader_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+  COMMENT "Embedding the viewer's GLSL sources"
+  VERBATIM)
+
+add_library(tsfsl_viewer
+  src/GlContext.cpp
+  src/ShaderProgram.cpp
+  src/StorageBuffer.cpp
+  ${generated}/Shaders.cpp
+)
+add_library(tsfsl::viewer ALIAS tsfsl_viewer)
+target_include_directories(tsfsl_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tsfsl_viewer
+  PUBLIC tsfsl::formats tsfsl::math
+  PRIVATE glfw PkgConfig::EPOXY tsfsl_warnings)

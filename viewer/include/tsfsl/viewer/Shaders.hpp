@@ -1,0 +1,30 @@
+// The viewer's GLSL sources, embedded into the library at build time (viewer/CMakeLists.txt,
+// cmake/EmbedShaders.cmake), so that no shader file is looked for at run time. A program that
+// decodes face records compiles, after its #version line (ShaderProgram adds it):
+//   kFaceRecordConstants, kFaceRecord, then its own source.
+#pragma once
+
+#include "tsfsl/viewer/ShaderProgram.hpp"
+
+#include <cstdint>
+
+namespace tsfsl::viewer {
+
+// The SSBO binding that FaceRecord.glsl reads the words from (all bricks back to back; each
+// decoder takes the brick's first word as `base`).
+inline constexpr std::uint32_t kWordsBinding = 0;
+
+namespace shaders {
+// FaceRecord.hpp's constants as GLSL (`const uint kLinkMask = 16777215u;` ...) and
+// TSFSL_WORDS_BINDING, generated from the C++ by GenerateGlslConstants.cpp.
+extern const ShaderSource kFaceRecordConstants;
+// shaders/FaceRecord.glsl: the trusted decoders of FaceRecord.hpp and FaceCycle.hpp's step.
+extern const ShaderSource kFaceRecord;
+// DecodeFaceRecords.hpp's buffer layout as GLSL, generated like kFaceRecordConstants.
+extern const ShaderSource kDecodeFaceRecordsLayout;
+// shaders/DecodeFaceRecords.comp: the decode kernel (a test and debugging aid), compiled after
+// kFaceRecordConstants, kDecodeFaceRecordsLayout, kFaceRecord.
+extern const ShaderSource kDecodeFaceRecords;
+} // namespace shaders
+
+} // namespace tsfsl::viewer

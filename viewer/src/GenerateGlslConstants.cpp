@@ -1,0 +1,92 @@
+// tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL: writes the constants the shaders use
+// as GLSL, from the C++ headers that are their one home, so that no value is retyped (run by
+// viewer/CMakeLists.txt at build time; the outputs are embedded as Shaders.hpp's
+// kFaceRecordConstants and kDecodeFaceRecordsLayout):
+//   FACE_RECORD_GLSL: formats' FaceRecord.hpp word layout (spec "The TSFSL array", "Geometry
+//     records") and the words' SSBO binding, for shaders/FaceRecord.glsl;
+//   DECODE_LAYOUT_GLSL: DecodeFaceRecords.hpp's bindings, job words and fields, for the decode
+//     kernel.
+// A constant the GLSL uses and this program does not write fails the shader's compile.
+#include "tsfsl/formats/FaceRecord.hpp"
+#include "tsfsl/viewer/DecodeFaceRecords.hpp"
+#include "tsfsl/viewer/Shaders.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <initializer_list>
+#include <iostream>
+#include <string>
+
+namespace {
+
+struct Constant {
+    const char* name;
+    std::uint32_t value;
+};
+
+// #define, for what GLSL 4.30 wants as a literal (a layout binding), else `const uint`
+std::string glslDefine(const char* name, std::uint32_t value) {
+    return "#define " + std::string(name) + " " + std::to_string(value) + "\n";
+}
+std::string glslConstant(const Constant& c) {
+    return "const uint " + std::string(c.name) + " = " + std::to_string(c.value) + "u;\n";
+}
+
+bool writeFile(const char* path, const std::string& text) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) std::cerr << "tsfsl_glsl_constants: cannot write " << path << "\n";
+    return static_cast<bool>(out);
+}
+
+const char* const kBanner = "// Generated at build time by tsfsl_glsl_constants "
+                            "(viewer/src/GenerateGlslConstants.cpp) from ";
+
+} // namespace
+
+#define TSFSL_FORMAT_CONSTANT(name)                                                                \
+    Constant {                                                                                     \
+#name, tsfsl::format::name                                                                 \
+    }
+#define TSFSL_DECODE_CONSTANT(name) Constant{#name, tsfsl::viewer::decode::name},
+
+int main(int argc, char** argv) {
+    if (argc != 3) {
+        std::cerr << "usage: tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL\n";
+        return 2;
+    }
+    namespace decode = tsfsl::viewer::decode;
+
+    std::string faceRecord = kBanner;
+    faceRecord += "formats/include/tsfsl/formats/FaceRecord.hpp and viewer's Shaders.hpp: do not "
+                  "edit.\n";
+    faceRecord += glslDefine("TSFSL_WORDS_BINDING", tsfsl::viewer::kWordsBinding);
+    for (const Constant& c : {
+             TSFSL_FORMAT_CONSTANT(kLinkMask),
+             TSFSL_FORMAT_CONSTANT(kLinkOutsideMesh),
+             TSFSL_FORMAT_CONSTANT(kLinkOutsideBrick),
+             TSFSL_FORMAT_CONSTANT(kFlagBit),
+             TSFSL_FORMAT_CONSTANT(kLastBit),
+             TSFSL_FORMAT_CONSTANT(kShapeShift),
+             TSFSL_FORMAT_CONSTANT(kShapeTriangulated),
+             TSFSL_FORMAT_CONSTANT(kShapeLongFan),
+             TSFSL_FORMAT_CONSTANT(kCountMask),
+             TSFSL_FORMAT_CONSTANT(kTriangleCountShift),
+         })
+        faceRecord += glslConstant(c);
+
+    std::string layout = kBanner;
+    layout += "viewer/include/tsfsl/viewer/DecodeFaceRecords.hpp: do not edit.\n";
+    layout += glslDefine("kDecodeJobsBinding", decode::kDecodeJobsBinding);
+    layout += glslDefine("kDecodeFieldsBinding", decode::kDecodeFieldsBinding);
+    layout += glslDefine("kDecodeIndicesBinding", decode::kDecodeIndicesBinding);
+    for (const Constant& c :
+         {TSFSL_DECODE_JOB_WORDS(TSFSL_DECODE_CONSTANT) TSFSL_DECODE_CONSTANT(kJobWords)
+              TSFSL_DECODE_FIELDS(TSFSL_DECODE_CONSTANT) TSFSL_DECODE_CONSTANT(kFieldCount)
+                  TSFSL_DECODE_CONSTANT(kNotLast)})
+        layout += glslConstant(c);
+
+    return writeFile(argv[1], faceRecord) && writeFile(argv[2], layout) ? 0 : 3;
+}

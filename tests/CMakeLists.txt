@@ -247,3 +247,20 @@ if(TSFSL_OPENFOAM_TESTS)
   set_tests_properties(import.elbow.extruded import.elbow.extruded-gz import.roundtrip.elbow.extruded
                        PROPERTIES FIXTURES_REQUIRED import_elbow TIMEOUT 300)
 endif()
+
+# viewer: the GLSL face-record decoder against FaceRecord.hpp on the GPU (Mesa's llvmpipe under
+# xvfb-run here). Its own main creates the GL context: without one it fails (exit code 2), never
+# skips. One ctest for the binary (listing its tests would need a context at build time).
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_executable(test_glsl_face_record test_glsl_face_record.cpp)
+target_link_libraries(test_glsl_face_record PRIVATE tsfsl::viewer GTest::gtest tsfsl_warnings)
+target_include_directories(test_glsl_face_record PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
+add_test(NAME viewer.glsl-face-record COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_face_record>)
+# (RESOURCE_LOCK: xvfb-run -a picks a free display number racily between parallel runs)
+set_tests_properties(viewer.glsl-face-record PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+# no display: the one line and exit code 2 (tools/common/ExitCodes.hpp, kExitBadInput), no crash
+add_test(NAME viewer.no-display
+         COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY \"$0\"; echo \"exit code $?\""
+                 $<TARGET_FILE:test_glsl_face_record>)
+set_tests_properties(viewer.no-display PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
+  "^test_glsl_face_record: no display: set DISPLAY or run under xvfb-run -a\nexit code 2\n$")

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
     # toolchain
-    g++ cmake ninja-build
+    g++ cmake ninja-build pkg-config
     # libraries
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
     libvtk9-dev libcgal-dev libembree-dev libpng-dev

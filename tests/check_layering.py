@@ -57,7 +57,10 @@ def main():
                 if not allowed and kind == "<" and not re.fullmatch(r"[a-z_]+", header):
                     problems.append(f"{where}: tsfsl::{name} depends on nothing, yet includes <{header}>")
 
-    for folder in ["formats", "libmesh", "converters", "render", "tools", "tests", "bench"]:
+    # every source of the project: the libraries' folders (from the table) and their users
+    folders = sorted({pathlib.Path(f).relative_to(root).parts[0] for f, _ in layers.values()}
+                     | {"tools", "tests", "bench"})
+    for folder in folders:
         for path in sources(root / folder):
             for number, _, header in includes(path):
                 m = re.match(r"tsfsl/(\w+)/", header)

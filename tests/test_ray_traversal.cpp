@@ -1,6 +1,7 @@
 // The ray caster's traversal on simple domains whose chords are known in closed form (boxes), the
 // camera, and the segment bookkeeping. The numerical stability suite with exact chords of hard
 // cases is test_render_hard_cases.
+#include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
@@ -144,6 +145,55 @@ TEST(RayTraversal, CorruptedLinkIsNoticed) {
         if (s.lost || std::fabs(s.length - boxChord(r, ho.lo, ho.hi)) > 1e-6) ++wrong;
     }
     EXPECT_GT(wrong, 50);
+}
+
+// Orthographic views walk in view space (vertices rotated so that rays run along +z), while the
+// ray setup stays in the world frame. A ray that only touches a cell at an edge or a vertex, as
+// pixel centres on a regular mesh's vertices do, is found by the setup and may be missed by the
+// rotated vertices: that must be no lost ray, and the thickness must be the world-frame walk's.
+TEST(RayTraversal, ViewSpaceWalkLosesNoRayThatTouchesACell) {
+    using namespace test::hard;
+    const std::vector<double> c = uniformCoords(6);
+    const struct {
+        const char* name;
+        PolyMesh mesh;
+    } meshes[] = {{"tets", tetGrid(c, c, c)},
+                  {"jittered hexes", hexBox(5, 5, 5, 0.2, 7)},
+                  {"polygon faces", subdivideEdges(hexBox(4, 4, 4, 0.15, 2), 0.6, 0.6, 2)}};
+    std::uint64_t rays = 0, entered = 0;
+    for (const auto& m : meshes) {
+        for (const std::int64_t maxCells : {std::int64_t{1} << 20, std::int64_t{40}}) {
+            const format::TsfslFile file = build(m.mesh, maxCells);
+            const Scene scene(file);
+            for (const double azimuth : {0.0, 30.0, 45.0, 90.0, 137.0})
+                for (const int width : {20, 31, 40, 47}) {
+                    ViewSpec spec;
+                    spec.azimuth = azimuth;
+                    spec.elevation = azimuth == 0 ? 0 : 20;
+                    spec.width = width, spec.height = width * 3 / 4;
+                    const Camera cam = makeCamera(spec, scene.lo(), scene.hi());
+                    const std::vector<std::uint32_t> order = format::bricksFrontToBack(
+                        file.nodes, {cam.direction.x, cam.direction.y, cam.direction.z});
+                    const ViewSpace view = makeViewSpace(scene, cam.right, cam.direction);
+                    for (int y = 0; y < spec.height; ++y)
+                        for (int x = 0; x < spec.width; ++x) {
+                            SCOPED_TRACE(testing::Message()
+                                         << m.name << ", bricks of " << maxCells << ", azimuth "
+                                         << azimuth << ", " << width << " wide, pixel " << x << " "
+                                         << y);
+                            const Ray r = cam.primaryRay(x, y);
+                            const RayStats world = traceRay(scene, r, order, SegmentVisitor{});
+                            const RayStats inView =
+                                traceRay(scene, r, order, SegmentVisitor{}, &view);
+                            ASSERT_FALSE(world.lost);
+                            ASSERT_FALSE(inView.lost) << inView.lostEvents << " lost walks";
+                            ASSERT_NEAR(inView.length, world.length, 1e-9);
+                            ++rays, entered += world.length > 0;
+                        }
+                }
+        }
+    }
+    EXPECT_GT(entered, rays / 4); // the views do look at the meshes
 }
 
 TEST(Camera, DefaultViewFramesTheBounds) {

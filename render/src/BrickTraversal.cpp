@@ -179,7 +179,8 @@ private:
             ++stats_.steps;
             CellExit exit;
             // (steps: a cycle of zero-length steps gives the ray up here)
-            if (steps > maxSteps_ || !findExit(cell, entry.t, exit)) {
+            if (steps > maxSteps_ ||
+                !(findExit(cell, entry.t, exit) || findExitInSetupFrame(cell, entry.t, exit))) {
                 ++stats_.lostEvents;
                 tFrom = entry.t + tol_;
                 return Walked::LeftSubmesh;
@@ -216,6 +217,33 @@ private:
         }
         if (!cycle.closed()) return false;
         return found || exitAtEntryPoint(cell, tEntry, exit);
+    }
+
+    // The rare path of a view-space walk: no exit from a cell the ray only touches (at an edge
+    // or a vertex: entered and left at one point, in a run of zero-length steps). The world frame,
+    // in which the setup found the entry, has the exit at that point; the rotated view-space
+    // vertices round differently and may miss the touch altogether. Step out as the world frame
+    // does: an exit is a face and barycentric weights, the same in either frame. (Stepping over
+    // the cell instead would drop the rest of the ray's way through the submesh.) The world-frame
+    // walk has no other frame to ask: findExit's answer stands.
+    bool findExitInSetupFrame(FaceSide cell, double tEntry, CellExit& exit) const {
+        if constexpr (!ViewAligned) return false;
+        const detail::BrickArrays& world = pb_.boundary->arrays;
+        exit.hit.t = std::numeric_limits<double>::infinity();
+        bool found = false;
+        CellCycle cycle(world, cell, maxCellFaces_);
+        for (; !cycle.done(); cycle.advance()) {
+            const std::uint32_t face = cycle.face();
+            const bool inFront = cycle.cellInFront();
+            if (detail::crossFace<false>(world, setupFrame_, face, inFront, tEntry - tol_,
+                                         exit.hit)) {
+                found = true;
+                exit.cellInFront = inFront;
+            }
+            if (inFront && format::isLast(world.words[face]))
+                exit.cellIndex = format::sequenceCell(world.words, face, world.bits16);
+        }
+        return found && cycle.closed();
     }
 
     // No exit at or beyond the entry. Either the exit is at the entry point and its crossing was

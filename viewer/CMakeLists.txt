@@ -1,11 +1,13 @@
 # viewer: the GL side of tsfsl-view, which ray casts a .tsfsl on the GPU (paper §4): a headless or
 # windowed OpenGL 4.3 core context (GLFW), shader programs, and the GLSL copy of the face-record
 # decoder (shaders/FaceRecord.glsl), tested against formats' FaceRecord.hpp on the same words
-# (tests/test_glsl_face_record.cpp). Depends on formats (the codec) and math; GLFW and libepoxy
+# (tests/test_glsl_face_record.cpp), and the GLSL copy of render's watertight ray-face
+# intersection (shaders/RayFaceIntersection.glsl), tested against render/src/RayFaceIntersection.hpp
+# on the same rays and words (tests/test_glsl_ray_face.cpp). Depends on formats (the codec) and math; GLFW and libepoxy
 # (the GL loader) are private.
 
-# The GLSL constants are generated from FaceRecord.hpp (and the decode kernel's layout from
-# DecodeFaceRecords.hpp) by a host program, never retyped: a change of the word layout changes the
+# The GLSL constants are generated from FaceRecord.hpp and Shaders.hpp (and the kernels' layouts
+# from DecodeFaceRecords.hpp and CrossFaces.hpp) by a host program, never retyped: a change of the word layout changes the
 # shaders with it.
 add_executable(tsfsl_glsl_constants src/GenerateGlslConstants.cpp)
 target_include_directories(tsfsl_glsl_constants PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -13,11 +15,14 @@ target_link_libraries(tsfsl_glsl_constants PRIVATE tsfsl::formats tsfsl_warnings
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(
   OUTPUT ${generated}/FaceRecordConstants.glsl ${generated}/DecodeFaceRecordsLayout.glsl
+         ${generated}/RayFaceConstants.glsl ${generated}/CrossFacesLayout.glsl
   COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
   COMMAND tsfsl_glsl_constants ${generated}/FaceRecordConstants.glsl
                                ${generated}/DecodeFaceRecordsLayout.glsl
+                               ${generated}/RayFaceConstants.glsl
+                               ${generated}/CrossFacesLayout.glsl
   DEPENDS tsfsl_glsl_constants
-  COMMENT "Generating the GLSL constants from FaceRecord.hpp and DecodeFaceRecords.hpp"
+  COMMENT "Generating the GLSL constants from FaceRecord.hpp, Shaders.hpp, DecodeFaceRecords.hpp and CrossFaces.hpp"
   VERBATIM)
 
 # Every shader, as NAME=FILE: embedded into the library as a C++ raw string literal named
@@ -26,7 +31,11 @@ set(shaders
   kFaceRecordConstants=${generated}/FaceRecordConstants.glsl
   kFaceRecord=${CMAKE_CURRENT_SOURCE_DIR}/shaders/FaceRecord.glsl
   kDecodeFaceRecordsLayout=${generated}/DecodeFaceRecordsLayout.glsl
-  kDecodeFaceRecords=${CMAKE_CURRENT_SOURCE_DIR}/shaders/DecodeFaceRecords.comp)
+  kDecodeFaceRecords=${CMAKE_CURRENT_SOURCE_DIR}/shaders/DecodeFaceRecords.comp
+  kRayFaceConstants=${generated}/RayFaceConstants.glsl
+  kRayFaceIntersection=${CMAKE_CURRENT_SOURCE_DIR}/shaders/RayFaceIntersection.glsl
+  kCrossFacesLayout=${generated}/CrossFacesLayout.glsl
+  kCrossFaces=${CMAKE_CURRENT_SOURCE_DIR}/shaders/CrossFaces.comp)
 set(shader_files "")
 foreach(shader IN LISTS shaders)
   string(REGEX REPLACE "^[^=]*=" "" file "${shader}")

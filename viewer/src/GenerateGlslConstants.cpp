@@ -1,13 +1,18 @@
-// tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL: writes the constants the shaders use
-// as GLSL, from the C++ headers that are their one home, so that no value is retyped (run by
-// viewer/CMakeLists.txt at build time; the outputs are embedded as Shaders.hpp's
-// kFaceRecordConstants and kDecodeFaceRecordsLayout):
+// tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL RAY_FACE_GLSL CROSS_LAYOUT_GLSL: writes
+// the constants the shaders use as GLSL, from the C++ headers that are their one home, so that no
+// value is retyped (run by viewer/CMakeLists.txt at build time; the outputs are embedded as
+// Shaders.hpp's kFaceRecordConstants, kDecodeFaceRecordsLayout, kRayFaceConstants and
+// kCrossFacesLayout):
 //   FACE_RECORD_GLSL: formats' FaceRecord.hpp word layout (spec "The TSFSL array", "Geometry
 //     records") and the words' SSBO binding, for shaders/FaceRecord.glsl;
 //   DECODE_LAYOUT_GLSL: DecodeFaceRecords.hpp's bindings, job words and fields, for the decode
-//     kernel.
+//     kernel;
+//   RAY_FACE_GLSL: the positions' SSBO binding, for shaders/RayFaceIntersection.glsl;
+//   CROSS_LAYOUT_GLSL: CrossFaces.hpp's bindings, job words and doubles, and hit fields, for the
+//     ray-face kernel.
 // A constant the GLSL uses and this program does not write fails the shader's compile.
 #include "tsfsl/formats/FaceRecord.hpp"
+#include "tsfsl/viewer/CrossFaces.hpp"
 #include "tsfsl/viewer/DecodeFaceRecords.hpp"
 #include "tsfsl/viewer/Shaders.hpp"
 
@@ -51,13 +56,16 @@ const char* const kBanner = "// Generated at build time by tsfsl_glsl_constants 
 #name, tsfsl::format::name                                                                 \
     }
 #define TSFSL_DECODE_CONSTANT(name) Constant{#name, tsfsl::viewer::decode::name},
+#define TSFSL_CROSS_CONSTANT(name) Constant{#name, tsfsl::viewer::cross::name},
 
 int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::cerr << "usage: tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL\n";
+    if (argc != 5) {
+        std::cerr << "usage: tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL "
+                     "RAY_FACE_GLSL CROSS_LAYOUT_GLSL\n";
         return 2;
     }
     namespace decode = tsfsl::viewer::decode;
+    namespace cross = tsfsl::viewer::cross;
 
     std::string faceRecord = kBanner;
     faceRecord += "formats/include/tsfsl/formats/FaceRecord.hpp and viewer's Shaders.hpp: do not "
@@ -88,5 +96,26 @@ int main(int argc, char** argv) {
                   TSFSL_DECODE_CONSTANT(kNotLast)})
         layout += glslConstant(c);
 
-    return writeFile(argv[1], faceRecord) && writeFile(argv[2], layout) ? 0 : 3;
+    std::string rayFace = kBanner;
+    rayFace += "viewer's Shaders.hpp: do not edit.\n";
+    rayFace += glslDefine("TSFSL_POSITIONS_BINDING", tsfsl::viewer::kPositionsBinding);
+
+    std::string crossLayout = kBanner;
+    crossLayout += "viewer/include/tsfsl/viewer/CrossFaces.hpp: do not edit.\n";
+    crossLayout += glslDefine("kCrossJobsBinding", cross::kCrossJobsBinding);
+    crossLayout += glslDefine("kCrossRaysBinding", cross::kCrossRaysBinding);
+    crossLayout += glslDefine("kCrossHitsBinding", cross::kCrossHitsBinding);
+    crossLayout += glslDefine("kCrossHitValuesBinding", cross::kCrossHitValuesBinding);
+    for (const Constant& c :
+         {TSFSL_CROSS_JOB_WORDS(TSFSL_CROSS_CONSTANT) TSFSL_CROSS_CONSTANT(kJobWords)
+              TSFSL_CROSS_RAY_DOUBLES(TSFSL_CROSS_CONSTANT) TSFSL_CROSS_CONSTANT(kRayDoubles)
+                  TSFSL_CROSS_HITS(TSFSL_CROSS_CONSTANT) TSFSL_CROSS_CONSTANT(kHitCount)
+                      TSFSL_CROSS_HIT_VALUES(TSFSL_CROSS_CONSTANT)
+                          TSFSL_CROSS_CONSTANT(kHitValueCount) TSFSL_CROSS_CONSTANT(kUntouched)})
+        crossLayout += glslConstant(c);
+
+    return writeFile(argv[1], faceRecord) && writeFile(argv[2], layout) &&
+                   writeFile(argv[3], rayFace) && writeFile(argv[4], crossLayout)
+               ? 0
+               : 3;
 }

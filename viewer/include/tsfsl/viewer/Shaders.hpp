@@ -1,7 +1,9 @@
 // The viewer's GLSL sources, embedded into the library at build time (viewer/CMakeLists.txt,
 // cmake/EmbedShaders.cmake), so that no shader file is looked for at run time. A program that
 // decodes face records compiles, after its #version line (ShaderProgram adds it):
-//   kFaceRecordConstants, kFaceRecord, then its own source.
+//   kFaceRecordConstants, kFaceRecord, then its own source;
+// one that crosses rays with faces, after those two:
+//   kRayFaceConstants, kRayFaceIntersection, then its own source.
 #pragma once
 
 #include "tsfsl/viewer/ShaderProgram.hpp"
@@ -13,6 +15,10 @@ namespace tsfsl::viewer {
 // The SSBO binding that FaceRecord.glsl reads the words from (all bricks back to back; each
 // decoder takes the brick's first word as `base`).
 inline constexpr std::uint32_t kWordsBinding = 0;
+// The SSBO binding that RayFaceIntersection.glsl reads the vertex positions from: every brick's
+// brick-local float32 positions widened to double, 3 per vertex, all bricks back to back (each
+// brick's first vertex given as `vertexBase`), as render/'s PreparedBrick holds them.
+inline constexpr std::uint32_t kPositionsBinding = 1;
 
 namespace shaders {
 // FaceRecord.hpp's constants as GLSL (`const uint kLinkMask = 16777215u;` ...) and
@@ -25,6 +31,16 @@ extern const ShaderSource kDecodeFaceRecordsLayout;
 // shaders/DecodeFaceRecords.comp: the decode kernel (a test and debugging aid), compiled after
 // kFaceRecordConstants, kDecodeFaceRecordsLayout, kFaceRecord.
 extern const ShaderSource kDecodeFaceRecords;
+// TSFSL_POSITIONS_BINDING as GLSL, generated like kFaceRecordConstants.
+extern const ShaderSource kRayFaceConstants;
+// shaders/RayFaceIntersection.glsl: render/src/RayFaceIntersection.hpp's watertight ray-face
+// intersection, in double precision.
+extern const ShaderSource kRayFaceIntersection;
+// CrossFaces.hpp's buffer layout as GLSL, generated like kFaceRecordConstants.
+extern const ShaderSource kCrossFacesLayout;
+// shaders/CrossFaces.comp: the ray-face kernel (a test and debugging aid), compiled after
+// kFaceRecordConstants, kRayFaceConstants, kCrossFacesLayout, kFaceRecord, kRayFaceIntersection.
+extern const ShaderSource kCrossFaces;
 } // namespace shaders
 
 } // namespace tsfsl::viewer

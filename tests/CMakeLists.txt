@@ -264,3 +264,15 @@ add_test(NAME viewer.no-display
                  $<TARGET_FILE:test_glsl_face_record>)
 set_tests_properties(viewer.no-display PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
   "^test_glsl_face_record: no display: set DISPLAY or run under xvfb-run -a\nexit code 2\n$")
+
+# viewer: the GLSL ray-face intersection against render's RayFaceIntersection.hpp (a private
+# header, hence render/src) on the same rays, words and positions, bit for bit. -ffp-contract=off
+# as render itself: the C++ side here must be the very arithmetic render runs.
+add_executable(test_glsl_ray_face test_glsl_ray_face.cpp)
+target_link_libraries(test_glsl_ray_face PRIVATE tsfsl::viewer tsfsl::render tsfsl::builder
+                      tsfsl_test_support GTest::gtest tsfsl_warnings)
+target_include_directories(test_glsl_ray_face PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
+                           ${PROJECT_SOURCE_DIR}/render/src)
+target_compile_options(test_glsl_ray_face PRIVATE -ffp-contract=off)
+add_test(NAME viewer.glsl-ray-face COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_ray_face>)
+set_tests_properties(viewer.glsl-ray-face PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)

@@ -1,7 +1,9 @@
 // The words of a brick's TSFSL array, face by face: the face header, the geometry record after it,
 // the terminator (formats/tsfsl-format.md, "The TSFSL array": "Layout" and "Geometry records";
 // paper §3.3, §4.3.2, §5.1). This header is the one place in code that encodes and decodes them:
-// the builder (libmesh), the validator and the walker (formats) and the renderer all use it. Only
+// the builder (libmesh/builder), the validator and the walker (formats) and the renderer all use
+// it, and the viewer's GLSL decoder (viewer/shaders/FaceRecord.glsl) is its line-by-line copy,
+// its constants generated from this header and its results tested against it. Only
 // tests/support/ReferenceBrickEncoder.hpp encodes records on its own, on purpose: it is the tests'
 // oracle.
 //

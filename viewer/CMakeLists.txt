@@ -3,11 +3,14 @@
 # decoder (shaders/FaceRecord.glsl), tested against formats' FaceRecord.hpp on the same words
 # (tests/test_glsl_face_record.cpp), and the GLSL copy of render's watertight ray-face
 # intersection (shaders/RayFaceIntersection.glsl), tested against render/src/RayFaceIntersection.hpp
-# on the same rays and words (tests/test_glsl_ray_face.cpp). Depends on formats (the codec) and math; GLFW and libepoxy
+# on the same rays and words (tests/test_glsl_ray_face.cpp), and the GLSL copy of render's walk
+# through one brick's submesh (shaders/BrickWalk.glsl, paper §4.3.1, Fig. 6), tested against
+# render/src/BrickTraversal.cpp on the same rays and entries (tests/test_glsl_brick_walk.cpp).
+# Depends on formats (the codec) and math; GLFW and libepoxy
 # (the GL loader) are private.
 
 # The GLSL constants are generated from FaceRecord.hpp and Shaders.hpp (and the kernels' layouts
-# from DecodeFaceRecords.hpp and CrossFaces.hpp) by a host program, never retyped: a change of the word layout changes the
+# from DecodeFaceRecords.hpp, CrossFaces.hpp and WalkRays.hpp) by a host program, never retyped: a change of the word layout changes the
 # shaders with it.
 add_executable(tsfsl_glsl_constants src/GenerateGlslConstants.cpp)
 target_include_directories(tsfsl_glsl_constants PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -16,13 +19,15 @@ set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(
   OUTPUT ${generated}/FaceRecordConstants.glsl ${generated}/DecodeFaceRecordsLayout.glsl
          ${generated}/RayFaceConstants.glsl ${generated}/CrossFacesLayout.glsl
+         ${generated}/WalkRaysLayout.glsl
   COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
   COMMAND tsfsl_glsl_constants ${generated}/FaceRecordConstants.glsl
                                ${generated}/DecodeFaceRecordsLayout.glsl
                                ${generated}/RayFaceConstants.glsl
                                ${generated}/CrossFacesLayout.glsl
+                               ${generated}/WalkRaysLayout.glsl
   DEPENDS tsfsl_glsl_constants
-  COMMENT "Generating the GLSL constants from FaceRecord.hpp, Shaders.hpp, DecodeFaceRecords.hpp and CrossFaces.hpp"
+  COMMENT "Generating the GLSL constants from FaceRecord.hpp, Shaders.hpp, DecodeFaceRecords.hpp, CrossFaces.hpp and WalkRays.hpp"
   VERBATIM)
 
 # Every shader, as NAME=FILE: embedded into the library as a C++ raw string literal named
@@ -35,7 +40,10 @@ set(shaders
   kRayFaceConstants=${generated}/RayFaceConstants.glsl
   kRayFaceIntersection=${CMAKE_CURRENT_SOURCE_DIR}/shaders/RayFaceIntersection.glsl
   kCrossFacesLayout=${generated}/CrossFacesLayout.glsl
-  kCrossFaces=${CMAKE_CURRENT_SOURCE_DIR}/shaders/CrossFaces.comp)
+  kCrossFaces=${CMAKE_CURRENT_SOURCE_DIR}/shaders/CrossFaces.comp
+  kBrickWalk=${CMAKE_CURRENT_SOURCE_DIR}/shaders/BrickWalk.glsl
+  kWalkRaysLayout=${generated}/WalkRaysLayout.glsl
+  kWalkRays=${CMAKE_CURRENT_SOURCE_DIR}/shaders/WalkRays.comp)
 set(shader_files "")
 foreach(shader IN LISTS shaders)
   string(REGEX REPLACE "^[^=]*=" "" file "${shader}")

@@ -1,20 +1,24 @@
-// tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL RAY_FACE_GLSL CROSS_LAYOUT_GLSL: writes
+// tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL RAY_FACE_GLSL CROSS_LAYOUT_GLSL
+// WALK_LAYOUT_GLSL: writes
 // the constants the shaders use as GLSL, from the C++ headers that are their one home, so that no
 // value is retyped (run by viewer/CMakeLists.txt at build time; the outputs are embedded as
-// Shaders.hpp's kFaceRecordConstants, kDecodeFaceRecordsLayout, kRayFaceConstants and
-// kCrossFacesLayout):
+// Shaders.hpp's kFaceRecordConstants, kDecodeFaceRecordsLayout, kRayFaceConstants,
+// kCrossFacesLayout and kWalkRaysLayout):
 //   FACE_RECORD_GLSL: formats' FaceRecord.hpp word layout (spec "The TSFSL array", "Geometry
 //     records") and the words' SSBO binding, for shaders/FaceRecord.glsl;
 //   DECODE_LAYOUT_GLSL: DecodeFaceRecords.hpp's bindings, job words and fields, for the decode
 //     kernel;
 //   RAY_FACE_GLSL: the positions' SSBO binding, for shaders/RayFaceIntersection.glsl;
 //   CROSS_LAYOUT_GLSL: CrossFaces.hpp's bindings, job words and doubles, and hit fields, for the
-//     ray-face kernel.
+//     ray-face kernel;
+//   WALK_LAYOUT_GLSL: WalkRays.hpp's bindings, job words and doubles, results and Walked values,
+//     for the brick-walk kernel.
 // A constant the GLSL uses and this program does not write fails the shader's compile.
 #include "tsfsl/formats/FaceRecord.hpp"
 #include "tsfsl/viewer/CrossFaces.hpp"
 #include "tsfsl/viewer/DecodeFaceRecords.hpp"
 #include "tsfsl/viewer/Shaders.hpp"
+#include "tsfsl/viewer/WalkRays.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -57,15 +61,17 @@ const char* const kBanner = "// Generated at build time by tsfsl_glsl_constants 
     }
 #define TSFSL_DECODE_CONSTANT(name) Constant{#name, tsfsl::viewer::decode::name},
 #define TSFSL_CROSS_CONSTANT(name) Constant{#name, tsfsl::viewer::cross::name},
+#define TSFSL_WALK_CONSTANT(name) Constant{#name, tsfsl::viewer::walk::name},
 
 int main(int argc, char** argv) {
-    if (argc != 5) {
+    if (argc != 6) {
         std::cerr << "usage: tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL "
-                     "RAY_FACE_GLSL CROSS_LAYOUT_GLSL\n";
+                     "RAY_FACE_GLSL CROSS_LAYOUT_GLSL WALK_LAYOUT_GLSL\n";
         return 2;
     }
     namespace decode = tsfsl::viewer::decode;
     namespace cross = tsfsl::viewer::cross;
+    namespace walk = tsfsl::viewer::walk;
 
     std::string faceRecord = kBanner;
     faceRecord += "formats/include/tsfsl/formats/FaceRecord.hpp and viewer's Shaders.hpp: do not "
@@ -114,8 +120,24 @@ int main(int argc, char** argv) {
                           TSFSL_CROSS_CONSTANT(kHitValueCount) TSFSL_CROSS_CONSTANT(kUntouched)})
         crossLayout += glslConstant(c);
 
+    std::string walkLayout = kBanner;
+    walkLayout += "viewer/include/tsfsl/viewer/WalkRays.hpp: do not edit.\n";
+    walkLayout += glslDefine("kWalkJobsBinding", walk::kWalkJobsBinding);
+    walkLayout += glslDefine("kWalkRaysBinding", walk::kWalkRaysBinding);
+    walkLayout += glslDefine("kWalkResultsBinding", walk::kWalkResultsBinding);
+    walkLayout += glslDefine("kWalkResultValuesBinding", walk::kWalkResultValuesBinding);
+    for (const Constant& c :
+         {TSFSL_WALK_JOB_WORDS(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(kJobWords)
+              TSFSL_WALK_RAY_DOUBLES(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(kRayDoubles)
+                  TSFSL_WALK_RESULTS(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(kResultCount)
+                      TSFSL_WALK_RESULT_VALUES(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(
+                          kResultValueCount) TSFSL_WALK_CONSTANT(kWalkedLeftSubmesh)
+                          TSFSL_WALK_CONSTANT(kWalkedLeftBox) TSFSL_WALK_CONSTANT(kNone)})
+        walkLayout += glslConstant(c);
+
     return writeFile(argv[1], faceRecord) && writeFile(argv[2], layout) &&
-                   writeFile(argv[3], rayFace) && writeFile(argv[4], crossLayout)
+                   writeFile(argv[3], rayFace) && writeFile(argv[4], crossLayout) &&
+                   writeFile(argv[5], walkLayout)
                ? 0
                : 3;
 }

@@ -41,6 +41,15 @@ extern const ShaderSource kCrossFacesLayout;
 // shaders/CrossFaces.comp: the ray-face kernel (a test and debugging aid), compiled after
 // kFaceRecordConstants, kRayFaceConstants, kCrossFacesLayout, kFaceRecord, kRayFaceIntersection.
 extern const ShaderSource kCrossFaces;
+// shaders/BrickWalk.glsl: render/src/BrickTraversal.cpp's walk through one brick's submesh (the
+// world-frame BrickWalk, paper §4.3.1, Fig. 6), in double precision, from a given entry face.
+extern const ShaderSource kBrickWalk;
+// WalkRays.hpp's buffer layout as GLSL, generated like kFaceRecordConstants.
+extern const ShaderSource kWalkRaysLayout;
+// shaders/WalkRays.comp: the brick-walk kernel (a test and debugging aid), compiled after
+// kFaceRecordConstants, kRayFaceConstants, kWalkRaysLayout, kFaceRecord, kRayFaceIntersection,
+// kBrickWalk.
+extern const ShaderSource kWalkRays;
 } // namespace shaders
 
 } // namespace tsfsl::viewer

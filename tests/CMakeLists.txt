@@ -276,3 +276,15 @@ target_include_directories(test_glsl_ray_face PRIVATE ${PROJECT_SOURCE_DIR}/tool
 target_compile_options(test_glsl_ray_face PRIVATE -ffp-contract=off)
 add_test(NAME viewer.glsl-ray-face COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_ray_face>)
 set_tests_properties(viewer.glsl-ray-face PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+
+# viewer: the GLSL walk through one brick's submesh against render's BrickTraversal.cpp (through
+# traceRay; the ray setup's firstEntry is a private header, hence render/src) on the same rays
+# from the same entry faces. -ffp-contract=off as render itself.
+add_executable(test_glsl_brick_walk test_glsl_brick_walk.cpp)
+target_link_libraries(test_glsl_brick_walk PRIVATE tsfsl::viewer tsfsl::render tsfsl::builder
+                      tsfsl_test_support GTest::gtest tsfsl_warnings)
+target_include_directories(test_glsl_brick_walk PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
+                           ${PROJECT_SOURCE_DIR}/render/src)
+target_compile_options(test_glsl_brick_walk PRIVATE -ffp-contract=off)
+add_test(NAME viewer.glsl-brick-walk COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_brick_walk>)
+set_tests_properties(viewer.glsl-brick-walk PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)

@@ -14,10 +14,11 @@
 // is compared only when there is no second entry after the walk (the setup, asked as run() asks it
 // from where the GPU walk left the submesh, finds none; a walk that left the box is always
 // alone); the rays with a second entry (non-convex boundaries, grazing rays) are counted and
-// reported, not compared. How a walk ended and where, which traceRay does not return, follow from
-// the segments: it left the box iff its last segment's exit t reaches tb1 (or, without segments,
-// iff the entry is at tb1 already), and the t where it left the submesh is the last segment's exit
-// t (zero-length steps after it change no t), plus tol for a lost walk.
+// reported, not compared, as are the few walks that run into llvmpipe's shared loop budget
+// (kLoopBudgetSteps below). How a walk ended and where, which traceRay does not return, follow
+// from the segments: it left the box iff its last segment's exit t reaches tb1 (or, without
+// segments, iff the entry is at tb1 already), and the t where it left the submesh is the last
+// segment's exit t (zero-length steps after it change no t), plus tol for a lost walk.
 //
 // Meshes (render/'s bricks of buildTsfslFile): regular hexahedra (rays through vertices and along
 // edges: runs of zero-length steps), jittered hexahedra, Kuhn tetrahedra with rays along their
@@ -29,9 +30,9 @@
 // edges. Each field must equal the C++ one exactly, the doubles to the last bit: the same double
 // operations in the same order (llvmpipe's fp64 rounds correctly, as RayFaceIntersection's test
 // found). Mutants of the GLSL (keepMoving disabled, the run test removed, tol halved, the step
-// bound off by one, no step at the entry point, no raising of the exit to the entry) prove that the
-// comparison sees a slip; a text check that every double is `precise` stands in for the fusing
-// that llvmpipe does not do.
+// bound off by one or inclusive, no step at the entry point, no raising of the exit to the entry,
+// no clipping at tb1) prove that the comparison sees a slip; a text check that every double is
+// `precise` stands in for the fusing that llvmpipe does not do.
 //
 // The context is created in main: without one the program fails with exit code 2 and one line
 // (tools/common/ExitCodes.hpp), never skips.

@@ -23,6 +23,7 @@
 // (tools/common/ExitCodes.hpp), never skips.
 #include "ExitCodes.hpp"
 #include "RayFaceIntersection.hpp"
+#include "support/GlslTestSupport.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
@@ -55,6 +56,8 @@ namespace cross = tsfsl::viewer::cross;
 using render::FaceHit;
 using render::detail::BrickArrays;
 using render::detail::RayFrame;
+using test::glsl::asWords;
+using test::glsl::impreciseLines;
 
 namespace {
 
@@ -395,11 +398,6 @@ Jobs makeJobs(const std::vector<TestBrick>& bricks, std::size_t perBrick) {
 }
 
 // ---- the GPU run ------------------------------------------------------------------------------
-template <class T> std::vector<std::uint32_t> asWords(const std::vector<T>& v) {
-    std::vector<std::uint32_t> w(v.size() * sizeof(T) / 4);
-    std::memcpy(w.data(), v.data(), w.size() * 4);
-    return w;
-}
 
 struct GpuBuffers {
     std::vector<std::uint32_t> words;
@@ -612,23 +610,8 @@ TEST_F(GlslRayFace, EveryMutantIsCaught) {
 // checked on the text, because on llvmpipe it cannot be seen by running: Mesa 22.3 / LLVM 15
 // neither contracts fp64 nor fuses an explicit fma() here (the mutants "precise dropped" and
 // "u = fma(c.x, b.y, -(c.y * b.x))" gave 0 differences on all jobs), so the GPU comparison above
-// would pass without them. The check: no line declares a double or dvec3 local with an
-// initialiser unless it is precise.
-std::vector<std::string> impreciseLines(const std::string& glsl) {
-    std::vector<std::string> bad;
-    std::istringstream in(glsl);
-    for (std::string line; std::getline(in, line);) {
-        const std::string code = line.substr(0, line.find("//"));
-        const std::size_t first = code.find_first_not_of(' ');
-        if (first == std::string::npos) continue;
-        const std::string s = code.substr(first);
-        const bool declares = s.starts_with("double ") || s.starts_with("dvec3 ");
-        if ((declares && s.find(" = ") != std::string::npos) || s.find("fma(") != std::string::npos)
-            bad.push_back(line);
-    }
-    return bad;
-}
-
+// would pass without them. The check (impreciseLines): no line declares a double or dvec3 local
+// with an initialiser unless it is precise.
 TEST(GlslRayFaceText, EveryDoubleComputedIsPrecise) {
     const std::string glsl(viewer::shaders::kRayFaceIntersection.text);
     const std::vector<std::string> bad = impreciseLines(glsl);

@@ -1,6 +1,5 @@
 // Helpers of the GL tests that run a GLSL copy against its C++ original (test_glsl_*.cpp): buffer
-// packing, the mutants' text replacement and the `precise` text check. (test_glsl_ray_face.cpp
-// predates this header and keeps its own copies of asWords and impreciseLines.)
+// packing, the mutants' text replacement and the `precise` text check.
 #pragma once
 
 #include "tsfsl/viewer/ShaderProgram.hpp"

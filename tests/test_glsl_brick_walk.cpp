@@ -37,6 +37,7 @@
 // The context is created in main: without one the program fails with exit code 2 and one line
 // (tools/common/ExitCodes.hpp), never skips.
 #include "BoundaryIndex.hpp"
+#include "BoxInterval.hpp"
 #include "ExitCodes.hpp"
 #include "RayFaceIntersection.hpp"
 #include "support/GlslTestSupport.hpp"
@@ -143,27 +144,6 @@ std::vector<TestScene> makeScenes() {
     return scenes;
 }
 
-// render/src/BrickTraversal.cpp's boxInterval (private there, in an anonymous namespace), which
-// gives the walk its [tb0, tb1]: the ray's parameter interval inside a box, half-open at [lo, hi)
-// except at the top of the whole tree.
-std::pair<double, double> boxInterval(const Ray& ray, const Vec3& lo, const Vec3& hi,
-                                      const Vec3& top) {
-    double t0 = ray.tMin, t1 = ray.tMax;
-    for (int a = 0; a < 3; ++a) {
-        const double o = ray.origin[a], d = ray.direction[a];
-        const double l = lo[a], h = hi[a];
-        if (d == 0) {
-            if (o < l || o > h || (o == h && h < top[a])) return {1, 0};
-            continue;
-        }
-        double ta = (l - o) / d, tb = (h - o) / d;
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    return {t0, t1};
-}
-
 // BrickWalk's tolerance, the same formula (BrickTraversal.cpp), for the setup's calls.
 double walkTol(const PreparedBrick& pb, double tb1) {
     return 1e-9 * pb.scale + 1e-12 * std::fabs(tb1);
@@ -184,7 +164,7 @@ struct Jobs {
 // The ray's job if it enters the submesh within the box: BrickWalk::run's first setup call.
 void addRay(Jobs& jobs, const TestScene& ts, const Ray& ray, const char* kind) {
     const PreparedBrick& pb = ts.brick();
-    const auto [tb0, tb1] = boxInterval(ray, pb.lo, pb.hi, ts.scene->boxTop());
+    const auto [tb0, tb1] = render::detail::boxInterval(ray, pb.lo, pb.hi, ts.scene->boxTop());
     FaceHit entry;
     if (tb0 < tb1) {
         const double tol = walkTol(pb, tb1);
@@ -305,26 +285,21 @@ struct Result {
 
 std::vector<Result> runKernel(const std::vector<viewer::ShaderSource>& parts, const GpuBuffers& g,
                               const Jobs& jobs) {
-    const viewer::ShaderProgram program = viewer::ShaderProgram::compute("walk-rays", parts);
-    const viewer::StorageBuffer words(g.words);
-    const viewer::StorageBuffer positions(asWords(g.positions));
-    const viewer::StorageBuffer jobsBuffer(jobs.words);
-    const viewer::StorageBuffer raysBuffer(asWords(jobs.rays));
-    const viewer::StorageBuffer results(jobs.size() * walk::kResultCount);
-    const viewer::StorageBuffer values(jobs.size() * walk::kResultValueCount * 2);
-    words.bind(viewer::kWordsBinding);
-    positions.bind(viewer::kPositionsBinding);
-    jobsBuffer.bind(walk::kWalkJobsBinding);
-    raysBuffer.bind(walk::kWalkRaysBinding);
-    results.bind(walk::kWalkResultsBinding);
-    values.bind(walk::kWalkResultValuesBinding);
-    program.dispatch(static_cast<std::uint32_t>((jobs.size() + 63) / 64)); // local_size_x = 64
-    const std::vector<std::uint32_t> r = results.read(), v = values.read();
+    const test::glsl::JobKernel kernel{"walk-rays",
+                                       parts,
+                                       walk::kWalkJobsBinding,
+                                       walk::kWalkRaysBinding,
+                                       walk::kWalkResultsBinding,
+                                       walk::kWalkResultValuesBinding,
+                                       walk::kResultCount,
+                                       walk::kResultValueCount};
+    const test::glsl::JobResults r =
+        test::glsl::runJobKernel(kernel, g.words, g.positions, jobs.words, jobs.rays, jobs.size());
     std::vector<Result> out(jobs.size());
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-        std::memcpy(out[i].words.data(), &r[i * walk::kResultCount], walk::kResultCount * 4);
-        std::memcpy(out[i].values.data(), &v[i * walk::kResultValueCount * 2],
-                    walk::kResultValueCount * 8);
+        std::copy_n(&r.words[i * walk::kResultCount], walk::kResultCount, out[i].words.begin());
+        std::copy_n(&r.values[i * walk::kResultValueCount], walk::kResultValueCount,
+                    out[i].values.begin());
     }
     return out;
 }
@@ -564,15 +539,5 @@ TEST(GlslBrickWalkText, EveryDoubleComputedIsPrecise) {
 } // namespace
 
 int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    std::unique_ptr<viewer::GlContext> context;
-    try {
-        context = std::make_unique<viewer::GlContext>();
-    } catch (const viewer::GlError& e) {
-        std::cerr << "test_glsl_brick_walk: " << e.what() << "\n";
-        return tsfsl::tools::kExitBadInput;
-    }
-    std::cout << "GL_VERSION " << context->version() << "; GL_RENDERER " << context->renderer()
-              << "\n";
-    return RUN_ALL_TESTS();
+    return tsfsl::test::glsl::runWithGlContext(argc, argv, "test_glsl_brick_walk");
 }

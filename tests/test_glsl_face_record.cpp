@@ -12,6 +12,7 @@
 // with exit code 2 and one line (tools/common/ExitCodes.hpp), never skips; the ctest
 // viewer.no-display checks that line.
 #include "ExitCodes.hpp"
+#include "support/GlslTestSupport.hpp"
 #include "tsfsl/formats/FaceCycle.hpp"
 #include "tsfsl/formats/FaceRecord.hpp"
 #include "tsfsl/viewer/DecodeFaceRecords.hpp"
@@ -449,16 +450,5 @@ TEST(ShaderProgram, ACompileErrorNamesThePartAndLine) {
 } // namespace
 
 int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    // the context first: a test that cannot get one fails, loudly, with the reason
-    std::unique_ptr<viewer::GlContext> context;
-    try {
-        context = std::make_unique<viewer::GlContext>();
-    } catch (const viewer::GlError& e) {
-        std::cerr << "test_glsl_face_record: " << e.what() << "\n";
-        return tsfsl::tools::kExitBadInput;
-    }
-    std::cout << "GL_VERSION " << context->version() << "; GL_RENDERER " << context->renderer()
-              << "\n";
-    return RUN_ALL_TESTS();
+    return tsfsl::test::glsl::runWithGlContext(argc, argv, "test_glsl_face_record");
 }

@@ -421,26 +421,21 @@ GpuBuffers layOut(std::vector<TestBrick>& bricks) {
 
 std::vector<Result> runKernel(const std::vector<viewer::ShaderSource>& parts, const GpuBuffers& g,
                               const Jobs& jobs) {
-    const viewer::ShaderProgram program = viewer::ShaderProgram::compute("cross-faces", parts);
-    const viewer::StorageBuffer words(g.words);
-    const viewer::StorageBuffer positions(asWords(g.positions));
-    const viewer::StorageBuffer jobsBuffer(jobs.words);
-    const viewer::StorageBuffer raysBuffer(asWords(jobs.rays));
-    const viewer::StorageBuffer hits(jobs.size() * cross::kHitCount);
-    const viewer::StorageBuffer values(jobs.size() * cross::kHitValueCount * 2);
-    words.bind(viewer::kWordsBinding);
-    positions.bind(viewer::kPositionsBinding);
-    jobsBuffer.bind(cross::kCrossJobsBinding);
-    raysBuffer.bind(cross::kCrossRaysBinding);
-    hits.bind(cross::kCrossHitsBinding);
-    values.bind(cross::kCrossHitValuesBinding);
-    program.dispatch(static_cast<std::uint32_t>((jobs.size() + 63) / 64)); // local_size_x = 64
-    const std::vector<std::uint32_t> h = hits.read(), v = values.read();
+    const test::glsl::JobKernel kernel{"cross-faces",
+                                       parts,
+                                       cross::kCrossJobsBinding,
+                                       cross::kCrossRaysBinding,
+                                       cross::kCrossHitsBinding,
+                                       cross::kCrossHitValuesBinding,
+                                       cross::kHitCount,
+                                       cross::kHitValueCount};
+    const test::glsl::JobResults r =
+        test::glsl::runJobKernel(kernel, g.words, g.positions, jobs.words, jobs.rays, jobs.size());
     std::vector<Result> out(jobs.size());
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-        std::memcpy(out[i].hits.data(), &h[i * cross::kHitCount], cross::kHitCount * 4);
-        std::memcpy(out[i].values.data(), &v[i * cross::kHitValueCount * 2],
-                    cross::kHitValueCount * 8);
+        std::copy_n(&r.words[i * cross::kHitCount], cross::kHitCount, out[i].hits.begin());
+        std::copy_n(&r.values[i * cross::kHitValueCount], cross::kHitValueCount,
+                    out[i].values.begin());
     }
     return out;
 }
@@ -631,15 +626,5 @@ TEST(GlslRayFaceText, EveryDoubleComputedIsPrecise) {
 } // namespace
 
 int main(int argc, char** argv) {
-    ::testing::InitGoogleTest(&argc, argv);
-    std::unique_ptr<viewer::GlContext> context;
-    try {
-        context = std::make_unique<viewer::GlContext>();
-    } catch (const viewer::GlError& e) {
-        std::cerr << "test_glsl_ray_face: " << e.what() << "\n";
-        return tsfsl::tools::kExitBadInput;
-    }
-    std::cout << "GL_VERSION " << context->version() << "; GL_RENDERER " << context->renderer()
-              << "\n";
-    return RUN_ALL_TESTS();
+    return tsfsl::test::glsl::runWithGlContext(argc, argv, "test_glsl_ray_face");
 }

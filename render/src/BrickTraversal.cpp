@@ -1,6 +1,7 @@
 #include "tsfsl/render/BrickTraversal.hpp"
 
 #include "BoundaryIndex.hpp"
+#include "BoxInterval.hpp"
 #include "RayFaceIntersection.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
 
@@ -15,28 +16,6 @@ namespace tsfsl::render {
 namespace {
 
 using format::FaceSide;
-
-// The ray's parameter interval inside a box (slab test); empty when t0 > t1. A ray lying in a
-// split plane (direction component exactly 0, origin on the plane) would be inside both boxes
-// beside the plane and counted twice: boxes are half-open, [lo, hi), except at the top of the
-// whole tree (`top`).
-std::pair<double, double> boxInterval(const Ray& ray, const Vec3& lo, const Vec3& hi,
-                                      const Vec3& top) {
-    double t0 = ray.tMin, t1 = ray.tMax;
-    for (int a = 0; a < 3; ++a) {
-        const double o = ray.origin[a], d = ray.direction[a];
-        const double l = lo[a], h = hi[a];
-        if (d == 0) {
-            if (o < l || o > h || (o == h && h < top[a])) return {1, 0};
-            continue;
-        }
-        double ta = (l - o) / d, tb = (h - o) / d;
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-    }
-    return {t0, t1};
-}
 
 // The faces a walk has already entered the submesh by at the current ray position: the setup
 // must not start there again (a ray that only touches the mesh would otherwise re-enter forever),
@@ -371,7 +350,7 @@ RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint3
     const SegmentVisitor* visitor = onSegment ? &onSegment : nullptr;
     for (const std::uint32_t i : order) {
         const PreparedBrick& pb = scene.brick(i);
-        const auto [tb0, tb1] = boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
+        const auto [tb0, tb1] = detail::boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
         if (!(tb0 < tb1) || !pb.boundary->scene) continue;
         const Vec3 local = pb.local(ray.origin);
         const detail::RayFrame setup(local, ray.direction);

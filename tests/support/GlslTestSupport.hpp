@@ -2,10 +2,18 @@
 // packing, the mutants' text replacement and the `precise` text check.
 #pragma once
 
+#include "ExitCodes.hpp"
+#include "tsfsl/viewer/GlContext.hpp"
+#include "tsfsl/viewer/GlError.hpp"
 #include "tsfsl/viewer/ShaderProgram.hpp"
+#include "tsfsl/viewer/Shaders.hpp"
+#include "tsfsl/viewer/StorageBuffer.hpp"
 
 #include <cstdint>
 #include <cstring>
+#include <gtest/gtest.h>
+#include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,6 +56,63 @@ inline std::vector<std::string> impreciseLines(const std::string& glsl) {
             bad.push_back(line);
     }
     return bad;
+}
+
+// What a test kernel (one invocation per job, local_size_x = 64) reads and where: the bricks'
+// words at kWordsBinding and positions at kPositionsBinding, the jobs' words and ray doubles, and
+// the bindings of its per-job result words and result doubles.
+struct JobKernel {
+    const char* name;
+    std::vector<viewer::ShaderSource> parts;
+    std::uint32_t jobsBinding, raysBinding, resultsBinding, valuesBinding;
+    std::size_t resultWords, resultValues; // per job
+};
+struct JobResults {
+    std::vector<std::uint32_t> words; // resultWords per job
+    std::vector<double> values;       // resultValues per job
+};
+
+// Runs `kernel` on `nJobs` jobs and reads back what it wrote.
+inline JobResults runJobKernel(const JobKernel& kernel, const std::vector<std::uint32_t>& words,
+                               const std::vector<double>& positions,
+                               const std::vector<std::uint32_t>& jobWords,
+                               const std::vector<double>& rays, std::size_t nJobs) {
+    const viewer::ShaderProgram program = viewer::ShaderProgram::compute(kernel.name, kernel.parts);
+    const viewer::StorageBuffer wordsBuffer(words);
+    const viewer::StorageBuffer positionsBuffer(asWords(positions));
+    const viewer::StorageBuffer jobsBuffer(jobWords);
+    const viewer::StorageBuffer raysBuffer(asWords(rays));
+    const viewer::StorageBuffer results(nJobs * kernel.resultWords);
+    const viewer::StorageBuffer values(nJobs * kernel.resultValues * 2);
+    wordsBuffer.bind(viewer::kWordsBinding);
+    positionsBuffer.bind(viewer::kPositionsBinding);
+    jobsBuffer.bind(kernel.jobsBinding);
+    raysBuffer.bind(kernel.raysBinding);
+    results.bind(kernel.resultsBinding);
+    values.bind(kernel.valuesBinding);
+    program.dispatch(static_cast<std::uint32_t>((nJobs + 63) / 64));
+    JobResults out;
+    out.words = results.read();
+    const std::vector<std::uint32_t> v = values.read();
+    out.values.resize(v.size() / 2);
+    std::memcpy(out.values.data(), v.data(), out.values.size() * 8);
+    return out;
+}
+
+// The main of a GL test: the context first, so that a test that cannot get one fails with the
+// reason on one line (exit kExitBadInput) and never skips; then every test.
+inline int runWithGlContext(int argc, char** argv, const char* test) {
+    ::testing::InitGoogleTest(&argc, argv);
+    std::unique_ptr<viewer::GlContext> context;
+    try {
+        context = std::make_unique<viewer::GlContext>();
+    } catch (const viewer::GlError& e) {
+        std::cerr << test << ": " << e.what() << "\n";
+        return tools::kExitBadInput;
+    }
+    std::cout << "GL_VERSION " << context->version() << "; GL_RENDERER " << context->renderer()
+              << "\n";
+    return RUN_ALL_TESTS();
 }
 
 } // namespace tsfsl::test::glsl

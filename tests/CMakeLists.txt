@@ -288,3 +288,12 @@ target_include_directories(test_glsl_brick_walk PRIVATE ${PROJECT_SOURCE_DIR}/to
 target_compile_options(test_glsl_brick_walk PRIVATE -ffp-contract=off)
 add_test(NAME viewer.glsl-brick-walk COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_brick_walk>)
 set_tests_properties(viewer.glsl-brick-walk PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+
+# viewer: the GPU ray caster's frames against tsfsl-render's (renderFrame) on the same rays:
+# thickness to 1e-4, colour at PSNR >= 40 dB, on the hard-case meshes, one brick and many.
+add_executable(test_gpu_ray_caster test_gpu_ray_caster.cpp)
+target_link_libraries(test_gpu_ray_caster PRIVATE tsfsl_view_inputs tsfsl::builder
+                      tsfsl_test_support GTest::gtest tsfsl_warnings)
+target_include_directories(test_gpu_ray_caster PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
+add_test(NAME viewer.gpu-ray-caster COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_gpu_ray_caster>)
+set_tests_properties(viewer.gpu-ray-caster PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb)

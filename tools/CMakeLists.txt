@@ -18,13 +18,20 @@ target_compile_definitions(tsfsl_tools_common PRIVATE TSFSL_VERSION="${PROJECT_V
 target_link_libraries(tsfsl_tools_common PUBLIC CLI11::CLI11 fmt::fmt
                       PRIVATE VTK::CommonCore CGAL::CGAL embree TBB::tbb tsfsl_warnings)
 
-# What the renderers' tools share (tsfsl-render; the GL viewer to come, docs/viewer.md): their
-# command line, its checks, the render setup it asks for, and OUT.json's camera and options.
-add_library(tsfsl_render_common STATIC render-common/RenderCommandLine.cpp)
+# What the renderers' tools share (tsfsl-render, tsfsl-view): their command line, its checks, the
+# render setup it asks for, and what a render writes (the image, OUT.json).
+add_library(tsfsl_render_common STATIC render-common/RenderCommandLine.cpp
+                                       render-common/RenderOutputs.cpp)
 target_include_directories(tsfsl_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render-common)
 target_link_libraries(tsfsl_render_common PUBLIC tsfsl::render tsfsl_tools_common CLI11::CLI11
                                                  nlohmann_json::nlohmann_json
                                           PRIVATE fmt::fmt tsfsl_warnings)
+
+# The GL viewer's inputs from render's camera and options (tsfsl-view and the GPU tests).
+add_library(tsfsl_view_inputs STATIC tsfsl-view/GpuFrameInputs.cpp)
+target_include_directories(tsfsl_view_inputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tsfsl-view)
+target_link_libraries(tsfsl_view_inputs PUBLIC tsfsl::render tsfsl::viewer
+                                        PRIVATE TBB::tbb tsfsl_warnings)
 
 add_subdirectory(tsfsl-stats)
 add_subdirectory(tsfsl-convert)

@@ -5,13 +5,16 @@
 # intersection (shaders/RayFaceIntersection.glsl), tested against render/src/RayFaceIntersection.hpp
 # on the same rays and words (tests/test_glsl_ray_face.cpp), and the GLSL copy of render's walk
 # through one brick's submesh (shaders/BrickWalk.glsl, paper §4.3.1, Fig. 6), tested against
-# render/src/BrickTraversal.cpp on the same rays and entries (tests/test_glsl_brick_walk.cpp).
+# render/src/BrickTraversal.cpp on the same rays and entries (tests/test_glsl_brick_walk.cpp),
+# and the GPU ray caster built on them (GpuRayCaster: raster passes for the ray setup, compute
+# passes for the walk and the compositing), tested against tsfsl-render's images
+# (tests/test_gpu_ray_caster.cpp).
 # Depends on formats (the codec) and math; GLFW and libepoxy
 # (the GL loader) are private.
 
 # The GLSL constants are generated from FaceRecord.hpp and Shaders.hpp (and the kernels' layouts
-# from DecodeFaceRecords.hpp, CrossFaces.hpp and WalkRays.hpp) by a host program, never retyped: a change of the word layout changes the
-# shaders with it.
+# from DecodeFaceRecords.hpp, CrossFaces.hpp, WalkRays.hpp and RayCastLayout.hpp) by a host
+# program, never retyped: a change of the word layout changes the shaders with it.
 add_executable(tsfsl_glsl_constants src/GenerateGlslConstants.cpp)
 target_include_directories(tsfsl_glsl_constants PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tsfsl_glsl_constants PRIVATE tsfsl::formats tsfsl_warnings)
@@ -19,15 +22,16 @@ set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(
   OUTPUT ${generated}/FaceRecordConstants.glsl ${generated}/DecodeFaceRecordsLayout.glsl
          ${generated}/RayFaceConstants.glsl ${generated}/CrossFacesLayout.glsl
-         ${generated}/WalkRaysLayout.glsl
+         ${generated}/WalkRaysLayout.glsl ${generated}/RayCastLayout.glsl
   COMMAND ${CMAKE_COMMAND} -E make_directory ${generated}
   COMMAND tsfsl_glsl_constants ${generated}/FaceRecordConstants.glsl
                                ${generated}/DecodeFaceRecordsLayout.glsl
                                ${generated}/RayFaceConstants.glsl
                                ${generated}/CrossFacesLayout.glsl
                                ${generated}/WalkRaysLayout.glsl
+                               ${generated}/RayCastLayout.glsl
   DEPENDS tsfsl_glsl_constants
-  COMMENT "Generating the GLSL constants from FaceRecord.hpp, Shaders.hpp, DecodeFaceRecords.hpp, CrossFaces.hpp and WalkRays.hpp"
+  COMMENT "Generating the GLSL constants from FaceRecord.hpp, Shaders.hpp and the kernels' layouts"
   VERBATIM)
 
 # Every shader, as NAME=FILE: embedded into the library as a C++ raw string literal named
@@ -43,7 +47,13 @@ set(shaders
   kCrossFaces=${CMAKE_CURRENT_SOURCE_DIR}/shaders/CrossFaces.comp
   kBrickWalk=${CMAKE_CURRENT_SOURCE_DIR}/shaders/BrickWalk.glsl
   kWalkRaysLayout=${generated}/WalkRaysLayout.glsl
-  kWalkRays=${CMAKE_CURRENT_SOURCE_DIR}/shaders/WalkRays.comp)
+  kWalkRays=${CMAKE_CURRENT_SOURCE_DIR}/shaders/WalkRays.comp
+  kRayCastLayout=${generated}/RayCastLayout.glsl
+  kRayCastState=${CMAKE_CURRENT_SOURCE_DIR}/shaders/RayCastState.glsl
+  kRayCast=${CMAKE_CURRENT_SOURCE_DIR}/shaders/RayCast.comp
+  kEntryRasterVert=${CMAKE_CURRENT_SOURCE_DIR}/shaders/EntryRaster.vert
+  kEntryRasterFrag=${CMAKE_CURRENT_SOURCE_DIR}/shaders/EntryRaster.frag
+  kDisplay=${CMAKE_CURRENT_SOURCE_DIR}/shaders/Display.glsl)
 set(shader_files "")
 foreach(shader IN LISTS shaders)
   string(REGEX REPLACE "^[^=]*=" "" file "${shader}")
@@ -60,6 +70,8 @@ add_custom_command(
 
 add_library(tsfsl_viewer
   src/GlContext.cpp
+  src/FrameDisplay.cpp
+  src/GpuRayCaster.cpp
   src/ShaderProgram.cpp
   src/StorageBuffer.cpp
   ${generated}/Shaders.cpp

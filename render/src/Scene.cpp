@@ -1,6 +1,8 @@
 #include "tsfsl/render/Scene.hpp"
 
 #include "BoundaryIndex.hpp"
+#include "tsfsl/formats/BrickScale.hpp"
+#include "tsfsl/formats/MeshBounds.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -174,22 +176,14 @@ PreparedBrick::PreparedBrick(const format::Brick& b) : brick(&b), walker(b) {
     origin = {b.origin[0], b.origin[1], b.origin[2]};
     lo = {b.lo[0], b.lo[1], b.lo[2]};
     hi = {b.hi[0], b.hi[1], b.hi[2]};
-    // The length scale of the brick's tolerances: its box, or its vertices if they reach further
-    // (straddling cells).
-    Vec3 vlo = lo - origin, vhi = hi - origin;
-    for (std::size_t i = 0; i + 2 < positions.size(); i += 3) {
-        vlo = min(vlo, Vec3{positions[i], positions[i + 1], positions[i + 2]});
-        vhi = max(vhi, Vec3{positions[i], positions[i + 1], positions[i + 2]});
-    }
-    scale = norm(vhi - vlo);
-    if (!(scale > 0) || !std::isfinite(scale)) scale = 1;
+    scale = format::brickLengthScale(b);
     boundary = std::make_unique<BoundaryIndex>();
     detail::BrickArrays arrays;
     arrays.words = b.words.data();
     arrays.nWords = static_cast<std::uint32_t>(b.words.size());
     arrays.pos = positions.data();
     arrays.bits16 = b.indexBits == 16;
-    arrays.sphereSlack = 1e-6 * scale;
+    arrays.sphereSlack = format::kSphereSlackPerScale * scale;
     buildBoundaryIndex(*boundary, arrays, b.boundaryFaces, 1e-5 * scale);
 }
 
@@ -203,15 +197,12 @@ Scene::Scene(const format::TsfslFile& file) : file_(&file) {
     });
     bricks_.reserve(prepared.size());
     constexpr double inf = std::numeric_limits<double>::infinity();
-    lo_ = {inf, inf, inf}, hi_ = {-inf, -inf, -inf};
+    const auto [lo, hi] = format::meshBounds(file);
+    lo_ = {lo[0], lo[1], lo[2]}, hi_ = {hi[0], hi[1], hi[2]};
     boxTop_ = {-inf, -inf, -inf};
     for (auto& p : prepared) {
         const PreparedBrick& b = *p;
         boxTop_ = max(boxTop_, b.hi);
-        for (std::size_t i = 0; i + 2 < b.positions.size(); i += 3) {
-            const Vec3 w = b.origin + Vec3{b.positions[i], b.positions[i + 1], b.positions[i + 2]};
-            lo_ = min(lo_, w), hi_ = max(hi_, w);
-        }
         preparedBytes_ += b.positions.size() * sizeof(double) +
                           b.boundary->faces.size() * (sizeof(std::uint32_t) + 6 * sizeof(float) +
                                                       64); // ~64 B per BVH primitive

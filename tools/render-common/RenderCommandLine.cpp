@@ -83,7 +83,8 @@ RenderCommandLine::RenderCommandLine(CLI::App& app, RenderArgs& args) : args_(ar
     samplingOpt =
         app.add_option("--sampling", samplingText,
                        "cell | linear | mean-value | adaptive (default: cell for cell-centred "
-                       "fields, mean-value for point-centred ones)")
+                       "fields, " +
+                           args.pointSampling + " for point-centred ones)")
             ->check(CLI::IsMember({"auto", "cell", "linear", "mean-value", "adaptive"}));
     thetaOpt = app.add_option(std::string(kThetaFlag.flag), theta,
                               "adaptive: a mean value sample only in segments longer than "
@@ -261,7 +262,9 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         const bool cellField = fields[fi].centring == format::Centring::Cell;
         Sampling s;
         if (samplingText == "auto")
-            s = cellField ? Sampling::Cell : Sampling::MeanValue;
+            s = cellField                         ? Sampling::Cell
+                : args_.pointSampling == "linear" ? Sampling::Linear
+                                                  : Sampling::MeanValue;
         else if (samplingText == "cell")
             s = Sampling::Cell;
         else if (samplingText == "linear")

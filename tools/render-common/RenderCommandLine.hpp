@@ -42,6 +42,9 @@ struct RenderArgs {
     std::vector<double> window, view, eye, target, up, background;
     render::ViewSpec spec;
     bool legend = false;
+    // What --sampling auto means for a point-centred field: "mean-value" (tsfsl-render) or
+    // "linear" (tsfsl-view, which offers cell and linear sampling only). Set before parsing.
+    std::string pointSampling = "mean-value";
 };
 
 // The render the options ask for, for one file: what renderFrame takes, and what the report and

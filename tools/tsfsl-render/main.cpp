@@ -9,11 +9,10 @@
 // but some rays were lost (the image is written; the JSON says how many).
 #include "CommandLine.hpp"
 #include "RenderCommandLine.hpp"
+#include "RenderOutputs.hpp"
 #include "Stopwatch.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
-#include "tsfsl/render/ColorLegend.hpp"
-#include "tsfsl/render/ImageIO.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
 
@@ -38,10 +37,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 using tools::BadInput;
-
-json rect(const PixelRect& r) {
-    return json::array({r.x0, r.y0, r.x1, r.y1});
-}
 
 double peakRssBytes() {
     rusage u{};
@@ -82,7 +77,6 @@ int main(int argc, char** argv) {
     const std::string& output = args.output;
     const fs::path outPath(output);
     const fs::path jsonPath = fs::path(outPath).replace_extension(".json");
-    const bool pfmOutput = commandLine.pfmOutput();
     const std::string& pfmPath = args.pfmPath;
     const int frames = args.frames;
     try {
@@ -137,11 +131,8 @@ int main(int argc, char** argv) {
         return tools::kExitBadInput;
     }
     RenderOptions& options = setup.options;
-    const std::unique_ptr<TransferFunction>& transfer = setup.transfer;
     const Camera& camera = setup.camera;
     std::vector<std::string>& warnings = setup.warnings;
-    LegendSpec& legendSpec = setup.legend;
-    const bool legend = commandLine.legendRequested();
 
     const bool tty = !quiet && ::isatty(2);
     if (tty)
@@ -172,92 +163,30 @@ int main(int argc, char** argv) {
         warnings.push_back("the image is empty: no ray entered the mesh (check --view, --eye, "
                            "--target and the zoom)");
 
-    // ---- the image, its scale and legend ------------------------------------------------------
-    const FloatImage& img = result.image;
-    json scaleJson = nullptr, legendJson = nullptr;
-    AtomicFileSet outputs;
-    try {
-        FloatImage png; // what goes into a PNG: colours, or values over their maximum as gray
-        if (img.channels == 3) {
-            if (!pfmOutput) png = img;
-        } else {
-            // thickness and cells: the PNG's white is the largest value (recorded as the scale)
-            const float mx = *std::max_element(img.pixels.begin(), img.pixels.end());
-            scaleJson = {
-                {"quantity", legendSpec.title},
-                {"min", 0.0},
-                {"max", mx},
-                {"units", options.mode == RenderMode::Thickness
-                              ? (legendSpec.units.empty() ? json(nullptr) : json(legendSpec.units))
-                              : json("cells")}};
-            if (!pfmOutput) {
-                png = img;
-                for (float& v : png.pixels)
-                    v = mx > 0 ? v / mx : 0.0f;
-            }
-            legendSpec.hi = mx;
-        }
-        if (legend) {
-            const LegendLayout layout = layoutLegend(png.width, png.height, legendSpec);
-            const std::vector<Rgb> ramp =
-                transfer ? legendRamp(*transfer) : std::vector<Rgb>{{0, 0, 0}, {1, 1, 1}};
-            // (thickness and cell images are black where no ray entered)
-            drawLegend(png, layout, ramp, transfer ? options.background : Rgb{0, 0, 0});
-            legendJson = {
-                {"placement", placementName(legendSpec.placement)},
-                {"title", legendSpec.title},
-                {"units", legendSpec.units.empty() ? json(nullptr) : json(legendSpec.units)},
-                {"lo", legendSpec.lo},
-                {"hi", legendSpec.hi},
-                {"orientation", layout.vertical ? "vertical" : "horizontal"},
-                {"panel", rect(layout.panel)},
-                {"bar", rect(layout.bar)}};
-        }
-        outputs.add(outPath, pfmOutput
-                                 ? encodePfm(img)
-                                 : encodePng(png.width, png.height, png.channels, png.pixels));
-        if (!pfmPath.empty()) outputs.add(pfmPath, encodePfm(img));
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "tsfsl-render: {}\n", e.what());
-        return tools::kExitBadInput;
-    }
-
-    // ---- the JSON, then everything written together -------------------------------------------
-    json j;
-    j["input"] = input;
-    j["image"] = output;
-    j["camera"] = tools::cameraJson(camera);
-    j["options"] = tools::optionsJson(options, workers, frames);
-    j["background"] =
-        json::array({options.background.r, options.background.g, options.background.b});
-    j["field"] = setup.field;
-    j["transfer_function"] = transfer ? json::parse(transfer->json()) : json(nullptr);
-    j["scale"] = scaleJson;
-    j["legend"] = legendJson;
-    j["warnings"] = warnings;
-    j["time"] = {{"load_s", loadSeconds},
-                 {"prepare_s", prepareSeconds},
-                 {"frame_s", frameMedian},
-                 {"frames_s", frameSeconds}};
-    j["rays"] = {{"cast", st.raysCast},
-                 {"entered", st.raysEntered},
-                 {"lost", st.raysLost},
-                 {"steps", st.steps},
-                 {"segments", st.segments},
-                 {"mean_value_samples", st.meanValueSamples},
-                 {"per_s", frameMedian > 0 ? double(st.raysCast) / frameMedian : 0.0}};
+    // ---- the image, OUT.json, everything written together -----------------------------------
+    json report;
+    report["options"] = tools::optionsJson(options, workers, frames);
+    report["time"] = {{"load_s", loadSeconds},
+                      {"prepare_s", prepareSeconds},
+                      {"frame_s", frameMedian},
+                      {"frames_s", frameSeconds}};
+    report["rays"] = {{"cast", st.raysCast},
+                      {"entered", st.raysEntered},
+                      {"lost", st.raysLost},
+                      {"steps", st.steps},
+                      {"segments", st.segments},
+                      {"mean_value_samples", st.meanValueSamples},
+                      {"per_s", frameMedian > 0 ? double(st.raysCast) / frameMedian : 0.0}};
     std::error_code sizeError;
     const std::uintmax_t fileBytes = fs::file_size(input, sizeError);
-    j["memory"] = {{"peak_rss_bytes", peakRssBytes()},
-                   {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)},
-                   {"prepared_bytes", scene->preparedBytes()}};
-    const std::string jsonText = j.dump(2) + '\n';
-    outputs.add(jsonPath, std::vector<unsigned char>(jsonText.begin(), jsonText.end()));
+    report["memory"] = {{"peak_rss_bytes", peakRssBytes()},
+                        {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)},
+                        {"prepared_bytes", scene->preparedBytes()}};
     try {
-        outputs.write();
-    } catch (const std::exception& e) {
+        tools::writeRenderOutputs(input, args, commandLine, setup, result.image, report);
+    } catch (const tools::RenderOutputFailure& e) {
         fmt::print(stderr, "tsfsl-render: {}\n", e.what());
-        return tools::kExitWriteFailed;
+        return e.exitCode;
     }
 
     if (!quiet) {

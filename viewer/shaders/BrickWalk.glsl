@@ -4,9 +4,10 @@
 // copied line by line to GLSL in double precision: the mesh traversal of paper §4.3.1 (Fig. 6: the
 // outer loop steps from cell to cell, the inner loop, lines 6-23, finds the face by which the ray
 // leaves the cell), on the words and positions of FaceRecord.glsl and RayFaceIntersection.glsl,
-// whose crossFace decides every crossing exactly as the C++ one does. The ray setup (§4.2: the
-// face the ray enters the submesh by) stays on the CPU for now: the walk starts from a given entry
-// FaceHit, as walkSubmesh does, and ends where the ray leaves the submesh or the brick's box.
+// whose crossFace decides every crossing exactly as the C++ one does. The walk starts from the
+// entry FaceHit that the ray setup (§4.2) found, as walkSubmesh does, and ends where the ray
+// leaves the submesh or the brick's box, or where the visitor stops it (walkStep: one step at a
+// time, for kernels that stop between steps).
 // tests/test_glsl_brick_walk.cpp walks the same rays from the same entries here and in C++
 // (traceRay) and compares steps, segments, lengths and exits to the last bit.
 //
@@ -16,9 +17,9 @@
 // (walkMax, walkClamp): GLSL's max and clamp leave NaN and the order of ties unspecified.
 //
 // Compiled after FaceRecordConstants.glsl, RayFaceConstants.glsl, FaceRecord.glsl and
-// RayFaceIntersection.glsl, and after WalkRaysLayout.glsl, whose kWalkedLeftSubmesh,
-// kWalkedLeftBox and kNone (from viewer/include/tsfsl/viewer/WalkRays.hpp, their one home) name
-// how a walk ended and "no segment yet".
+// RayFaceIntersection.glsl, and after a layout that defines kWalkGoingOn, kWalkedLeftSubmesh,
+// kWalkedLeftBox and kWalkedStopped (WalkRaysLayout.glsl or RayCastLayout.glsl, generated from
+// viewer/include/tsfsl/viewer/WalkRays.hpp, their one home). The kernel defines visitSegment.
 
 double walkInfinity() {
     return packDouble2x32(uvec2(0u, 0x7FF00000u)); // +infinity (GLSL has no literal for it)
@@ -30,6 +31,16 @@ double walkMax(double a, double b) {
 // std::clamp(v, lo, hi).
 double walkClamp(double v, double lo, double hi) {
     return v < lo ? lo : (hi < v ? hi : v);
+}
+
+// The work a walk has done in this invocation: the faces its cycles visited, each weighted by
+// the triangles crossFace may test on it. llvmpipe cuts every invocation off after 65,535 loop
+// iterations, all loops together (docs/viewer.md), so a kernel that walks many steps stops
+// between steps when this passes its budget, keeps the walk's state and goes on in its next
+// dispatch.
+uint walkWork;
+void countWork(BrickArrays b, uint face) {
+    walkWork += 2u + decodeRecord(b.base, face, b.bits16).nPolygon;
 }
 
 // ---- CellCycle: the faces of one cell in the order of its cycle (Fig. 6, lines 13-22) ---------
@@ -59,6 +70,7 @@ FaceSide cycleSide(CellCycle c) {
     return FaceSide(c.face, c.inFront);
 }
 void cycleAdvance(BrickArrays b, uint nWords, inout CellCycle c) {
+    countWork(b, c.face);
     uint face = c.face;
     bool inFront = c.inFront;
     stepOnCycle(b.base, face, inFront, b.bits16);
@@ -152,20 +164,19 @@ void runAdd(uint c) {
     if (!runHas(c) && walkRun.n < kZeroLengthRunCells) walkRun.cells[walkRun.n++] = c;
 }
 
-// RayStats' counters of one walk, and in place of the SegmentVisitor the last segment it was
-// handed (t1 > t0): its cell index, exit face, exit t and t1 (kNone before the first).
+// RayStats' counters of one walk.
 struct WalkStats {
     uint steps;
     uint lostEvents;
     uint foldedCells;
     uint cells;
     double length;
-    uint lastCell;
-    uint lastExitFace;
-    double lastExitT;
-    double lastT1;
 };
 WalkStats walkStats;
+
+// The SegmentVisitor: each kernel that walks defines it. It is handed each segment with t1 > t0
+// (the part inside the brick's box, t0 <= t1) and returns false to stop the ray.
+bool visitSegment(uint cellIndex, FaceHit entry, FaceHit exit, double t0, double t1);
 
 // A fresh walk's run_ and stats (the C++ BrickWalk and RayStats as constructed).
 void walkBegin() {
@@ -178,10 +189,6 @@ void walkBegin() {
     walkStats.foldedCells = 0u;
     walkStats.cells = 0u;
     walkStats.length = 0.0lf;
-    walkStats.lastCell = kNone;
-    walkStats.lastExitFace = kNone;
-    walkStats.lastExitT = 0.0lf;
-    walkStats.lastT1 = 0.0lf;
 }
 
 // How a cell is left: the face and side the ray crosses last, and the cell's local index.
@@ -293,54 +300,63 @@ void keepMoving(BrickWalk w, FaceSide cell, double tEntry, inout CellExit exit) 
     }
 }
 
-// The part of the cell's segment inside the brick's box, counted as RayStats counts it and handed
-// to the stand-in visitor (walkStats.last*). The C++ returns the visitor's answer; there is no
-// visitor to stop the ray here.
-void emitSegment(BrickWalk w, FaceSide cell, uint cellIndex, FaceHit entry, FaceHit exit) {
+// Hands the part of the cell's segment inside the brick's box to the visitor, counted as
+// RayStats counts it; false when the visitor asked to stop.
+bool emitSegment(BrickWalk w, uint cellIndex, FaceHit entry, FaceHit exit) {
     precise double t0 = walkClamp(entry.t, w.tb0, w.tb1);
     precise double t1 = walkClamp(exit.t, w.tb0, w.tb1);
-    if (!(t1 > t0)) return;
+    if (!(t1 > t0)) return true;
     precise double length = walkStats.length + (t1 - t0);
     walkStats.length = length;
     ++walkStats.cells;
-    walkStats.lastCell = cellIndex;
-    walkStats.lastExitFace = exit.face;
-    walkStats.lastExitT = exit.t;
-    walkStats.lastT1 = t1;
+    return visitSegment(cellIndex, entry, exit, t0, t1);
 }
 
-// BrickWalk's Walked, less Stopped (no visitor): kWalkedLeftSubmesh, kWalkedLeftBox.
-// Fig. 6's outer loop from the boundary face `entry`, cell to cell. On kWalkedLeftSubmesh, tFrom
-// is where to look for the next entry (also after a lost walk: just beyond where it was lost).
+// One step of Fig. 6's outer loop from `cell`, entered at `entry`: walkSubmesh's loop body, so
+// that a kernel can stop between steps and go on later. `steps` counts the steps of this walk
+// through the submesh (the C++ loop variable). Returns kWalkGoingOn with `cell` and `entry` the
+// next cell's, or how the walk ended (kWalkedLeftSubmesh, kWalkedLeftBox, kWalkedStopped); on
+// kWalkedLeftSubmesh, tFrom is where to look for the next entry (also after a lost walk: just
+// beyond where it was lost).
+uint walkStep(BrickWalk w, inout FaceSide cell, inout FaceHit entry, inout uint steps,
+              inout double tFrom) {
+    ++steps;
+    ++walkStats.steps;
+    CellExit exit;
+    exit.hit.t = 0.0lf;
+    exit.hit.face = 0u;
+    exit.hit.vertices = uvec3(0u);
+    exit.hit.weights = dvec3(0.0lf);
+    exit.cellInFront = false;
+    exit.cellIndex = 0u;
+    // (steps: a cycle of zero-length steps gives the ray up here)
+    if (steps > w.maxSteps || !findExit(w, cell, entry.t, exit)) {
+        ++walkStats.lostEvents;
+        precise double beyond = entry.t + w.tol;
+        tFrom = beyond;
+        return kWalkedLeftSubmesh;
+    }
+    keepMoving(w, cell, entry.t, exit);
+    exit.hit.t = walkMax(exit.hit.t, entry.t);
+    if (!emitSegment(w, exit.cellIndex, entry, exit.hit)) return kWalkedStopped;
+    if (exit.hit.t >= w.tb1) return kWalkedLeftBox;
+    if (leavesSubmesh(w, exitSide(exit))) {
+        tFrom = exit.hit.t;
+        return kWalkedLeftSubmesh;
+    }
+    // Step to the neighbour: the exit face seen from its other side (Fig. 6 line 26).
+    cell = FaceSide(exit.hit.face, !exit.cellInFront);
+    entry = exit.hit;
+    return kWalkGoingOn;
+}
+
+// Fig. 6's outer loop from the boundary face `entry`, cell to cell (BrickWalk::walkSubmesh), all
+// in one invocation.
 uint walkSubmesh(BrickWalk w, FaceHit entry, inout double tFrom) {
     FaceSide cell = FaceSide(entry.face, true); // a boundary face's own cell is the one in front
-    for (uint steps = 1u;; ++steps) {
-        ++walkStats.steps;
-        CellExit exit;
-        exit.hit.t = 0.0lf;
-        exit.hit.face = 0u;
-        exit.hit.vertices = uvec3(0u);
-        exit.hit.weights = dvec3(0.0lf);
-        exit.cellInFront = false;
-        exit.cellIndex = 0u;
-        // (steps: a cycle of zero-length steps gives the ray up here)
-        if (steps > w.maxSteps || !findExit(w, cell, entry.t, exit)) {
-            ++walkStats.lostEvents;
-            precise double beyond = entry.t + w.tol;
-            tFrom = beyond;
-            return kWalkedLeftSubmesh;
-        }
-        keepMoving(w, cell, entry.t, exit);
-        exit.hit.t = walkMax(exit.hit.t, entry.t);
-        emitSegment(w, cell, exit.cellIndex, entry, exit.hit);
-        if (exit.hit.t >= w.tb1) return kWalkedLeftBox;
-        if (leavesSubmesh(w, exitSide(exit))) {
-            tFrom = exit.hit.t;
-            return kWalkedLeftSubmesh;
-        }
-        // Step to the neighbour: the exit face seen from its other side (Fig. 6 line 26).
-        cell = FaceSide(exit.hit.face, !exit.cellInFront);
-        entry = exit.hit;
-    }
-    return kWalkedLeftSubmesh; // (not reached)
+    uint steps = 0u;
+    uint walked = kWalkGoingOn;
+    while (walked == kWalkGoingOn)
+        walked = walkStep(w, cell, entry, steps, tFrom);
+    return walked;
 }

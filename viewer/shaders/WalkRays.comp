@@ -24,6 +24,18 @@ layout(std430, binding = kWalkResultValuesBinding) writeonly buffer WalkResultVa
     double resultValues[]; // kResultValueCount per job
 };
 
+// The visitor: keeps the last segment it was handed (its cell index, exit face, exit t and t1;
+// kNone before the first), for the host to compare, and never stops the ray.
+uint lastCell, lastExitFace;
+double lastExitT, lastT1;
+bool visitSegment(uint cellIndex, FaceHit entry, FaceHit exit, double t0, double t1) {
+    lastCell = cellIndex;
+    lastExitFace = exit.face;
+    lastExitT = exit.t;
+    lastT1 = t1;
+    return true;
+}
+
 void main() {
     uint job = gl_GlobalInvocationID.x;
     if (job >= uint(jobs.length()) / kJobWords) return;
@@ -46,6 +58,11 @@ void main() {
     entry.weights = dvec3(0.0lf);
 
     walkBegin();
+    walkWork = 0u;
+    lastCell = kNone;
+    lastExitFace = kNone;
+    lastExitT = 0.0lf;
+    lastT1 = 0.0lf;
     double tFrom = entry.t;
     uint walked = walkSubmesh(w, entry, tFrom);
 
@@ -55,10 +72,10 @@ void main() {
     results[h + kResultLostEvents] = walkStats.lostEvents;
     results[h + kResultFoldedCells] = walkStats.foldedCells;
     results[h + kResultWalked] = walked;
-    results[h + kResultLastCell] = walkStats.lastCell;
-    results[h + kResultLastExitFace] = walkStats.lastExitFace;
+    results[h + kResultLastCell] = lastCell;
+    results[h + kResultLastExitFace] = lastExitFace;
     resultValues[hv + kValueLength] = walkStats.length;
     resultValues[hv + kValueTFrom] = tFrom;
-    resultValues[hv + kValueLastExitT] = walkStats.lastExitT;
-    resultValues[hv + kValueLastT1] = walkStats.lastT1;
+    resultValues[hv + kValueLastExitT] = lastExitT;
+    resultValues[hv + kValueLastT1] = lastT1;
 }

@@ -1,9 +1,9 @@
 // tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL RAY_FACE_GLSL CROSS_LAYOUT_GLSL
-// WALK_LAYOUT_GLSL: writes
+// WALK_LAYOUT_GLSL RAY_CAST_LAYOUT_GLSL: writes
 // the constants the shaders use as GLSL, from the C++ headers that are their one home, so that no
 // value is retyped (run by viewer/CMakeLists.txt at build time; the outputs are embedded as
 // Shaders.hpp's kFaceRecordConstants, kDecodeFaceRecordsLayout, kRayFaceConstants,
-// kCrossFacesLayout and kWalkRaysLayout):
+// kCrossFacesLayout, kWalkRaysLayout and kRayCastLayout):
 //   FACE_RECORD_GLSL: formats' FaceRecord.hpp word layout (spec "The TSFSL array", "Geometry
 //     records") and the words' SSBO binding, for shaders/FaceRecord.glsl;
 //   DECODE_LAYOUT_GLSL: DecodeFaceRecords.hpp's bindings, job words and fields, for the decode
@@ -12,11 +12,14 @@
 //   CROSS_LAYOUT_GLSL: CrossFaces.hpp's bindings, job words and doubles, and hit fields, for the
 //     ray-face kernel;
 //   WALK_LAYOUT_GLSL: WalkRays.hpp's bindings, job words and doubles, results and Walked values,
-//     for the brick-walk kernel.
+//     for the brick-walk kernel;
+//   RAY_CAST_LAYOUT_GLSL: RayCastLayout.hpp's bindings, passes, phases, counters and modes, and
+//     WalkRays.hpp's Walked values, for the ray caster's shaders.
 // A constant the GLSL uses and this program does not write fails the shader's compile.
 #include "tsfsl/formats/FaceRecord.hpp"
 #include "tsfsl/viewer/CrossFaces.hpp"
 #include "tsfsl/viewer/DecodeFaceRecords.hpp"
+#include "tsfsl/viewer/RayCastLayout.hpp"
 #include "tsfsl/viewer/Shaders.hpp"
 #include "tsfsl/viewer/WalkRays.hpp"
 
@@ -64,9 +67,9 @@ const char* const kBanner = "// Generated at build time by tsfsl_glsl_constants 
 #define TSFSL_WALK_CONSTANT(name) Constant{#name, tsfsl::viewer::walk::name},
 
 int main(int argc, char** argv) {
-    if (argc != 6) {
+    if (argc != 7) {
         std::cerr << "usage: tsfsl_glsl_constants FACE_RECORD_GLSL DECODE_LAYOUT_GLSL "
-                     "RAY_FACE_GLSL CROSS_LAYOUT_GLSL WALK_LAYOUT_GLSL\n";
+                     "RAY_FACE_GLSL CROSS_LAYOUT_GLSL WALK_LAYOUT_GLSL RAY_CAST_LAYOUT_GLSL\n";
         return 2;
     }
     namespace decode = tsfsl::viewer::decode;
@@ -132,12 +135,59 @@ int main(int argc, char** argv) {
                   TSFSL_WALK_RESULTS(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(kResultCount)
                       TSFSL_WALK_RESULT_VALUES(TSFSL_WALK_CONSTANT) TSFSL_WALK_CONSTANT(
                           kResultValueCount) TSFSL_WALK_CONSTANT(kWalkedLeftSubmesh)
-                          TSFSL_WALK_CONSTANT(kWalkedLeftBox) TSFSL_WALK_CONSTANT(kNone)})
+                          TSFSL_WALK_CONSTANT(kWalkedLeftBox) TSFSL_WALK_CONSTANT(kWalkedStopped)
+                              TSFSL_WALK_CONSTANT(kWalkGoingOn) TSFSL_WALK_CONSTANT(kNone)})
         walkLayout += glslConstant(c);
+
+    namespace rc = tsfsl::viewer::raycast;
+    std::string castLayout = kBanner;
+    castLayout += "viewer/include/tsfsl/viewer/RayCastLayout.hpp and WalkRays.hpp: do not edit.\n";
+    for (const Constant& c : {
+             Constant{"kRaysBinding", rc::kRaysBinding},
+             Constant{"kStatesBinding", rc::kStatesBinding},
+             Constant{"kSelectBinding", rc::kSelectBinding},
+             Constant{"kCountersBinding", rc::kCountersBinding},
+             Constant{"kBoundaryBinding", rc::kBoundaryBinding},
+             Constant{"kFieldBinding", rc::kFieldBinding},
+             Constant{"kTransferBinding", rc::kTransferBinding},
+             Constant{"kPixelsBinding", rc::kPixelsBinding},
+             Constant{"kPixelStatsBinding", rc::kPixelStatsBinding},
+             Constant{"kRecentEntries", rc::kRecentEntries},
+         })
+        castLayout += glslDefine(c.name, c.value);
+    for (const Constant& c :
+         {Constant{"kPassBeginBand", rc::kPassBeginBand},
+          Constant{"kPassBeginBrick", rc::kPassBeginBrick},
+          Constant{"kPassEnter", rc::kPassEnter},
+          Constant{"kPassWalk", rc::kPassWalk},
+          Constant{"kPassEndBand", rc::kPassEndBand},
+          Constant{"kRasterHighWord", rc::kRasterHighWord},
+          Constant{"kRasterLowWord", rc::kRasterLowWord},
+          Constant{"kRasterFace", rc::kRasterFace},
+          Constant{"kPhaseIdle", rc::kPhaseIdle},
+          Constant{"kPhaseSeeking", rc::kPhaseSeeking},
+          Constant{"kPhaseWalking", rc::kPhaseWalking},
+          Constant{"kPhaseDone", rc::kPhaseDone},
+          Constant{"kCounterSeeking", rc::kCounterSeeking},
+          Constant{"kCounterWalking", rc::kCounterWalking},
+          Constant{"kStatEntered", rc::kStatEntered},
+          Constant{"kStatLost", rc::kStatLost},
+          Constant{"kStatSteps", rc::kStatSteps},
+          Constant{"kStatSegments", rc::kStatSegments},
+          Constant{"kPixelStatCount", rc::kPixelStatCount},
+          Constant{"kModeColor", rc::kModeColor},
+          Constant{"kModeThickness", rc::kModeThickness},
+          Constant{"kModeCells", rc::kModeCells},
+          Constant{"kSamplingCell", rc::kSamplingCell},
+          Constant{"kSamplingLinear", rc::kSamplingLinear},
+          Constant{"kWalkWorkPerPass", rc::kWalkWorkPerPass},
+          TSFSL_WALK_CONSTANT(kWalkedLeftSubmesh) TSFSL_WALK_CONSTANT(kWalkedLeftBox)
+              TSFSL_WALK_CONSTANT(kWalkedStopped) TSFSL_WALK_CONSTANT(kWalkGoingOn)})
+        castLayout += glslConstant(c);
 
     return writeFile(argv[1], faceRecord) && writeFile(argv[2], layout) &&
                    writeFile(argv[3], rayFace) && writeFile(argv[4], crossLayout) &&
-                   writeFile(argv[5], walkLayout)
+                   writeFile(argv[5], walkLayout) && writeFile(argv[6], castLayout)
                ? 0
                : 3;
 }

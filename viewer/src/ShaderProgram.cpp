@@ -170,9 +170,13 @@ void ShaderProgram::use() const {
     glUseProgram(id_);
 }
 
-void ShaderProgram::dispatch(std::uint32_t groups) const {
+int ShaderProgram::uniform(const char* name) const {
+    return glGetUniformLocation(id_, name);
+}
+
+void ShaderProgram::dispatch(std::uint32_t groups, std::uint32_t groupsY) const {
     glUseProgram(id_);
-    glDispatchCompute(groups, 1, 1);
+    glDispatchCompute(groups, groupsY, 1);
     // the host reads the results with glGetBufferSubData (GL_BUFFER_UPDATE_BARRIER_BIT); a later
     // pass may read them as storage buffers
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);

@@ -47,14 +47,44 @@ void StorageBuffer::bind(std::uint32_t binding) const {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, binding, id_);
 }
 
-std::vector<std::uint32_t> StorageBuffer::read() const {
-    std::vector<std::uint32_t> words(size_);
+void StorageBuffer::bindRange(std::uint32_t binding, std::size_t first, std::size_t n) const {
+    glBindBufferRange(GL_SHADER_STORAGE_BUFFER, binding, id_, static_cast<GLintptr>(first * 4),
+                      static_cast<GLsizeiptr>(std::max<std::size_t>(n, 1) * 4));
+    checkGl("glBindBufferRange");
+}
+
+void StorageBuffer::write(std::size_t first, std::span<const std::uint32_t> words) const {
+    if (words.empty()) return;
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, id_);
-    if (size_)
-        glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(size_ * 4),
-                           words.data());
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, static_cast<GLintptr>(first * 4),
+                    static_cast<GLsizeiptr>(words.size() * 4), words.data());
+    checkGl("glBufferSubData");
+}
+
+std::vector<std::uint32_t> StorageBuffer::read() const {
+    return read(0, size_);
+}
+
+std::vector<std::uint32_t> StorageBuffer::read(std::size_t first, std::size_t n) const {
+    std::vector<std::uint32_t> words(n);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, id_);
+    if (n)
+        glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, static_cast<GLintptr>(first * 4),
+                           static_cast<GLsizeiptr>(n * 4), words.data());
     checkGl("glGetBufferSubData");
     return words;
+}
+
+std::size_t StorageBuffer::offsetAlignmentWords() {
+    GLint bytes = 0;
+    glGetIntegerv(GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT, &bytes);
+    return std::max<std::size_t>(4, (static_cast<std::size_t>(std::max(bytes, 1)) + 3) / 4);
+}
+
+std::size_t StorageBuffer::maxBindingWords() {
+    GLint64 bytes = 0;
+    glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &bytes);
+    return static_cast<std::size_t>(std::max<GLint64>(bytes, 4)) / 4;
 }
 
 } // namespace tsfsl::viewer

@@ -65,6 +65,11 @@ public:
     [[nodiscard]] double lo() const { return lo_; }
     [[nodiscard]] double hi() const { return hi_; }
     [[nodiscard]] double density() const { return density_; }
+    // The table operator() interpolates (kTableSize entries of r, g, b, opacity over the
+    // window) and its entries per field unit: for renderers that look the function up elsewhere
+    // (the GL viewer's shaders).
+    [[nodiscard]] const std::vector<std::array<float, 4>>& table() const { return table_; }
+    [[nodiscard]] double tableScale() const { return scale_; }
     [[nodiscard]] const std::vector<ColorPoint>& colors() const { return colors_; }
     [[nodiscard]] const std::vector<OpacityPoint>& opacity() const { return opacity_; }
     // The definition as JSON text in the fromJsonFile form (for OUT.json and for peers): the

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace tsfsl::viewer {
 
@@ -40,10 +41,14 @@ public:
     ShaderProgram& operator=(const ShaderProgram&) = delete;
 
     void use() const;
-    // Runs a compute program over groups x 1 x 1 work groups and waits until its buffer writes are
-    // visible to buffer reads (glMemoryBarrier); throws GlError if GL reports an error.
-    void dispatch(std::uint32_t groups) const;
+    // Runs a compute program over groups x groupsY x 1 work groups and waits until its buffer
+    // writes are visible to buffer reads (glMemoryBarrier); throws GlError if GL reports an error.
+    void dispatch(std::uint32_t groups, std::uint32_t groupsY = 1) const;
+    // The location of a uniform (-1 where the program does not use it: setting it does nothing).
+    [[nodiscard]] int uniform(const char* name) const;
     [[nodiscard]] std::uint32_t id() const { return id_; }
+    // Gives up the GL name (the caller deletes it) and leaves this program empty.
+    [[nodiscard]] std::uint32_t release() { return std::exchange(id_, 0); }
     [[nodiscard]] const std::string& name() const { return name_; }
 
 private:

@@ -50,6 +50,19 @@ extern const ShaderSource kWalkRaysLayout;
 // kFaceRecordConstants, kRayFaceConstants, kWalkRaysLayout, kFaceRecord, kRayFaceIntersection,
 // kBrickWalk.
 extern const ShaderSource kWalkRays;
+// RayCastLayout.hpp's bindings, passes, phases and counters as GLSL, generated like
+// kFaceRecordConstants.
+extern const ShaderSource kRayCastLayout;
+// The GPU ray caster (GpuRayCaster.hpp): shaders/RayCastState.glsl, the per-ray state and the
+// entry test; shaders/RayCast.comp, its compute passes; shaders/EntryRaster.vert and .frag, the
+// ray setup's raster passes. Each stage compiles kFaceRecordConstants, kRayFaceConstants,
+// kRayCastLayout, kFaceRecord, kRayFaceIntersection, kBrickWalk, kRayCastState, then its own.
+extern const ShaderSource kRayCastState;
+extern const ShaderSource kRayCast;
+extern const ShaderSource kEntryRasterVert;
+extern const ShaderSource kEntryRasterFrag;
+// shaders/Display.glsl: tsfsl-view's window (FrameDisplay), each stage after its #define.
+extern const ShaderSource kDisplay;
 } // namespace shaders
 
 } // namespace tsfsl::viewer

@@ -24,8 +24,18 @@ public:
 
     // Binds the buffer to the GL_SHADER_STORAGE_BUFFER index `binding`.
     void bind(std::uint32_t binding) const;
-    // The words, read back (after ShaderProgram::dispatch's barrier).
+    // Binds words [first, first + n) (first a multiple of offsetAlignmentWords()).
+    void bindRange(std::uint32_t binding, std::size_t first, std::size_t n) const;
+    // Overwrites words [first, first + words.size()).
+    void write(std::size_t first, std::span<const std::uint32_t> words) const;
+    // The words, read back (after ShaderProgram::dispatch's barrier); `n` words from `first`.
     [[nodiscard]] std::vector<std::uint32_t> read() const;
+    [[nodiscard]] std::vector<std::uint32_t> read(std::size_t first, std::size_t n) const;
+
+    // GL_SHADER_STORAGE_BUFFER_OFFSET_ALIGNMENT in words (at least 4: 16 bytes, for dvec and
+    // double arrays), and GL_MAX_SHADER_STORAGE_BLOCK_SIZE in words: what one binding may hold.
+    [[nodiscard]] static std::size_t offsetAlignmentWords();
+    [[nodiscard]] static std::size_t maxBindingWords();
     [[nodiscard]] std::size_t size() const { return size_; }
 
 private:

@@ -92,9 +92,13 @@ enum ResultValue : std::uint32_t {
         kResultValueCount
 };
 
-// BrickWalk's Walked (render/src/BrickTraversal.cpp), less Stopped (the kernel has no visitor).
+// BrickWalk's Walked (render/src/BrickTraversal.cpp), and kWalkGoingOn for BrickWalk.glsl's
+// walkStep between steps. (This kernel's visitor never stops a ray: kWalkedStopped is the ray
+// caster's.)
 inline constexpr std::uint32_t kWalkedLeftSubmesh = 0;
 inline constexpr std::uint32_t kWalkedLeftBox = 1;
+inline constexpr std::uint32_t kWalkedStopped = 2;
+inline constexpr std::uint32_t kWalkGoingOn = 3;
 // No segment with t1 > t0 (no cell or face has this id).
 inline constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 

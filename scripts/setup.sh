@@ -10,8 +10,9 @@ packages=(
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
     libvtk9-dev libcgal-dev libembree-dev libpng-dev
     # the viewer (viewer/): its OpenGL 4.3 core context (GLFW) and GL loader (libepoxy); its tests
-    # run headless under xvfb-run (xvfb, xauth) on Mesa's software renderer llvmpipe (libgl1-mesa-dri)
-    libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri
+    # run headless under xvfb-run (xvfb, xauth) on Mesa's software renderer llvmpipe
+    # (libgl1-mesa-dri); xdotool drives tsfsl-view's window with real X mouse and key events
+    libglfw3-dev libepoxy-dev xvfb xauth libgl1-mesa-dri xdotool
     # tests (python3: the layering check, tests/check_layering.py)
     libgtest-dev libxxhash-dev python3
     # OpenFOAM and TetGen: the demo mesh and the conformance tests are generated with them

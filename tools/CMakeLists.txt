@@ -36,3 +36,4 @@ target_link_libraries(tsfsl_view_inputs PUBLIC tsfsl::render tsfsl::viewer
 add_subdirectory(tsfsl-stats)
 add_subdirectory(tsfsl-convert)
 add_subdirectory(tsfsl-render)
+add_subdirectory(tsfsl-view)

@@ -156,10 +156,10 @@ void RenderCommandLine::check() const {
     const bool pfmOutput = this->pfmOutput();
     const bool legend = legendRequested();
     const std::string ext = lower(outPath.extension().string());
-    if (ext != ".png" && ext != ".pfm")
-        throw BadInput("-o " + output + ": the image format is chosen by the extension, " +
-                       ".png (8-bit) or .pfm (float); '" + outPath.extension().string() +
-                       "' is neither");
+    if ((!output.empty() || !args_.outputOptional) && ext != ".png" && ext != ".pfm")
+        throw BadInput(
+            args_.outputFlag + " " + output + ": the image format is chosen by the extension, " +
+            ".png (8-bit) or .pfm (float); '" + outPath.extension().string() + "' is neither");
     const bool color = modeText == "color";
     if (!color)
         for (const CLI::Option* o : {fieldOpt, samplingOpt, thetaOpt, mvSamplesOpt, colormapOpt,

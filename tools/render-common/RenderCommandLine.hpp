@@ -45,6 +45,10 @@ struct RenderArgs {
     // What --sampling auto means for a point-centred field: "mean-value" (tsfsl-render) or
     // "linear" (tsfsl-view, which offers cell and linear sampling only). Set before parsing.
     std::string pointSampling = "mean-value";
+    // The tool's output option, for messages, and whether it may be left out (tsfsl-view's
+    // --screenshot: without it the viewer opens a window).
+    std::string outputFlag = "-o";
+    bool outputOptional = false;
 };
 
 // The render the options ask for, for one file: what renderFrame takes, and what the report and

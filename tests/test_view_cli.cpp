@@ -1,0 +1,181 @@
+// tsfsl-view's command line end to end, beside tsfsl-render's on the same files and options:
+// its screenshots equal tsfsl-render's images (thickness to 1e-4 relative per covered pixel,
+// colour at PSNR >= 40 dB with cell and linear sampling, both projections, one brick and many),
+// its OUT.json has tsfsl-render's keys (and the GL renderer under "engine") with the same rays
+// entered and none lost, and it fails as tsfsl-render does: bad options and inputs exit 2 with a
+// clear message, an unwritable output 3 with nothing left behind, no display 2 with one line.
+// The .tsfsl files are written here with the library from generated meshes.
+// Usage: test_view_cli TSFSL_VIEW TSFSL_RENDER (under xvfb-run -a; registered by
+// tests/CMakeLists.txt)
+#include "support/HardCaseMeshes.hpp"
+#include "support/MeshGenerators.hpp"
+#include "support/ScratchDir.hpp"
+#include "support/ToolRun.hpp"
+#include "tsfsl/builder/TsfslExporter.hpp"
+#include "tsfsl/render/ImageIO.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using tsfsl::render::FloatImage;
+using tsfsl::test::quoted;
+using tsfsl::test::RunResult;
+
+std::string gView, gRender;
+
+bool contains(const std::string& s, const std::string& part) {
+    return s.find(part) != std::string::npos;
+}
+
+// A mesh with a cell field "c" and a point field "q", written as a .tsfsl in `dir`.
+fs::path writeMesh(const fs::path& dir, const std::string& name, tsfsl::PolyMesh mesh,
+                   std::int64_t maxBrickCells) {
+    tsfsl::Field c{"c", tsfsl::FieldCentring::Cell, 1, {}};
+    for (tsfsl::Label i = 0; i < mesh.nCells; ++i)
+        c.values.push_back(double((i * 37) % 23));
+    tsfsl::Field q{"q", tsfsl::FieldCentring::Point, 1, {}};
+    for (const tsfsl::Vec3& p : mesh.points)
+        q.values.push_back(p.x + 2 * p.y * p.y - p.z);
+    mesh.fields.push_back(std::move(c));
+    mesh.fields.push_back(std::move(q));
+    const fs::path path = dir / (name + ".tsfsl");
+    tsfsl::TsfslBuildOptions options;
+    options.maxBrickCells = maxBrickCells;
+    (void)tsfsl::exportTsfsl(mesh, {name, "generated", ""}, path, options);
+    return path;
+}
+
+class ViewCli : public ::testing::Test {
+protected:
+    tsfsl::test::ScratchDir dir{"tmp-view-cli"};
+    fs::path out(const std::string& name) const { return dir.path() / name; }
+};
+
+double psnr(const FloatImage& a, const FloatImage& b) {
+    double se = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        se += (double(a.pixels[i]) - b.pixels[i]) * (double(a.pixels[i]) - b.pixels[i]);
+    const double mse = se / double(a.pixels.size());
+    return mse > 0 ? 10 * std::log10(1 / mse) : INFINITY;
+}
+
+TEST_F(ViewCli, ScreenshotsEqualTsfslRenderImages) {
+    const fs::path files[] = {
+        writeMesh(dir.path(), "box", tsfsl::test::hard::hexBox(6, 5, 4, 0.2, 3), 1 << 20),
+        writeMesh(dir.path(), "comb", tsfsl::test::hard::comb(6, 0.1, 4), 30)};
+    struct Render {
+        const char* what;
+        std::string options;
+        bool colour;
+    };
+    const Render renders[] = {
+        {"thickness, orthographic", "--mode thickness --view 30 20 1", false},
+        {"thickness, perspective", "--mode thickness --projection perspective --view 100 -30 1.3",
+         false},
+        {"cell sampling", "--field c --view 60 10 1", true},
+        {"linear sampling, perspective", "--field q --projection perspective", true},
+        {"linear sampling by default (auto), opaque", "--field q --density 200 --view 0 0 1", true},
+    };
+    for (const fs::path& file : files)
+        for (const Render& r : renders) {
+            const std::string where = file.filename().string() + ", " + r.what;
+            const std::string size = " --width 96 --height 64 ";
+            const fs::path cpuImage = out("cpu.pfm"), gpuImage = out("gpu.pfm");
+            const RunResult cpu = tsfsl::test::runTool(
+                gRender, quoted(file) + " -o " + quoted(cpuImage) + size + r.options +
+                             (contains(r.options, "--field q") && !contains(r.options, "sampling")
+                                  ? " --sampling linear"
+                                  : "") +
+                             " -q");
+            const RunResult gpu =
+                tsfsl::test::runTool(gView, quoted(file) + " --screenshot " + quoted(gpuImage) +
+                                                size + r.options + " -q");
+            ASSERT_EQ(cpu.exitCode, 0) << where << ": " << cpu.err;
+            ASSERT_EQ(gpu.exitCode, 0) << where << ": " << gpu.err;
+            const FloatImage c = tsfsl::render::readPfm(cpuImage);
+            const FloatImage g = tsfsl::render::readPfm(gpuImage);
+            ASSERT_EQ(c.pixels.size(), g.pixels.size()) << where;
+            if (r.colour) {
+                EXPECT_GE(psnr(g, c), 40.0) << where;
+            } else {
+                std::size_t bad = 0, covered = 0;
+                for (std::size_t i = 0; i < c.pixels.size(); ++i) {
+                    covered += c.pixels[i] > 0;
+                    bad += !(std::fabs(g.pixels[i] - c.pixels[i]) <= 1e-4 * c.pixels[i]);
+                }
+                EXPECT_EQ(bad, 0u) << where;
+                EXPECT_GT(covered, c.pixels.size() / 8) << where;
+            }
+            const json cj = json::parse(tsfsl::test::slurp(out("cpu.json")));
+            const json gj = json::parse(tsfsl::test::slurp(out("gpu.json")));
+            for (const auto& [key, value] : cj.items())
+                EXPECT_TRUE(gj.contains(key)) << where << ": OUT.json has no '" << key << "'";
+            EXPECT_EQ(gj["rays"]["entered"], cj["rays"]["entered"]) << where;
+            EXPECT_EQ(gj["rays"]["cast"], cj["rays"]["cast"]) << where;
+            EXPECT_EQ(gj["rays"]["lost"], 0) << where;
+            EXPECT_EQ(gj["camera"], cj["camera"]) << where;
+            EXPECT_EQ(gj["options"]["sampling"], cj["options"]["sampling"]) << where;
+            EXPECT_TRUE(gj["engine"]["renderer"].is_string()) << where;
+        }
+}
+
+TEST_F(ViewCli, FailsAsTsfslRenderDoes) {
+    const fs::path box =
+        writeMesh(dir.path(), "box", tsfsl::test::hard::hexBox(4, 4, 4, 0.2, 3), 1 << 20);
+    const std::string b = quoted(box);
+    struct Case {
+        const char* what;
+        std::string args;
+        int exitCode;
+        const char* message;
+    };
+    const Case cases[] = {
+        {"mean-value sampling", "--field q --sampling mean-value", 2, "not offered on the GPU"},
+        {"an unknown option", "--no-such-option", 2, "--no-such-option"},
+        {"an image format by extension", "--screenshot " + quoted(out("x.jpg")), 2, "x.jpg"},
+        {"an unknown field", "--field nope", 2, "nope"},
+        {"--pfm without --screenshot", "--pfm " + quoted(out("x.pfm")), 2, "--pfm"},
+        {"an unwritable output", "--screenshot " + quoted(out("no/such/dir/x.png")), 3, "x.png"},
+    };
+    for (const Case& c : cases) {
+        const RunResult r = tsfsl::test::runTool(gView, b + " " + c.args);
+        EXPECT_EQ(r.exitCode, c.exitCode) << c.what << ": " << r.err;
+        EXPECT_TRUE(contains(r.err, c.message)) << c.what << ": " << r.err;
+    }
+    const RunResult missing = tsfsl::test::runTool(
+        gView, quoted(out("missing.tsfsl")) + " --screenshot " + quoted(out("m.png")));
+    EXPECT_EQ(missing.exitCode, 2) << missing.err;
+    EXPECT_TRUE(contains(missing.err, "missing.tsfsl")) << missing.err;
+    EXPECT_FALSE(fs::exists(out("m.png")));
+    // no display: one line, exit 2, nothing written
+    const RunResult noDisplay = tsfsl::test::runTool(
+        gView, b + " --screenshot " + quoted(out("nd.png")), "unset DISPLAY WAYLAND_DISPLAY; ");
+    EXPECT_EQ(noDisplay.exitCode, 2);
+    EXPECT_EQ(noDisplay.err, "tsfsl-view: no display: set DISPLAY or run under xvfb-run -a\n");
+    EXPECT_FALSE(fs::exists(out("nd.png")));
+    EXPECT_FALSE(fs::exists(out("nd.json")));
+    // rendered: exit 0, image and JSON
+    const RunResult ok = tsfsl::test::runTool(gView, b + " --screenshot " + quoted(out("ok.png")) +
+                                                         " --width 32 --height 24 -q");
+    EXPECT_EQ(ok.exitCode, 0) << ok.err;
+    EXPECT_TRUE(fs::exists(out("ok.png")) && fs::exists(out("ok.json")));
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    ::testing::InitGoogleTest(&argc, argv);
+    if (argc != 3) {
+        std::fprintf(stderr, "usage: test_view_cli TSFSL_VIEW TSFSL_RENDER\n");
+        return 2;
+    }
+    gView = argv[1], gRender = argv[2];
+    return RUN_ALL_TESTS();
+}

@@ -6,6 +6,7 @@
 // pixels differ by more than 1/255 in some channel. Values are those of the files: PNG in
 // [0, 1]; PFM as stored (tsfsl-render's are in [0, 1]). With --diff, writes |A - B| * scale,
 // clamped to [0, 1], as a PNG (the difference insets of the paper's Fig. 8 use scale 16).
+#include "tsfsl/render/ImageCompare.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 
 #include <CLI/CLI.hpp>
@@ -20,24 +21,6 @@
 #include <string>
 #include <vector>
 
-namespace {
-
-using tsfsl::render::FloatImage;
-
-FloatImage readImage(const std::filesystem::path& file) {
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    return ext == ".pfm" ? tsfsl::render::readPfm(file) : tsfsl::render::readPng(file);
-}
-
-// Channel c (0..2) of pixel i; a gray image gives its one channel for all three.
-float channel(const FloatImage& im, std::size_t i, int c) {
-    return im.pixels[i * im.channels + (im.channels == 3 ? c : 0)];
-}
-
-} // namespace
-
 int main(int argc, char** argv) {
     CLI::App app{"Compare two images of the same size (PNG or PFM): RMSE and maximum error as "
                  "JSON, and an amplified difference image."};
@@ -51,57 +34,25 @@ int main(int argc, char** argv) {
     CLI11_PARSE(app, argc, argv);
 
     try {
-        const FloatImage ia = readImage(a), ib = readImage(b);
-        if (ia.width != ib.width || ia.height != ib.height)
-            throw std::runtime_error(fmt::format("sizes differ: {} is {}x{}, {} is {}x{}", a,
-                                                 ia.width, ia.height, b, ib.width, ib.height));
-        for (const FloatImage* im : {&ia, &ib})
-            if ((im->channels != 1 && im->channels != 3) ||
-                im->pixels.size() != static_cast<std::size_t>(im->width) * im->height *
-                                         static_cast<std::size_t>(im->channels))
-                throw std::runtime_error("unsupported image layout (need 1 or 3 channels)");
-        const int channels = ia.channels == 1 && ib.channels == 1 ? 1 : 3;
-        const std::size_t n = static_cast<std::size_t>(ia.width) * ia.height;
-
-        std::array<double, 3> sq{}, abs{}, mx{};
-        std::size_t differing = 0, nonFinite = 0;
-        std::vector<float> d(n * channels);
-        for (std::size_t i = 0; i < n; ++i) {
-            bool differs = false;
-            for (int c = 0; c < channels; ++c) {
-                const double e = std::fabs(double(channel(ia, i, c)) - channel(ib, i, c));
-                if (!std::isfinite(e)) {
-                    ++nonFinite;
-                    d[i * channels + c] = 1;
-                    continue;
-                }
-                sq[c] += e * e;
-                abs[c] += e;
-                mx[c] = std::max(mx[c], e);
-                differs = differs || e > 1.0 / 255;
-                d[i * channels + c] = static_cast<float>(std::min(1.0, e * scale));
-            }
-            differing += differs;
-        }
-
+        const tsfsl::render::FloatImage ia = tsfsl::render::readImage(a),
+                                        ib = tsfsl::render::readImage(b);
+        const tsfsl::render::ImageDifference d = tsfsl::render::compareImages(ia, ib, scale);
+        const int channels = d.channels;
         const char* names[3] = {"r", "g", "b"};
         nlohmann::json rmse, meanAbs, maxAbs;
-        double sqAll = 0, absAll = 0, mxAll = 0;
         for (int c = 0; c < channels; ++c) {
             const char* key = channels == 1 ? "gray" : names[c];
-            rmse[key] = std::sqrt(sq[c] / double(n));
-            meanAbs[key] = abs[c] / double(n);
-            maxAbs[key] = mx[c];
-            sqAll += sq[c];
-            absAll += abs[c];
-            mxAll = std::max(mxAll, mx[c]);
+            rmse[key] = d.rmse[std::size_t(c)];
+            meanAbs[key] = d.meanAbs[std::size_t(c)];
+            maxAbs[key] = d.maxAbs[std::size_t(c)];
         }
-        const double rmseAll = std::sqrt(sqAll / (double(n) * channels));
-        rmse["all"] = rmseAll;
-        meanAbs["all"] = absAll / (double(n) * channels);
-        maxAbs["all"] = mxAll;
+        rmse["all"] = d.rmseAll;
+        meanAbs["all"] = d.meanAbsAll;
+        maxAbs["all"] = d.maxAbsAll;
+        const std::size_t n = d.pixels;
+        const std::vector<float>& diffPixels = d.scaledDiff;
 
-        if (!diff.empty()) tsfsl::render::writePng(diff, ia.width, ia.height, channels, d);
+        if (!diff.empty()) tsfsl::render::writePng(diff, ia.width, ia.height, channels, diffPixels);
 
         nlohmann::json out = {
             {"a", a},
@@ -112,11 +63,10 @@ int main(int argc, char** argv) {
             {"rmse", rmse},
             {"mean_abs", meanAbs},
             {"max_abs", maxAbs},
-            {"psnr_db",
-             rmseAll > 0 ? 20 * std::log10(1 / rmseAll) : std::numeric_limits<double>::infinity()},
+            {"psnr_db", d.psnrDb},
             {"pixels", n},
-            {"pixels_differing", differing}, // some channel differs by more than 1/255
-            {"non_finite", nonFinite},
+            {"pixels_differing", d.pixelsDiffering}, // some channel differs by more than 1/255
+            {"non_finite", d.nonFinite},
         };
         if (!diff.empty()) {
             out["diff"] = diff;

@@ -9,6 +9,7 @@ add_library(tsfsl_render
   src/CellSampling.cpp
   src/TransferFunction.cpp
   src/AtomicFileSet.cpp
+  src/ImageCompare.cpp
   src/ImageIO.cpp
   src/BitmapFont.cpp
   src/ColorLegend.cpp

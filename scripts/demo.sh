@@ -2,7 +2,9 @@
 # demo.sh: set up, build (Release) and run the main job on a generated sample mesh: an L-shaped
 # prism filled with general polyhedra by TetGen + OpenFOAM's polyDualMesh, exported by OpenFOAM
 # to Fluent, imported from both and reported, converted to a .vtu for ParaView, and converted to
-# the bricked TSFSL representation (.tsfsl), whose report tsfsl-stats then prints from the file.
+# the bricked TSFSL representation (.tsfsl), whose report tsfsl-stats then prints from the file,
+# rendered by the CPU reference tsfsl-render and by the GL viewer tsfsl-view, whose screenshot is
+# compared with the CPU's image (PSNR).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
@@ -26,5 +28,15 @@ sample=build/release/demo/lprism-poly
 "$bin/tsfsl-stats/tsfsl-stats" "$sample/lprism-poly.tsfsl"
 echo "demo: wrote $sample/lprism-poly.tsfsl (creation report: $sample/lprism-poly.tsfsl.json)"
 "$bin/tsfsl-render/tsfsl-render" "$sample/lprism-poly.tsfsl" -o "$sample/lprism-poly.png" \
-    --field '|C|' --sampling linear
+    --pfm "$sample/lprism-poly.pfm" --field '|C|' --sampling linear
 echo "demo: rendered $sample/lprism-poly.png (camera, options and timings: $sample/lprism-poly.json)"
+# The same picture on the GPU (tsfsl-view, OpenGL 4.3; headless: under xvfb-run without a
+# display), compared with the CPU's float image.
+gl=()
+[ -n "${DISPLAY:-}" ] || gl=(xvfb-run -a)
+"${gl[@]}" "$bin/tsfsl-view/tsfsl-view" "$sample/lprism-poly.tsfsl" \
+    --screenshot "$sample/lprism-poly-gpu.png" --pfm "$sample/lprism-poly-gpu.pfm" \
+    --field '|C|' --sampling linear --compare "$sample/lprism-poly.pfm"
+psnr=$(python3 -c 'import json, sys; print(round(json.load(open(sys.argv[1]))["compare"]["psnr_db"], 1))' \
+    "$sample/lprism-poly-gpu.json")
+echo "demo: GPU screenshot $sample/lprism-poly-gpu.png beside the CPU render $sample/lprism-poly.png: PSNR $psnr dB"

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -280,6 +281,13 @@ FloatImage readPfm(const fs::path& file) {
     flipRows(out.pixels, static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.channels),
              static_cast<std::size_t>(h.height));
     return out;
+}
+
+FloatImage readImage(const fs::path& file) {
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext == ".pfm" ? readPfm(file) : readPng(file);
 }
 
 } // namespace tsfsl::render

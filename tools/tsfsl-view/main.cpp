@@ -18,6 +18,8 @@
 #include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
+#include "tsfsl/render/ImageCompare.hpp"
+#include "tsfsl/render/ImageIO.hpp"
 #include "tsfsl/viewer/GlContext.hpp"
 #include "tsfsl/viewer/GlError.hpp"
 #include "tsfsl/viewer/GpuRayCaster.hpp"
@@ -29,6 +31,7 @@
 #include <fmt/core.h>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sys/resource.h>
 
 namespace {
@@ -65,7 +68,7 @@ int main(int argc, char** argv) {
     std::string input;
     bool quiet = false;
     int quitAfter = 0;
-    std::string windowReport;
+    std::string windowReport, compareWith;
     tools::RenderArgs args;
     args.pointSampling = "linear";
     args.outputFlag = "--screenshot";
@@ -77,6 +80,9 @@ int main(int argc, char** argv) {
     app.add_option("--quit-after", quitAfter,
                    "window: close after this many full-quality frames (for scripted runs)")
         ->check(CLI::Range(1, 1000000));
+    app.add_option("--compare", compareWith,
+                   "with --screenshot: compare the image with this one (.png or .pfm, e.g. "
+                   "tsfsl-render's of the same options) and print the PSNR (OUT.json \"compare\")");
     app.add_option("--window-report", windowReport,
                    "window: on closing, write the last frame's camera, options and counts to this "
                    "JSON file");
@@ -119,6 +125,13 @@ int main(int argc, char** argv) {
         return tools::kExitBadInput;
     }
     const double loadSeconds = tools::secondsSince(t0);
+    std::optional<render::FloatImage> reference;
+    if (!compareWith.empty()) try {
+            reference = render::readImage(compareWith);
+        } catch (const std::exception& e) {
+            fmt::print(stderr, "tsfsl-view: --compare: {}\n", e.what());
+            return tools::kExitBadInput;
+        }
     const auto [lo, hi] = format::meshBounds(file);
     const Vec3 meshLo{lo[0], lo[1], lo[2]}, meshHi{hi[0], hi[1], hi[2]};
     tools::RenderSetup setup;
@@ -180,7 +193,9 @@ int main(int argc, char** argv) {
                         {"version", context->version()},
                         {"bands", st.bands},
                         {"raster_rounds", st.rasterRounds},
-                        {"walk_passes", st.walkPasses}};
+                        {"walk_passes", st.walkPasses},
+                        {"setup_s", st.setupSeconds},
+                        {"walk_s", st.walkSeconds}};
     report["time"] = {{"load_s", loadSeconds},
                       {"prepare_s", prepareSeconds},
                       {"frame_s", frameMedian},
@@ -197,9 +212,21 @@ int main(int argc, char** argv) {
     report["memory"] = {{"peak_rss_bytes", peakRssBytes()},
                         {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)},
                         {"gpu_bytes", caster->uploadedBytes()}};
+    const render::FloatImage image = toImage(std::move(frame));
+    std::optional<render::ImageDifference> difference;
+    if (reference) try {
+            difference = render::compareImages(image, *reference);
+            report["compare"] = {{"reference", compareWith},
+                                 {"psnr_db", difference->psnrDb},
+                                 {"rmse", difference->rmseAll},
+                                 {"max_abs", difference->maxAbsAll},
+                                 {"pixels_differing", difference->pixelsDiffering}};
+        } catch (const std::exception& e) {
+            fmt::print(stderr, "tsfsl-view: --compare {}: {}\n", compareWith, e.what());
+            return tools::kExitBadInput;
+        }
     try {
-        tools::writeRenderOutputs(input, args, commandLine, setup, toImage(std::move(frame)),
-                                  report);
+        tools::writeRenderOutputs(input, args, commandLine, setup, image, report);
     } catch (const tools::RenderOutputFailure& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
         return e.exitCode;
@@ -217,6 +244,12 @@ int main(int argc, char** argv) {
                    frameMedian > 0 ? st.raysCast / frameMedian / 1e6 : 0.0, context->renderer(),
                    loadSeconds, prepareSeconds, st.raysEntered, st.raysLost, args.output,
                    fs::path(outPath).replace_extension(".json").string());
+        if (difference)
+            fmt::print(stderr,
+                       "tsfsl-view: against {}: PSNR {:.1f} dB, RMSE {:.3g}, max {:.3g}, {} "
+                       "pixels differ by more than 1/255\n",
+                       compareWith, difference->psnrDb, difference->rmseAll, difference->maxAbsAll,
+                       difference->pixelsDiffering);
     }
     return st.raysLost > 0 ? tools::kExitRaysLost : tools::kExitOk;
 }

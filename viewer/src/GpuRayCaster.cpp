@@ -329,6 +329,7 @@ GpuFrame GpuRayCaster::render(const GpuView& view, std::span<const double> rays,
             glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
             while (seeking > 0) {
                 ++frame.stats.rasterRounds;
+                const auto setupStart = std::chrono::steady_clock::now();
                 m.raster->use();
                 for (const std::uint32_t pass :
                      {rc::kRasterHighWord, rc::kRasterLowWord, rc::kRasterFace}) {
@@ -340,12 +341,18 @@ GpuFrame GpuRayCaster::render(const GpuView& view, std::span<const double> rays,
                 counters.write(0, zeros);
                 m.runCast(rc::kPassEnter, r);
                 std::vector<std::uint32_t> c = counters.read();
+                const auto walkStart = std::chrono::steady_clock::now();
+                frame.stats.setupSeconds +=
+                    std::chrono::duration<double>(walkStart - setupStart).count();
                 while (c[rc::kCounterWalking] > 0) {
                     ++frame.stats.walkPasses;
                     counters.write(rc::kCounterWalking, std::span(zeros).first(1));
                     m.runCast(rc::kPassWalk, r);
                     c = counters.read();
                 }
+                frame.stats.walkSeconds +=
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - walkStart)
+                        .count();
                 seeking = c[rc::kCounterSeeking];
             }
         }

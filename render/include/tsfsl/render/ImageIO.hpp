@@ -46,4 +46,7 @@ void writePfm(const std::filesystem::path& file, const FloatImage& image);
 // than the file's bytes can hold (before allocating).
 [[nodiscard]] FloatImage readPng(const std::filesystem::path& file);
 
+// readPfm for a .pfm file (by its extension, in any case), else readPng.
+[[nodiscard]] FloatImage readImage(const std::filesystem::path& file);
+
 } // namespace tsfsl::render

@@ -56,6 +56,10 @@ struct GpuFrameStats {
     std::uint32_t bands = 0;        // bands of rows the state buffers were split into
     std::uint64_t rasterRounds = 0; // entry searches (three raster passes each), all bricks
     std::uint64_t walkPasses = 0;   // walk dispatches, all bricks
+    // Where the time went (host wall time, each phase ending in a read of the counters, which
+    // waits for the GPU): the ray setup's raster passes and entry pass, the walk passes, the rest
+    // (band starts, box intervals, the pixels written and read back).
+    double setupSeconds = 0, walkSeconds = 0;
 };
 
 struct GpuFrame {

@@ -3,7 +3,8 @@
 // colour at PSNR >= 40 dB with cell and linear sampling, both projections, one brick and many),
 // its OUT.json has tsfsl-render's keys (and the GL renderer under "engine") with the same rays
 // entered and none lost, and it fails as tsfsl-render does: bad options and inputs exit 2 with a
-// clear message, an unwritable output 3 with nothing left behind, no display 2 with one line.
+// clear message, an unwritable output 3 with nothing left behind, no display or no OpenGL 4.3
+// core context 2 with one line.
 // The .tsfsl files are written here with the library from generated meshes.
 // Usage: test_view_cli TSFSL_VIEW TSFSL_RENDER (under xvfb-run -a; registered by
 // tests/CMakeLists.txt)
@@ -14,6 +15,7 @@
 #include "tsfsl/builder/TsfslExporter.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <gtest/gtest.h>
@@ -142,6 +144,10 @@ TEST_F(ViewCli, FailsAsTsfslRenderDoes) {
         {"an image format by extension", "--screenshot " + quoted(out("x.jpg")), 2, "x.jpg"},
         {"an unknown field", "--field nope", 2, "nope"},
         {"--pfm without --screenshot", "--pfm " + quoted(out("x.pfm")), 2, "--pfm"},
+        {"--compare without --screenshot", "--compare " + quoted(out("x.pfm")), 2, "--compare"},
+        {"an unreadable --compare image",
+         "--screenshot " + quoted(out("c.png")) + " --compare " + quoted(out("none.pfm")), 2,
+         "none.pfm"},
         {"an unwritable output", "--screenshot " + quoted(out("no/such/dir/x.png")), 3, "x.png"},
     };
     for (const Case& c : cases) {
@@ -161,6 +167,14 @@ TEST_F(ViewCli, FailsAsTsfslRenderDoes) {
     EXPECT_EQ(noDisplay.err, "tsfsl-view: no display: set DISPLAY or run under xvfb-run -a\n");
     EXPECT_FALSE(fs::exists(out("nd.png")));
     EXPECT_FALSE(fs::exists(out("nd.json")));
+    // no OpenGL 4.3 core (Mesa told to offer 3.3): one line naming what was found, exit 2
+    const RunResult old = tsfsl::test::runTool(gView, b + " --screenshot " + quoted(out("old.png")),
+                                               "MESA_GL_VERSION_OVERRIDE=3.3 ");
+    EXPECT_EQ(old.exitCode, 2);
+    EXPECT_TRUE(contains(old.err, "tsfsl-view: OpenGL 4.3 core is not available (got 3.3"))
+        << old.err;
+    EXPECT_EQ(std::count(old.err.begin(), old.err.end(), '\n'), 1) << old.err;
+    EXPECT_FALSE(fs::exists(out("old.png")));
     // rendered: exit 0, image and JSON
     const RunResult ok = tsfsl::test::runTool(gView, b + " --screenshot " + quoted(out("ok.png")) +
                                                          " --width 32 --height 24 -q");

@@ -13,16 +13,6 @@ bool finite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-Vec3 normalized(const Vec3& v) {
-    return v / norm(v);
-}
-
-// Rotation of v about the unit axis k by angle a (Rodrigues).
-Vec3 rotate(const Vec3& v, const Vec3& k, double a) {
-    const double c = std::cos(a), s = std::sin(a);
-    return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
-}
-
 } // namespace
 
 Ray Camera::primaryRay(int px, int py) const {
@@ -86,10 +76,10 @@ Camera makeCamera(const ViewSpec& spec, const Vec3& lo, const Vec3& hi) {
         const double deg = std::numbers::pi / 180;
         Vec3 toEye{0, 0, 1};
         const Vec3 right0 = normalized(cross(Vec3{0, 0, -1}, up));
-        toEye = rotate(toEye, up, spec.azimuth * deg);
-        const Vec3 right1 = rotate(right0, up, spec.azimuth * deg);
-        toEye = rotate(toEye, right1, -spec.elevation * deg);
-        up = rotate(up, right1, -spec.elevation * deg);
+        toEye = rotated(toEye, up, spec.azimuth * deg);
+        const Vec3 right1 = rotated(right0, up, spec.azimuth * deg);
+        toEye = rotated(toEye, right1, -spec.elevation * deg);
+        up = rotated(up, right1, -spec.elevation * deg);
         cam.eye = cam.target + toEye * distance;
         cam.direction = normalized(cam.target - cam.eye);
     }

@@ -282,12 +282,8 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
                 "--theta applies to adaptive sampling only (this render samples " +
                 std::string(samplingName(s)) + ")");
         if (s != Sampling::Cell && cellField) {
-            // tsfsl-convert --cell-to-point names the copy NAME_point, and the magnitude of a
-            // vector field V's copy |V_point|.
             const std::string& n = fields[fi].name;
-            const bool magnitude = n.size() > 2 && n.front() == '|' && n.back() == '|';
-            const std::string pointName =
-                magnitude ? "|" + n.substr(1, n.size() - 2) + "_point|" : n + "_point";
+            const std::string pointName = pointFieldName(n);
             const auto p = find(pointName);
             if (!p)
                 throw std::invalid_argument(
@@ -363,6 +359,11 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
     }
     if (legend) (void)layoutLegend(camera.width, camera.height, legendSpec);
     return out;
+}
+
+std::string pointFieldName(const std::string& n) {
+    const bool magnitude = n.size() > 2 && n.front() == '|' && n.back() == '|';
+    return magnitude ? "|" + n.substr(1, n.size() - 2) + "_point|" : n + "_point";
 }
 
 json cameraJson(const Camera& camera) {

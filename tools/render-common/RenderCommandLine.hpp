@@ -92,6 +92,10 @@ private:
 // ("units": {"length": "m"}), or of field `field`; "" where the file does not say.
 std::string metadataUnits(const std::string& metadata, const std::string* field = nullptr);
 
+// The point-centred copy of cell field `cellField` that tsfsl-convert --cell-to-point writes:
+// NAME_point, and for the magnitude |V| of a vector field |V_point|.
+std::string pointFieldName(const std::string& cellField);
+
 // OUT.json's "camera" and "options" objects (docs/rendering.md).
 nlohmann::json cameraJson(const render::Camera& camera);
 nlohmann::json optionsJson(const render::RenderOptions& options, int threads, int frames);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sys/resource.h>
 
 namespace tsfsl::tools {
 
@@ -17,7 +18,44 @@ namespace {
 json rect(const PixelRect& r) {
     return json::array({r.x0, r.y0, r.x1, r.y1});
 }
+double peakRssBytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) * 1024.0;
+}
 } // namespace
+
+double RenderRun::frameMedian() const {
+    std::vector<double> v = frameSeconds;
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+json reportRun(const RenderRun& run, const std::string& input, RenderSetup& setup) {
+    if (run.raysEntered == 0)
+        setup.warnings.push_back("the image is empty: no ray entered the mesh (check --view, "
+                                 "--eye, --target and the zoom)");
+    const double frame = run.frameMedian();
+    json j;
+    j["time"] = {{"load_s", run.loadSeconds},
+                 {"prepare_s", run.prepareSeconds},
+                 {"frame_s", frame},
+                 {"frames_s", run.frameSeconds}};
+    j["rays"] = {{"cast", run.raysCast},
+                 {"entered", run.raysEntered},
+                 {"lost", run.raysLost},
+                 {"steps", run.steps},
+                 {"segments", run.segments},
+                 {"mean_value_samples", run.meanValueSamples},
+                 {"per_s", frame > 0 ? double(run.raysCast) / frame : 0.0}};
+    std::error_code sizeError;
+    const std::uintmax_t fileBytes = fs::file_size(input, sizeError);
+    j["memory"] = {{"peak_rss_bytes", peakRssBytes()},
+                   {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)}};
+    return j;
+}
 
 void writeRenderOutputs(const std::string& input, const RenderArgs& args,
                         const RenderCommandLine& commandLine, RenderSetup& setup,

@@ -7,8 +7,10 @@
 #include "RenderCommandLine.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace tsfsl::tools {
 
@@ -17,6 +19,21 @@ struct RenderOutputFailure : std::runtime_error {
     RenderOutputFailure(const std::string& what, int code)
         : std::runtime_error(what), exitCode(code) {}
 };
+
+// What a tool measured of its render: OUT.json's "time", "rays" and "memory".
+struct RenderRun {
+    double loadSeconds = 0, prepareSeconds = 0;
+    std::vector<double> frameSeconds; // each frame's
+    std::uint64_t raysCast = 0, raysEntered = 0, raysLost = 0, steps = 0, segments = 0,
+                  meanValueSamples = 0;
+    [[nodiscard]] double frameMedian() const;
+};
+
+// OUT.json's "time" (load, prepare, the median frame and every frame), "rays" (the counts and
+// rays/s at the median frame) and "memory" (peak RSS, the input's size; the tool adds its own
+// keys); adds the warning of an empty image to setup.warnings when no ray entered the mesh.
+[[nodiscard]] nlohmann::json reportRun(const RenderRun& run, const std::string& input,
+                                       RenderSetup& setup);
 
 // Encodes `image` as the options ask, writes it, args.pfmPath if given, and OUT.json (the
 // output's name with .json): `report`'s keys and input, image, camera, background, field,

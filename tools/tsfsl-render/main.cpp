@@ -26,7 +26,6 @@
 #include <nlohmann/json.hpp>
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 namespace {
@@ -37,18 +36,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 using tools::BadInput;
-
-double peakRssBytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) * 1024.0;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 } // namespace
 
@@ -158,30 +145,17 @@ int main(int argc, char** argv) {
         return tools::kExitBadInput;
     }
     const RenderStats& st = result.stats;
-    const double frameMedian = median(frameSeconds);
-    if (st.raysEntered == 0)
-        warnings.push_back("the image is empty: no ray entered the mesh (check --view, --eye, "
-                           "--target and the zoom)");
+    tools::RenderRun run;
+    run.loadSeconds = loadSeconds, run.prepareSeconds = prepareSeconds;
+    run.frameSeconds = frameSeconds;
+    run.raysCast = st.raysCast, run.raysEntered = st.raysEntered, run.raysLost = st.raysLost;
+    run.steps = st.steps, run.segments = st.segments, run.meanValueSamples = st.meanValueSamples;
+    const double frameMedian = run.frameMedian();
 
     // ---- the image, OUT.json, everything written together -----------------------------------
-    json report;
+    json report = tools::reportRun(run, input, setup);
     report["options"] = tools::optionsJson(options, workers, frames);
-    report["time"] = {{"load_s", loadSeconds},
-                      {"prepare_s", prepareSeconds},
-                      {"frame_s", frameMedian},
-                      {"frames_s", frameSeconds}};
-    report["rays"] = {{"cast", st.raysCast},
-                      {"entered", st.raysEntered},
-                      {"lost", st.raysLost},
-                      {"steps", st.steps},
-                      {"segments", st.segments},
-                      {"mean_value_samples", st.meanValueSamples},
-                      {"per_s", frameMedian > 0 ? double(st.raysCast) / frameMedian : 0.0}};
-    std::error_code sizeError;
-    const std::uintmax_t fileBytes = fs::file_size(input, sizeError);
-    report["memory"] = {{"peak_rss_bytes", peakRssBytes()},
-                        {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)},
-                        {"prepared_bytes", scene->preparedBytes()}};
+    report["memory"]["prepared_bytes"] = scene->preparedBytes();
     try {
         tools::writeRenderOutputs(input, args, commandLine, setup, result.image, report);
     } catch (const tools::RenderOutputFailure& e) {

@@ -27,16 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Vec3 normalized(const Vec3& v) {
-    return v / norm(v);
-}
-
-// Rotation of v about the unit axis k by angle a (Rodrigues).
-Vec3 rotate(const Vec3& v, const Vec3& k, double a) {
-    const double c = std::cos(a), s = std::sin(a);
-    return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
-}
-
 // The camera the mouse moves: an eye orbiting a target.
 struct Orbit {
     Vec3 eye, target, up;
@@ -144,6 +134,15 @@ void drawHud(std::vector<float>& rgb, int width, int height, const std::string& 
                         p[0] = p[1] = p[2] = 1.0f;
                     }
             }
+}
+
+// The cell field whose point-centred copy (pointFieldName) is field `pointField`, if any.
+std::optional<std::size_t> cellFieldOf(const format::TsfslFile& file, std::size_t pointField) {
+    for (std::size_t i = 0; i < file.fields.size(); ++i)
+        if (file.fields[i].centring == format::Centring::Cell &&
+            pointFieldName(file.fields[i].name) == file.fields[pointField].name)
+            return i;
+    return std::nullopt;
 }
 
 // A frame's values as what the window shows: colours as they are, thickness and cell counts as
@@ -284,10 +283,10 @@ int ViewerWindow::run(int quitAfter, bool quiet, const std::string& report) {
                 glfwGetWindowSize(window, &ww, &wh);
                 const double ax = -2 * std::numbers::pi * input.dx / ww;
                 const double ay = -std::numbers::pi * input.dy / wh;
-                Vec3 toEye = rotate(orbit.eye - orbit.target, orbit.up, ax);
+                Vec3 toEye = rotated(orbit.eye - orbit.target, orbit.up, ax);
                 Vec3 up = orbit.up;
-                const Vec3 r = rotate(right, orbit.up, ax);
-                toEye = rotate(toEye, r, ay), up = rotate(up, r, ay);
+                const Vec3 r = rotated(right, orbit.up, ax);
+                toEye = rotated(toEye, r, ay), up = rotated(up, r, ay);
                 orbit.eye = orbit.target + toEye, orbit.up = up;
             } else if (shown) { // the point under the cursor stays under it
                 const double s = perspective ? norm(orbit.eye - orbit.target) * shownView.pixelWidth
@@ -326,10 +325,14 @@ int ViewerWindow::run(int quitAfter, bool quiet, const std::string& report) {
             try {
                 setup = commandLine_.setUp(file_, lo_, hi_);
                 viewer::GpuFrameOptions o = gpuOptions(setup.options);
-                // LQ: cell sampling where the field allows it (the paper's interaction mode)
-                if (!high && o.sampling == viewer::GpuSampling::Linear &&
-                    file_.fields[o.field].centring == format::Centring::Cell)
-                    o.sampling = viewer::GpuSampling::Cell;
+                // LQ: cell sampling where the field allows it (the paper's interaction mode):
+                // linear sampling of NAME_point becomes cell sampling of the cell field NAME
+                if (!high && setup.options.mode == render::RenderMode::Color &&
+                    o.sampling == viewer::GpuSampling::Linear)
+                    if (const auto cell = cellFieldOf(file_, o.field)) {
+                        o.field = *cell;
+                        o.sampling = viewer::GpuSampling::Cell;
+                    }
                 shownView = gpuView(setup.camera);
                 shown = caster_.render(shownView, gpuRays(setup.camera), o);
                 shownHigh = high;

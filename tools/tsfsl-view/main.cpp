@@ -32,25 +32,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sys/resource.h>
 
 namespace {
 
 using namespace tsfsl;
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-double peakRssBytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) * 1024.0;
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 render::FloatImage toImage(viewer::GpuFrame&& f) {
     render::FloatImage img;
@@ -182,11 +169,13 @@ int main(int argc, char** argv) {
         return tools::kExitBadInput;
     }
     const viewer::GpuFrameStats st = frame.stats;
-    const double frameMedian = median(frameSeconds);
-    if (st.raysEntered == 0)
-        setup.warnings.push_back("the image is empty: no ray entered the mesh (check --view, "
-                                 "--eye, --target and the zoom)");
-    json report;
+    tools::RenderRun run;
+    run.loadSeconds = loadSeconds, run.prepareSeconds = prepareSeconds;
+    run.frameSeconds = frameSeconds;
+    run.raysCast = st.raysCast, run.raysEntered = st.raysEntered, run.raysLost = st.raysLost;
+    run.steps = st.steps, run.segments = st.segments;
+    const double frameMedian = run.frameMedian();
+    json report = tools::reportRun(run, input, setup);
     report["options"] = tools::optionsJson(setup.options, 0, args.frames);
     report["options"]["threads"] = nullptr; // (the GPU's, not the CPU's)
     report["engine"] = {{"renderer", context->renderer()},
@@ -196,22 +185,7 @@ int main(int argc, char** argv) {
                         {"walk_passes", st.walkPasses},
                         {"setup_s", st.setupSeconds},
                         {"walk_s", st.walkSeconds}};
-    report["time"] = {{"load_s", loadSeconds},
-                      {"prepare_s", prepareSeconds},
-                      {"frame_s", frameMedian},
-                      {"frames_s", frameSeconds}};
-    report["rays"] = {{"cast", st.raysCast},
-                      {"entered", st.raysEntered},
-                      {"lost", st.raysLost},
-                      {"steps", st.steps},
-                      {"segments", st.segments},
-                      {"mean_value_samples", 0},
-                      {"per_s", frameMedian > 0 ? double(st.raysCast) / frameMedian : 0.0}};
-    std::error_code sizeError;
-    const std::uintmax_t fileBytes = fs::file_size(input, sizeError);
-    report["memory"] = {{"peak_rss_bytes", peakRssBytes()},
-                        {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)},
-                        {"gpu_bytes", caster->uploadedBytes()}};
+    report["memory"]["gpu_bytes"] = caster->uploadedBytes();
     const render::FloatImage image = toImage(std::move(frame));
     std::optional<render::ImageDifference> difference;
     if (reference) try {

@@ -57,6 +57,14 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 inline double norm(const Vec3& a) {
     return std::sqrt(dot(a, a));
 }
+inline Vec3 normalized(const Vec3& a) {
+    return a / norm(a);
+}
+// a turned about the unit axis k by angle t (radians; Rodrigues' formula).
+inline Vec3 rotated(const Vec3& a, const Vec3& k, double t) {
+    const double c = std::cos(t), s = std::sin(t);
+    return a * c + cross(k, a) * s + k * (dot(k, a) * (1 - c));
+}
 constexpr Vec3 min(const Vec3& a, const Vec3& b) {
     return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
 }

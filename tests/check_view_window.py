@@ -71,7 +71,7 @@ def interact(wid):
     for key in ("m", "b", "w"):  # cells mode, brick boxes, wireframe
         xdo("key", key)
         time.sleep(0.2)
-    time.sleep(1.5)  # a high-quality frame
+    time.sleep(5.0)  # a high-quality frame (0.3 s after the last change, then its render)
     xdo("key", "q")
 
 

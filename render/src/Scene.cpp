@@ -196,13 +196,12 @@ Scene::Scene(const format::TsfslFile& file) : file_(&file) {
         prepared[i] = std::make_unique<PreparedBrick>(file.bricks[i]);
     });
     bricks_.reserve(prepared.size());
-    constexpr double inf = std::numeric_limits<double>::infinity();
     const auto [lo, hi] = format::meshBounds(file);
     lo_ = {lo[0], lo[1], lo[2]}, hi_ = {hi[0], hi[1], hi[2]};
-    boxTop_ = {-inf, -inf, -inf};
+    const auto top = format::treeBoxTop(file);
+    boxTop_ = {top[0], top[1], top[2]};
     for (auto& p : prepared) {
         const PreparedBrick& b = *p;
-        boxTop_ = max(boxTop_, b.hi);
         preparedBytes_ += b.positions.size() * sizeof(double) +
                           b.boundary->faces.size() * (sizeof(std::uint32_t) + 6 * sizeof(float) +
                                                       64); // ~64 B per BVH primitive

@@ -9,6 +9,7 @@
 #include "GlCheck.hpp"
 #include "tsfsl/formats/BrickScale.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
+#include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslTraversal.hpp"
 #include "tsfsl/viewer/RayCastLayout.hpp"
 #include "tsfsl/viewer/Shaders.hpp"
@@ -112,7 +113,8 @@ GpuRayCaster::GpuRayCaster(const format::TsfslFile& file) : impl_(std::make_uniq
     m.file = &file;
     const std::size_t align = StorageBuffer::offsetAlignmentWords();
     std::vector<std::uint32_t> words, positions, boundary, fields;
-    m.boxTop = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    m.boxTop = format::treeBoxTop(file);
+    const std::size_t maxBinding = StorageBuffer::maxBindingWords();
     for (const format::Brick& b : file.bricks) {
         BrickUpload u;
         padTo(words, align), padTo(positions, align), padTo(boundary, align);
@@ -135,8 +137,15 @@ GpuRayCaster::GpuRayCaster(const format::TsfslFile& file) : impl_(std::make_uniq
         u.nBoundary = static_cast<std::uint32_t>(b.boundaryFaces.size());
         u.bits16 = b.indexBits == 16;
         u.scale = format::brickLengthScale(b);
-        for (int a = 0; a < 3; ++a)
-            m.boxTop[std::size_t(a)] = std::max(m.boxTop[std::size_t(a)], b.hi[std::size_t(a)]);
+        // (each brick's arrays are bound as ranges: each must fit one binding)
+        for (const Range& r : {u.words, u.positions, u.boundary})
+            if (r.count > maxBinding)
+                throw GlError("brick " + std::to_string(m.bricks.size()) + " needs " +
+                              std::to_string(r.count * 4 >> 20) +
+                              " MiB in one shader storage binding, and this GL allows " +
+                              std::to_string(maxBinding * 4 >> 20) +
+                              " MiB (GL_MAX_SHADER_STORAGE_BLOCK_SIZE): build smaller bricks "
+                              "(tsfsl-convert --max-brick-cells)");
         m.bricks.push_back(std::move(u));
     }
     m.words.emplace(words);

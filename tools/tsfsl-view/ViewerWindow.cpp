@@ -36,8 +36,10 @@ struct Orbit {
 // What the callbacks collect between frames.
 struct Input {
     bool orbiting = false, panning = false;
-    double x = 0, y = 0;               // the cursor when the drag last moved
-    double dx = 0, dy = 0, scroll = 0; // drag and scroll since the last frame
+    double x = 0, y = 0; // the cursor when the drag last moved
+    // Orbit and pan drags and scroll since the last frame, each kept apart as it comes (a slow
+    // frame may see a whole drag, press to release, in one poll).
+    double orbitX = 0, orbitY = 0, panX = 0, panY = 0, scroll = 0;
     std::vector<int> keys;
     bool changed = true;
 };
@@ -50,14 +52,14 @@ void onMouseButton(GLFWwindow* w, int button, int action, int mods) {
         (button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_SHIFT)))
         in->panning = down;
     if (!down) in->orbiting = in->panning = false;
-    glfwGetCursorPos(w, &in->x, &in->y);
+    // (the cursor stays as the motion events left it: asking GLFW for it here would give where
+    // it is now, not where it was at this event, when a slow frame leaves events queued)
 }
 void onCursor(GLFWwindow* w, double x, double y) {
     auto* in = static_cast<Input*>(glfwGetWindowUserPointer(w));
-    if (in->orbiting || in->panning) {
-        in->dx += x - in->x, in->dy += y - in->y;
-        in->changed = true;
-    }
+    if (in->orbiting) in->orbitX += x - in->x, in->orbitY += y - in->y;
+    if (in->panning) in->panX += x - in->x, in->panY += y - in->y;
+    if (in->orbiting || in->panning) in->changed = true;
     in->x = x, in->y = y;
 }
 void onScroll(GLFWwindow* w, double, double y) {
@@ -276,28 +278,30 @@ int ViewerWindow::run(int quitAfter, bool quiet, const std::string& report) {
             }
         }
         input.keys.clear();
-        if (input.dx != 0 || input.dy != 0) {
+        if (input.orbitX != 0 || input.orbitY != 0) { // a full turn per window width
+            int ww = 1, wh = 1;
+            glfwGetWindowSize(window, &ww, &wh);
+            const double ax = -2 * std::numbers::pi * input.orbitX / ww;
+            const double ay = -std::numbers::pi * input.orbitY / wh;
             const Vec3 right = normalized(cross(orbit.target - orbit.eye, orbit.up));
-            if (input.orbiting) { // a full turn per window width
-                int ww = 1, wh = 1;
-                glfwGetWindowSize(window, &ww, &wh);
-                const double ax = -2 * std::numbers::pi * input.dx / ww;
-                const double ay = -std::numbers::pi * input.dy / wh;
-                Vec3 toEye = rotated(orbit.eye - orbit.target, orbit.up, ax);
-                Vec3 up = orbit.up;
-                const Vec3 r = rotated(right, orbit.up, ax);
-                toEye = rotated(toEye, r, ay), up = rotated(up, r, ay);
-                orbit.eye = orbit.target + toEye, orbit.up = up;
-            } else if (shown) { // the point under the cursor stays under it
-                const double s = perspective ? norm(orbit.eye - orbit.target) * shownView.pixelWidth
-                                             : shownView.pixelWidth;
-                int fw = 1, fh = 1;
-                glfwGetWindowSize(window, &fw, &fh);
-                const double k = double(shownView.width) / fw;
-                const Vec3 move = right * (-input.dx * k * s) + orbit.up * (input.dy * k * s);
-                orbit.eye = orbit.eye + move, orbit.target = orbit.target + move;
-            }
-            input.dx = input.dy = 0;
+            Vec3 toEye = rotated(orbit.eye - orbit.target, orbit.up, ax);
+            const Vec3 r = rotated(right, orbit.up, ax);
+            toEye = rotated(toEye, r, ay);
+            orbit.up = rotated(orbit.up, r, ay);
+            orbit.eye = orbit.target + toEye;
+            input.orbitX = input.orbitY = 0;
+        }
+        if ((input.panX != 0 || input.panY != 0) && shown) {
+            // the point under the cursor (at the target's depth) stays under it
+            const double s = perspective ? norm(orbit.eye - orbit.target) * shownView.pixelWidth
+                                         : shownView.pixelWidth;
+            int ww = 1, wh = 1;
+            glfwGetWindowSize(window, &ww, &wh);
+            const double k = double(shownView.width) / ww;
+            const Vec3 right = normalized(cross(orbit.target - orbit.eye, orbit.up));
+            const Vec3 move = right * (-input.panX * k * s) + orbit.up * (input.panY * k * s);
+            orbit.eye = orbit.eye + move, orbit.target = orbit.target + move;
+            input.panX = input.panY = 0;
         }
         if (input.scroll != 0) {
             const double f = std::pow(1.15, input.scroll);

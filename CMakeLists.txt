@@ -61,6 +61,7 @@ set(tsfsl_layers
   "math:libmesh/math:-"
   "mesh:libmesh/mesh:math"
   "builder:libmesh/builder:mesh,math,formats"
+  "tetra:libmesh/tetra:builder,mesh,math,formats"
   "converters:converters:mesh,math,formats"
   "render:render:formats,math"
   "viewer:viewer:formats,math")

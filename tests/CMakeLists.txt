@@ -326,3 +326,6 @@ add_test(NAME viewer.view-cli
                  $<TARGET_FILE:tsfsl-render>)
 set_tests_properties(viewer.view-cli PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb
                      ENVIRONMENT "${tsfsl_gl_draw_env}")
+
+# tetra: the centroid tetrahedralisation proved by exact predicates on the hard-case meshes
+tsfsl_add_test(test_centroid_tets test_centroid_tets.cpp LIBS tsfsl::tetra tsfsl_test_support)

@@ -1,0 +1,43 @@
+// Proof that a tetrahedralisation is right, with exact predicates (CGAL's
+// Exact_predicates_inexact_constructions_kernel): every tet positively oriented, every triangle
+// inside the mesh shared by exactly two tets, the triangles on the boundary exactly the boundary
+// faces' triangles (as FaceTriangulation splits them), and the tets' volumes summing to the
+// volume the triangulated boundary encloses.
+#pragma once
+
+#include "tsfsl/builder/FaceTriangulation.hpp"
+#include "tsfsl/mesh/PolyMesh.hpp"
+#include "tsfsl/tetra/TetMesh.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace tsfsl {
+
+struct TetMeshCheck {
+    std::int64_t negativeTets = 0, flatTets = 0; // exact orientation < 0, == 0
+    // Triangles in more than two tets, in two tets on the same side (overlap), or in one tet but
+    // not on the boundary: the result does not conform.
+    std::int64_t nonConformingTriangles = 0;
+    // Boundary-face triangles in no tet, and single-tet triangles that are no boundary triangle.
+    std::int64_t missingBoundaryTriangles = 0, extraBoundaryTriangles = 0;
+    double tetVolume = 0;        // the sum of the tets' volumes
+    double enclosedVolume = 0;   // the volume the triangulated boundary encloses
+    std::vector<Label> badCells; // cells with a negative or flat tet, ascending, each once
+
+    [[nodiscard]] double volumeError() const; // |tetVolume - enclosedVolume| / enclosedVolume
+    [[nodiscard]] bool exact(double volumeTolerance = 1e-12) const;
+};
+
+// `tets` made from `mesh`, its boundary split as `triangulation` splits it, the fan faces'
+// centroids at the points TetMesh holds for them (fanCentroid(face): the point id, or -1 for a
+// face without one).
+[[nodiscard]] TetMeshCheck checkTetMesh(const PolyMesh& mesh,
+                                        const FaceTriangulation& triangulation, const TetMesh& tets,
+                                        std::span<const Label> fanCentroid);
+
+// The point id of each face's fan centroid in a centroid tetrahedralisation (-1: no fan).
+[[nodiscard]] std::vector<Label> fanCentroidIds(const PolyMesh& mesh,
+                                                const FaceTriangulation& triangulation);
+
+} // namespace tsfsl

@@ -4,12 +4,14 @@
 // L-shaped cells, a 1e6 offset. Every mesh: the tets conform (each inside triangle in two tets,
 // one on each side; the boundary exactly the boundary faces' triangles) and their volumes sum to
 // the enclosed volume to 1e-12; where every cell is star-shaped from its centre, every tet is
-// positive. And the check catches what a broken tetrahedralisation gets wrong.
+// positive, and once TetGen has re-tetrahedralised the cells that are not (retetrahedralizeCells)
+// every mesh is exact. And the check catches what a broken tetrahedralisation gets wrong.
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/FaceTriangulation.hpp"
 #include "tsfsl/tetra/CentroidTetrahedralization.hpp"
 #include "tsfsl/tetra/TetMeshCheck.hpp"
+#include "tsfsl/tetra/TetgenCells.hpp"
 
 #include <gtest/gtest.h>
 #include <iostream>
@@ -82,6 +84,27 @@ TEST(CentroidTets, ConformAndKeepTheVolumeOnEveryHardCase) {
                   << check.badCells.size() << " cells; volume error " << check.volumeError()
                   << "\n";
     }
+}
+
+// The cells the centroid scheme cannot take (a negative or flat tet), handed to TetGen: then every
+// hard case is exact.
+TEST(CentroidTets, TetgenMakesEveryHardCaseExact) {
+    std::size_t retetrahedralized = 0;
+    for (const Case& c : cases()) {
+        const FaceTriangulation tri = triangulateFaces(c.mesh);
+        TetMesh tets = centroidTetrahedralization(c.mesh, tri);
+        const std::vector<Label> fans = fanCentroidIds(c.mesh, tri);
+        const std::vector<Label> bad = checkTetMesh(c.mesh, tri, tets, fans).badCells;
+        retetrahedralizeCells(c.mesh, tri, fans, bad, tets);
+        const TetMeshCheck check = checkTetMesh(c.mesh, tri, tets, fans);
+        EXPECT_TRUE(check.exact()) << c.name << ": " << check.negativeTets << " negative, "
+                                   << check.flatTets << " flat, " << check.nonConformingTriangles
+                                   << " non-conforming, volume error " << check.volumeError();
+        retetrahedralized += bad.size();
+        std::cout << c.name << ": " << bad.size() << " cells by TetGen, " << tets.size()
+                  << " tets, " << tets.points.size() << " points\n";
+    }
+    EXPECT_GT(retetrahedralized, 0u); // (polygon-faces and l-cells have such cells)
 }
 
 TEST(CentroidTets, TheCheckCatchesBrokenTetrahedralisations) {

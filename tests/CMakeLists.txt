@@ -183,6 +183,17 @@ if(TSFSL_OPENFOAM_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/solver-roundtrip)
   set_tests_properties(tools.openfoam-solver-roundtrip PROPERTIES TIMEOUT 300)
 
+  # tetra on OpenFOAM's meshes: the centroid scheme with TetGen's cells, proved exact
+  add_executable(test_tetra_openfoam test_tetra_openfoam.cpp)
+  target_link_libraries(test_tetra_openfoam PRIVATE tsfsl::tetra tsfsl::converters GTest::gtest
+                                                    tsfsl_warnings)
+  add_test(NAME tetra.openfoam
+           COMMAND test_tetra_openfoam ${case_root}/hex-ascii ${case_root}/tet-ascii
+                   ${case_root}/poly-ascii ${case_root}/polybox ${case_root}/refined
+                   ${case_root}/skewed ${case_root}/thin ${case_root}/twoblocks)
+  set_tests_properties(tetra.openfoam PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED
+    "foam_hex-ascii;foam_tet-ascii;foam_poly-ascii;foam_polybox;foam_refined;foam_skewed;foam_thin;foam_twoblocks")
+
   # tsfsl-view's window driven by real X mouse and key events (xdotool) under xvfb-run, on the
   # generated polyhedral case: orbit, zoom, pan, the mode and overlay keys, quit
   find_program(XVFB_RUN xvfb-run REQUIRED)

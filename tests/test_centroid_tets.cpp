@@ -95,7 +95,7 @@ TEST(CentroidTets, TetgenMakesEveryHardCaseExact) {
         TetMesh tets = centroidTetrahedralization(c.mesh, tri);
         const std::vector<Label> fans = fanCentroidIds(c.mesh, tri);
         const std::vector<Label> bad = checkTetMesh(c.mesh, tri, tets, fans).badCells;
-        retetrahedralizeCells(c.mesh, tri, fans, bad, tets);
+        EXPECT_TRUE(retetrahedralizeCells(c.mesh, tri, fans, bad, tets).empty()) << c.name;
         const TetMeshCheck check = checkTetMesh(c.mesh, tri, tets, fans);
         EXPECT_TRUE(check.exact()) << c.name << ": " << check.negativeTets << " negative, "
                                    << check.flatTets << " flat, " << check.nonConformingTriangles

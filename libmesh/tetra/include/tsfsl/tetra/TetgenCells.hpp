@@ -12,10 +12,12 @@
 
 #include <span>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace tsfsl {
 
-// A cell TetGen could not tetrahedralise (its boundary self-intersects, say).
+// TetGen gave back what it must not (a changed boundary, a bad point id): a bug, named by cell.
 struct TetrahedralizationError : std::runtime_error {
     Label cell;
     TetrahedralizationError(Label c, const std::string& what) : std::runtime_error(what), cell(c) {}
@@ -23,9 +25,13 @@ struct TetrahedralizationError : std::runtime_error {
 
 // Replaces the tets of `cells` (ascending) in `tets` with TetGen's tetrahedralisation of each
 // cell's boundary; fanCentroid as fanCentroidIds gives it (the fan faces' centroid point ids in
-// `tets`). New interior points are appended to tets.points. Throws TetrahedralizationError.
-void retetrahedralizeCells(const PolyMesh& mesh, const FaceTriangulation& triangulation,
-                           std::span<const Label> fanCentroid, std::span<const Label> cells,
-                           TetMesh& tets);
+// `tets`). New interior points are appended to tets.points. Returns the cells TetGen could not
+// take (its boundary triangles intersect each other, as in cells checkMesh fails for "face
+// pyramids"): their tets stay as they were. TetGen runs in a child process for each cell
+// (TetgenCells.cpp says why).
+[[nodiscard]] std::vector<Label> retetrahedralizeCells(const PolyMesh& mesh,
+                                                       const FaceTriangulation& triangulation,
+                                                       std::span<const Label> fanCentroid,
+                                                       std::span<const Label> cells, TetMesh& tets);
 
 } // namespace tsfsl

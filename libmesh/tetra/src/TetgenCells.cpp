@@ -3,7 +3,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <optional>
 #include <string>
 #include <sys/wait.h>
@@ -81,7 +80,7 @@ std::optional<TetgenResult> tetrahedralizeIsolated(tetgenio& in) {
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() < 3 * sizeof(int))
         return std::nullopt;
     int head[3];
-    std::memcpy(head, bytes.data(), sizeof head);
+    std::copy_n(bytes.data(), sizeof head, reinterpret_cast<char*>(head));
     TetgenResult r;
     r.nPoints = head[0];
     const std::size_t newPoints = std::size_t(std::max(0, head[0] - in.numberofpoints));
@@ -91,9 +90,11 @@ std::optional<TetgenResult> tetrahedralizeIsolated(tetgenio& in) {
         return std::nullopt;
     r.points.resize(3 * newPoints);
     r.tets.resize(4 * nTets);
-    std::memcpy(r.points.data(), bytes.data() + sizeof head, r.points.size() * sizeof(double));
-    std::memcpy(r.tets.data(), bytes.data() + sizeof head + r.points.size() * sizeof(double),
-                r.tets.size() * sizeof(int));
+    // (std::copy_n: memcpy may not be given the null data() of an empty vector)
+    const char* at = bytes.data() + sizeof head;
+    std::copy_n(at, r.points.size() * sizeof(double), reinterpret_cast<char*>(r.points.data()));
+    at += r.points.size() * sizeof(double);
+    std::copy_n(at, r.tets.size() * sizeof(int), reinterpret_cast<char*>(r.tets.data()));
     return r;
 }
 

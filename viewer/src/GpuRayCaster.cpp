@@ -49,7 +49,7 @@ struct Range {
 struct BrickUpload {
     Range words, positions, boundary;
     std::vector<Range> fields; // per field
-    std::uint32_t nWords = 0, nCells = 0, faceCount = 0, nBoundary = 0;
+    std::uint32_t nCells = 0, faceCount = 0;
     bool bits16 = true;
     double scale = 1;
 };
@@ -103,6 +103,14 @@ struct GpuRayCaster::Impl {
     std::optional<ShaderProgram> cast, raster;
     GLuint vao = 0, fbo = 0;
     std::size_t stateWords = 0; // one RayState, in words (std430 stride)
+    // The per-frame buffers, kept while the frame size stays (every pass that reads them writes
+    // them first in the frame: a window's frames reuse them instead of uploading new ones).
+    struct FrameBuffers {
+        std::size_t bandPixels = 0, nPixels = 0;
+        int channels = 0;
+        std::optional<StorageBuffer> states, select, rays, counters, pixels, pixelStats;
+    } frameBuffers;
+    FrameBuffers& buffersFor(std::size_t bandPixels, std::size_t nPixels, int channels);
 
     void setBrick(const ShaderProgram& program, std::size_t i) const;
     void runCast(std::uint32_t pass, const Rect& r) const;
@@ -131,10 +139,8 @@ GpuRayCaster::GpuRayCaster(const format::TsfslFile& file) : impl_(std::make_uniq
             u.fields.push_back({fields.size(), f.size()});
             appendWords(fields, std::span<const float>(f));
         }
-        u.nWords = static_cast<std::uint32_t>(b.words.size());
         u.nCells = b.nCells;
         u.faceCount = static_cast<std::uint32_t>(format::BrickWalker(b).faceCount());
-        u.nBoundary = static_cast<std::uint32_t>(b.boundaryFaces.size());
         u.bits16 = b.indexBits == 16;
         u.scale = format::brickLengthScale(b);
         // (each brick's arrays are bound as ranges: each must fit one binding)
@@ -186,7 +192,7 @@ void GpuRayCaster::Impl::setBrick(const ShaderProgram& p, std::size_t i) const {
     const BrickUpload& u = bricks[i];
     const format::Brick& b = file->bricks[i];
     const GLuint id = p.id();
-    glProgramUniform1ui(id, p.uniform("uWordCount"), u.nWords);
+    glProgramUniform1ui(id, p.uniform("uWordCount"), GLuint(u.words.count));
     glProgramUniform1ui(id, p.uniform("uCellCount"), u.nCells);
     glProgramUniform1ui(id, p.uniform("uFaceCount"), u.faceCount);
     glProgramUniform1i(id, p.uniform("uBits16"), u.bits16 ? 1 : 0);
@@ -196,6 +202,22 @@ void GpuRayCaster::Impl::setBrick(const ShaderProgram& p, std::size_t i) const {
     glProgramUniform3d(id, p.uniform("uBoxTop"), boxTop[0], boxTop[1], boxTop[2]);
     glProgramUniform1d(id, p.uniform("uBrickScale"), u.scale);
     glProgramUniform1d(id, p.uniform("uSphereSlack"), format::kSphereSlackPerScale * u.scale);
+}
+
+GpuRayCaster::Impl::FrameBuffers&
+GpuRayCaster::Impl::buffersFor(std::size_t bandPixels, std::size_t nPixels, int channels) {
+    FrameBuffers& b = frameBuffers;
+    if (b.bandPixels != bandPixels || b.nPixels != nPixels || b.channels != channels) {
+        b = FrameBuffers{};
+        b.bandPixels = bandPixels, b.nPixels = nPixels, b.channels = channels;
+        b.states.emplace(bandPixels * stateWords);
+        b.select.emplace(3 * bandPixels);
+        b.rays.emplace(12 * bandPixels);
+        b.counters.emplace(std::size_t(rc::kCounterCount));
+        b.pixels.emplace(nPixels * std::size_t(channels));
+        b.pixelStats.emplace(nPixels * rc::kPixelStatCount);
+    }
+    return b;
 }
 
 void GpuRayCaster::Impl::runCast(std::uint32_t pass, const Rect& r) const {
@@ -240,9 +262,10 @@ GpuFrame GpuRayCaster::render(const GpuView& view, std::span<const double> rays,
     const int bandRows =
         int(std::clamp<std::size_t>(limit / (m.stateWords * std::size_t(W)), 1, std::size_t(H)));
     const std::size_t bandPixels = std::size_t(bandRows) * std::size_t(W);
-    StorageBuffer states(bandPixels * m.stateWords), select(3 * bandPixels),
-        rayBuffer(12 * bandPixels), counters(std::size_t(rc::kCounterCount)),
-        pixels(nPixels * std::size_t(frame.channels)), pixelStats(nPixels * rc::kPixelStatCount);
+    Impl::FrameBuffers& fb = m.buffersFor(bandPixels, nPixels, frame.channels);
+    const StorageBuffer &states = *fb.states, &select = *fb.select, &rayBuffer = *fb.rays,
+                        &counters = *fb.counters, &pixels = *fb.pixels,
+                        &pixelStats = *fb.pixelStats;
     std::vector<std::uint32_t> table;
     for (const auto& e : o.transferTable)
         appendWords(table, std::span<const float>(e));
@@ -323,7 +346,7 @@ GpuFrame GpuRayCaster::render(const GpuView& view, std::span<const double> rays,
             const BrickUpload& u = m.bricks[i];
             Rect r = rects[i];
             r.y0 = std::max(r.y0, band.y0), r.y1 = std::min(r.y1, band.y1);
-            if (r.empty() || u.nBoundary == 0) continue;
+            if (r.empty() || u.boundary.count == 0) continue;
             m.setBrick(*m.cast, i);
             m.setBrick(*m.raster, i);
             m.words->bindRange(kWordsBinding, u.words.first, u.words.count);
@@ -343,7 +366,7 @@ GpuFrame GpuRayCaster::render(const GpuView& view, std::span<const double> rays,
                 for (const std::uint32_t pass :
                      {rc::kRasterHighWord, rc::kRasterLowWord, rc::kRasterFace}) {
                     glProgramUniform1ui(m.raster->id(), m.raster->uniform("uRasterPass"), pass);
-                    glDrawArrays(GL_TRIANGLES, 0, GLsizei(6 * u.nBoundary));
+                    glDrawArrays(GL_TRIANGLES, 0, GLsizei(6 * u.boundary.count));
                     glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
                 }
                 checkGl("the ray setup's raster passes");

@@ -275,16 +275,38 @@ if(TSFSL_OPENFOAM_TESTS)
                        PROPERTIES FIXTURES_REQUIRED import_elbow TIMEOUT 300)
 endif()
 
-# viewer: the GLSL face-record decoder against FaceRecord.hpp on the GPU (Mesa's llvmpipe under
-# xvfb-run here). Its own main creates the GL context: without one it fails (exit code 2), never
-# skips. One ctest for the binary (listing its tests would need a context at build time).
+# The GL tests: each binary is one ctest under xvfb-run -a (Mesa's llvmpipe here). Its own main
+# creates the GL context: without one it fails (exit code 2), never skips; listing its tests
+# would need a context at build time. RESOURCE_LOCK xvfb: xvfb-run -a picks a free display number
+# racily between parallel runs.
+# tsfsl_add_gl_test(CTEST_NAME SOURCE [LIBS ...] [ARGS ...] [TIMEOUT s] [DRAWS] [RENDER_INTERNALS])
+#   DRAWS: it draws (raster passes), so leak detection is off (tsfsl_gl_draw_env, above);
+#   RENDER_INTERNALS: it compares with render's private headers (render/src), compiled with
+#   -ffp-contract=off as render itself, so that its C++ side is the very arithmetic render runs.
 find_program(XVFB_RUN xvfb-run REQUIRED)
-add_executable(test_glsl_face_record test_glsl_face_record.cpp)
-target_link_libraries(test_glsl_face_record PRIVATE tsfsl::viewer GTest::gtest tsfsl_warnings)
-target_include_directories(test_glsl_face_record PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
-add_test(NAME viewer.glsl-face-record COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_face_record>)
-# (RESOURCE_LOCK: xvfb-run -a picks a free display number racily between parallel runs)
-set_tests_properties(viewer.glsl-face-record PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+function(tsfsl_add_gl_test ctest source)
+  cmake_parse_arguments(T "DRAWS;RENDER_INTERNALS" "TIMEOUT" "LIBS;ARGS" ${ARGN})
+  get_filename_component(target ${source} NAME_WE)
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest tsfsl_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${PROJECT_SOURCE_DIR}/tools/common)
+  if(T_RENDER_INTERNALS)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
+  endif()
+  add_test(NAME ${ctest} COMMAND ${XVFB_RUN} -a $<TARGET_FILE:${target}> ${T_ARGS})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${ctest} PROPERTIES TIMEOUT ${T_TIMEOUT} RESOURCE_LOCK xvfb)
+  if(T_DRAWS)
+    set_tests_properties(${ctest} PROPERTIES ENVIRONMENT "${tsfsl_gl_draw_env}")
+  endif()
+endfunction()
+
+# viewer: the GLSL face-record decoder against FaceRecord.hpp on the GPU
+tsfsl_add_gl_test(viewer.glsl-face-record test_glsl_face_record.cpp LIBS tsfsl::viewer)
 # no display: the one line and exit code 2 (tools/common/ExitCodes.hpp, kExitBadInput), no crash
 add_test(NAME viewer.no-display
          COMMAND sh -c "env -u DISPLAY -u WAYLAND_DISPLAY \"$0\"; echo \"exit code $?\""
@@ -292,51 +314,23 @@ add_test(NAME viewer.no-display
 set_tests_properties(viewer.no-display PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION
   "^test_glsl_face_record: no display: set DISPLAY or run under xvfb-run -a\nexit code 2\n$")
 
-# viewer: the GLSL ray-face intersection against render's RayFaceIntersection.hpp (a private
-# header, hence render/src) on the same rays, words and positions, bit for bit. -ffp-contract=off
-# as render itself: the C++ side here must be the very arithmetic render runs.
-add_executable(test_glsl_ray_face test_glsl_ray_face.cpp)
-target_link_libraries(test_glsl_ray_face PRIVATE tsfsl::viewer tsfsl::render tsfsl::builder
-                      tsfsl_test_support GTest::gtest tsfsl_warnings)
-target_include_directories(test_glsl_ray_face PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
-                           ${PROJECT_SOURCE_DIR}/render/src)
-target_compile_options(test_glsl_ray_face PRIVATE -ffp-contract=off)
-add_test(NAME viewer.glsl-ray-face COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_ray_face>)
-set_tests_properties(viewer.glsl-ray-face PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
-
+# viewer: the GLSL ray-face intersection against render's RayFaceIntersection.hpp on the same
+# rays, words and positions, bit for bit
+tsfsl_add_gl_test(viewer.glsl-ray-face test_glsl_ray_face.cpp RENDER_INTERNALS
+                  LIBS tsfsl::viewer tsfsl::render tsfsl::builder tsfsl_test_support)
 # viewer: the GLSL walk through one brick's submesh against render's BrickTraversal.cpp (through
-# traceRay; the ray setup's firstEntry is a private header, hence render/src) on the same rays
-# from the same entry faces. -ffp-contract=off as render itself.
-add_executable(test_glsl_brick_walk test_glsl_brick_walk.cpp)
-target_link_libraries(test_glsl_brick_walk PRIVATE tsfsl::viewer tsfsl::render tsfsl::builder
-                      tsfsl_test_support GTest::gtest tsfsl_warnings)
-target_include_directories(test_glsl_brick_walk PRIVATE ${PROJECT_SOURCE_DIR}/tools/common
-                           ${PROJECT_SOURCE_DIR}/render/src)
-target_compile_options(test_glsl_brick_walk PRIVATE -ffp-contract=off)
-add_test(NAME viewer.glsl-brick-walk COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_glsl_brick_walk>)
-set_tests_properties(viewer.glsl-brick-walk PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
-
+# traceRay; the ray setup's firstEntry) on the same rays from the same entry faces
+tsfsl_add_gl_test(viewer.glsl-brick-walk test_glsl_brick_walk.cpp RENDER_INTERNALS
+                  LIBS tsfsl::viewer tsfsl::render tsfsl::builder tsfsl_test_support)
 # viewer: the GPU ray caster's frames against tsfsl-render's (renderFrame) on the same rays:
-# thickness to 1e-4, colour at PSNR >= 40 dB, on the hard-case meshes, one brick and many.
-add_executable(test_gpu_ray_caster test_gpu_ray_caster.cpp)
-target_link_libraries(test_gpu_ray_caster PRIVATE tsfsl_view_inputs tsfsl::builder
-                      tsfsl_test_support GTest::gtest tsfsl_warnings)
-target_include_directories(test_gpu_ray_caster PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)
-add_test(NAME viewer.gpu-ray-caster COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_gpu_ray_caster>)
-set_tests_properties(viewer.gpu-ray-caster PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb
-                     ENVIRONMENT "${tsfsl_gl_draw_env}")
-
+# thickness to 1e-4, colour at PSNR >= 40 dB, on the hard-case meshes, one brick and many
+tsfsl_add_gl_test(viewer.gpu-ray-caster test_gpu_ray_caster.cpp DRAWS TIMEOUT 600
+                  LIBS tsfsl_view_inputs tsfsl::builder tsfsl_test_support)
 # tsfsl-view's command line beside tsfsl-render's: screenshots equal to its images, OUT.json's
-# keys, exit codes and messages (inputs written by the test).
-add_executable(test_view_cli test_view_cli.cpp)
-target_link_libraries(test_view_cli PRIVATE tsfsl::render tsfsl::builder tsfsl_test_support
-                      GTest::gtest nlohmann_json::nlohmann_json tsfsl_warnings)
-target_include_directories(test_view_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_test(NAME viewer.view-cli
-         COMMAND ${XVFB_RUN} -a $<TARGET_FILE:test_view_cli> $<TARGET_FILE:tsfsl-view>
-                 $<TARGET_FILE:tsfsl-render>)
-set_tests_properties(viewer.view-cli PROPERTIES TIMEOUT 600 RESOURCE_LOCK xvfb
-                     ENVIRONMENT "${tsfsl_gl_draw_env}")
+# keys, exit codes and messages (inputs written by the test)
+tsfsl_add_gl_test(viewer.view-cli test_view_cli.cpp DRAWS TIMEOUT 600
+                  LIBS tsfsl::render tsfsl::builder tsfsl_test_support nlohmann_json::nlohmann_json
+                  ARGS $<TARGET_FILE:tsfsl-view> $<TARGET_FILE:tsfsl-render>)
 
 # tetra: the centroid tetrahedralisation proved by exact predicates on the hard-case meshes
 tsfsl_add_test(test_centroid_tets test_centroid_tets.cpp LIBS tsfsl::tetra tsfsl_test_support)

@@ -21,3 +21,12 @@ vtk_module_autoinit(TARGETS vtk-volume-render MODULES ${render_peer_modules})
 add_executable(image-diff image-diff.cpp)
 target_link_libraries(image-diff PRIVATE tsfsl::render CLI11::CLI11 fmt::fmt
                                          nlohmann_json::nlohmann_json tsfsl_warnings)
+
+# Tetrahedralisation: the volume VTK measures in a .vtu, after its own triangle filter or not
+# (the volume-error column of the tetrahedralisation table).
+set(tet_peer_modules VTK::FiltersGeneral VTK::FiltersVerdict VTK::IOXML VTK::CommonDataModel
+                     VTK::CommonCore)
+add_executable(vtk-tet-volume vtk-tet-volume.cpp)
+target_link_libraries(vtk-tet-volume PRIVATE ${tet_peer_modules} CLI11::CLI11 fmt::fmt
+                                             nlohmann_json::nlohmann_json tsfsl_warnings)
+vtk_module_autoinit(TARGETS vtk-tet-volume MODULES ${tet_peer_modules})

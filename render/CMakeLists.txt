@@ -1,11 +1,12 @@
 # render: the reference ray caster over .tsfsl files (paper §4): camera, ray setup and traversal,
-# sampling, transfer functions, compositing, images. Depends on formats (the file), math (Vec3),
-# Embree (the BVH of the ray setup) and oneTBB (tiles).
+# sampling, transfer functions, compositing, images; and the classic tetrahedral ray caster it is
+# compared with (TetScene, TetTraversal, TetRenderer: tets as plain data). Depends on formats (the
+# file), math (Vec3), Embree (the BVH of the ray setup) and oneTBB (tiles).
 add_library(tsfsl_render
   src/Camera.cpp
+  src/EmbreeDevice.cpp
   src/Scene.cpp
   src/BrickTraversal.cpp
-  src/MeanValueCoordinates.cpp
   src/CellSampling.cpp
   src/TransferFunction.cpp
   src/AtomicFileSet.cpp
@@ -14,6 +15,9 @@ add_library(tsfsl_render
   src/BitmapFont.cpp
   src/ColorLegend.cpp
   src/Renderer.cpp
+  src/TetScene.cpp
+  src/TetTraversal.cpp
+  src/TetRenderer.cpp
 )
 add_library(tsfsl::render ALIAS tsfsl_render)
 target_include_directories(tsfsl_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

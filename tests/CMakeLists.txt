@@ -51,9 +51,13 @@ tsfsl_add_test(test_transfer_function test_transfer_function.cpp LIBS tsfsl::ren
 tsfsl_add_test(test_image_io test_image_io.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_color_legend test_color_legend.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
-# the numerical stability suite: >= 1e5 rays per hard case against exact chord lengths (CGAL)
+# the classic tetrahedral ray caster (the baseline): exact chords on Kuhn boxes, closed-form frames,
+# its images against renderFrame's on the same tet mesh
+tsfsl_add_test(test_tet_traversal test_tet_traversal.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
+# the numerical stability suite: >= 1e5 rays per hard case against exact chord lengths (CGAL), on
+# the .tsfsl variants and on the tets of the case (the tet ray caster)
 tsfsl_add_test(test_render_hard_cases test_render_hard_cases.cpp support/ExactChord.cpp
-               LIBS tsfsl::render tsfsl::builder tsfsl_test_support CGAL::CGAL)
+               LIBS tsfsl::render tsfsl::builder tsfsl::tetra tsfsl_test_support CGAL::CGAL)
 
 # tsfsl-render's command line: exit codes, legend, scale, warnings (inputs written by the test)
 add_executable(test_render_cli test_render_cli.cpp)
@@ -183,12 +187,17 @@ if(TSFSL_OPENFOAM_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/solver-roundtrip)
   set_tests_properties(tools.openfoam-solver-roundtrip PROPERTIES TIMEOUT 300)
 
-  # tetra on OpenFOAM's meshes: the centroid scheme with TetGen's cells, proved exact
+  # tetra on OpenFOAM's meshes: the three schemes proved exact, and tsfsl-convert
+  # --tetrahedralize judged by VTK's reader and checkMesh's volume (OpenFOAM's writeCellCentres
+  # gives the field)
   add_executable(test_tetra_openfoam test_tetra_openfoam.cpp)
   target_link_libraries(test_tetra_openfoam PRIVATE tsfsl::tetra tsfsl::converters GTest::gtest
-                                                    tsfsl_warnings)
+                        nlohmann_json::nlohmann_json ${vtk_test_modules} tsfsl_warnings)
+  target_include_directories(test_tetra_openfoam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  vtk_module_autoinit(TARGETS test_tetra_openfoam MODULES ${vtk_test_modules})
   add_test(NAME tetra.openfoam
-           COMMAND test_tetra_openfoam ${case_root}/hex-ascii ${case_root}/tet-ascii
+           COMMAND test_tetra_openfoam $<TARGET_FILE:tsfsl-convert> $<TARGET_FILE:tsfsl-stats>
+                   ${case_root}/hex-ascii ${case_root}/tet-ascii
                    ${case_root}/poly-ascii ${case_root}/polybox ${case_root}/refined
                    ${case_root}/skewed ${case_root}/thin ${case_root}/twoblocks)
   set_tests_properties(tetra.openfoam PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED
@@ -332,5 +341,6 @@ tsfsl_add_gl_test(viewer.view-cli test_view_cli.cpp DRAWS TIMEOUT 600
                   LIBS tsfsl::render tsfsl::builder tsfsl_test_support nlohmann_json::nlohmann_json
                   ARGS $<TARGET_FILE:tsfsl-view> $<TARGET_FILE:tsfsl-render>)
 
-# tetra: the centroid tetrahedralisation proved by exact predicates on the hard-case meshes
-tsfsl_add_test(test_centroid_tets test_centroid_tets.cpp LIBS tsfsl::tetra tsfsl_test_support)
+# tetra: the three tetrahedralisations proved by exact predicates on the hard-case meshes, their
+# fields and their mesh model
+tsfsl_add_test(test_tetrahedralize test_tetrahedralize.cpp LIBS tsfsl::tetra tsfsl_test_support)

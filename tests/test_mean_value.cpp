@@ -7,9 +7,9 @@
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
+#include "tsfsl/math/MeanValueCoordinates.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/render/CellSampling.hpp"
-#include "tsfsl/render/MeanValueCoordinates.hpp"
 
 #include <algorithm>
 #include <bit>

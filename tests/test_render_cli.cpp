@@ -124,6 +124,9 @@ TEST_F(RenderCli, BadOptionsExitWith2WithAMessageAndWriteNothing) {
         {boxArg + o + " --view 0 0 0", "zoom"},
         {boxArg + o + " --field nope", "nope"},
         {boxArg + o + " --colormap nope", "viridis"},
+        {boxArg + o + " --engine nope", "nope"},
+        {boxArg + o + " --tet-scheme minimal", "--engine tets"},
+        {boxArg + o + " --engine tets --tet-scheme nope", "nope"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.args);
@@ -204,6 +207,35 @@ TEST_F(RenderCli, RendersWithExit0AndNoWarnings) {
     EXPECT_FALSE(contains(r.err, "warning")) << r.err;
     EXPECT_EQ(tsfsl::test::fileNames(dir.path()),
               (std::vector<std::string>{"box.tsfsl", "x.json", "x.png"}));
+}
+
+// --engine tets: the tet ray caster on the file's mesh, with the TSFSL walk's camera, field and
+// transfer function: the same image up to the float rounding of the geometry (the tets' points
+// are the file's, their fan centroids recomputed in double), for every scheme.
+TEST_F(RenderCli, TetEngineRendersWhatTheTsfslWalkRenders) {
+    const std::string common = boxArg + " --field cellId --width 96 --height 72";
+    ASSERT_EQ(render(common + " -o " + quoted(out("walk.pfm"))).exitCode, 0);
+    const FloatImage walk = tsfsl::render::readImage(out("walk.pfm"));
+    for (const char* scheme : {"centroid", "minimal", "tetgen"}) {
+        SCOPED_TRACE(scheme);
+        const std::string name = std::string("tets-") + scheme;
+        const RunResult r = render(common + " --engine tets --tet-scheme " + scheme + " -o " +
+                                   quoted(out(name + ".pfm")));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const json j = json::parse(slurp(out(name + ".json")));
+        EXPECT_EQ(j["engine"]["name"], "tets");
+        EXPECT_EQ(j["engine"]["tets"]["scheme"], scheme);
+        EXPECT_EQ(j["engine"]["tets"]["cells"], 120);
+        EXPECT_EQ(j["engine"]["tets"]["inexact_cells"], 0);
+        EXPECT_EQ(j["rays"]["lost"].get<long>(), 0);
+        EXPECT_TRUE(j["warnings"].empty()) << j["warnings"];
+        const FloatImage tets = tsfsl::render::readImage(out(name + ".pfm"));
+        ASSERT_EQ(tets.pixels.size(), walk.pixels.size());
+        double worst = 0;
+        for (std::size_t i = 0; i < walk.pixels.size(); ++i)
+            worst = std::max(worst, double(std::fabs(tets.pixels[i] - walk.pixels[i])));
+        EXPECT_LT(worst, 1e-4);
+    }
 }
 
 // --- the legend -------------------------------------------------------------------------------

@@ -4,14 +4,19 @@
 // through or grazing vertices shared by many cells; strongly non-planar and polygon faces;
 // non-convex cells; concave and disconnected domains; slivers, needles and a 1:10^4 size ratio;
 // the whole mesh translated by 10^6) plus random ones. Each case is built as one brick and
-// bricked (16- and 32-bit indices), and every ray is checked:
+// bricked (16- and 32-bit indices), and tetrahedralised (the tetra library's centroid scheme,
+// TetGen for the cells not star-shaped from their centre) for the classic tet ray caster
+// (render's TetTraversal), and every ray is checked:
 //  * no ray is lost (RayStats::lost, lostEvents), no NaN;
 //  * the length inside the mesh equals the exact chord through the domain (ExactChord: exact
 //    intersections with the boundary surface, CGAL) to 1e-6 of the mesh's diagonal;
-//  * steps <= 2 x the (brick, cell) pairs whose padded box the ray meets;
+//  * steps <= 2 x the (brick, cell) pairs whose padded box the ray meets (tets: no tet twice, and
+//    steps <= 1 x the tets met, on every 4th ray and wherever they exceed 2 x the tets crossed);
 //  * the segments (visitor version): t0 <= t1, entry.t <= t0 <= t1 <= exit.t, front to back
 //    without overlaps, no gap where the domain is, weights finite, non-negative, summing to 1,
 //    and their lengths and counts agree with the RayStats of both traceRay versions.
+// The tets keep the mesh's double positions and its boundary triangles, so their lengths have no
+// float32 excuse: every check must pass on every ray.
 // Failures are counted per case, file variant and check, and the first few printed with the ray
 // (%.17g), the lengths (also the exact chord of the stored float geometry, which tells a
 // traversal error from the float32 rounding of positions) and the step counts.
@@ -24,6 +29,11 @@
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/Scene.hpp"
+#include "tsfsl/render/TetScene.hpp"
+#include "tsfsl/render/TetTraversal.hpp"
+#include "tsfsl/tetra/CentroidTetrahedralization.hpp"
+#include "tsfsl/tetra/TetMeshCheck.hpp"
+#include "tsfsl/tetra/TetgenCells.hpp"
 
 #include <algorithm>
 #include <array>
@@ -33,6 +43,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <gtest/gtest.h>
 #include <limits>
 #include <map>
@@ -52,6 +63,9 @@ using render::Ray;
 using render::RayStats;
 using render::Scene;
 using render::Segment;
+using render::TetRayStats;
+using render::TetScene;
+using render::TetSegment;
 using test::Box3;
 using test::BoxTree;
 using test::ChordResult;
@@ -67,8 +81,9 @@ std::size_t raysPerCase() {
     }();
     return n;
 }
-constexpr int kPrintPerKind = 2;        // failures printed per case, variant, check and ray kind
-constexpr std::size_t kPlainStride = 8; // rays also traced with the plain traceRay
+constexpr int kPrintPerKind = 2;           // failures printed per case, variant, check and ray kind
+constexpr std::size_t kPlainStride = 8;    // rays also traced with the plain traceRay
+constexpr std::size_t kTetBoundStride = 4; // tets: rays whose step bound is always computed
 
 std::string fmtVec(const Vec3& v) {
     char buf[96];
@@ -530,6 +545,7 @@ enum Check : int {
     kSegmentGap,     // a gap between segments where the domain is
     kWeights,        // not finite, negative, or not summing to 1
     kStatsMismatch,  // visitor/plain RayStats or segment sums disagree
+    kTetTwice,       // tets: a tet visited twice
     kChecks
 };
 const char* const kCheckNames[kChecks] = {
@@ -544,7 +560,8 @@ const char* const kCheckNames[kChecks] = {
     "segmentOverlap",
     "segmentGap",
     "weights",
-    "statsMismatch"};
+    "statsMismatch",
+    "tetTwice"};
 
 struct VariantResult {
     std::array<std::int64_t, kChecks> failures{};
@@ -644,6 +661,42 @@ double storedChord(const Variant& v, const Ray& ray) {
     return sum;
 }
 
+// The length of the domain's part of the line between a and b.
+double insideBetween(const ChordResult& exact, double a, double b) {
+    double in = 0;
+    for (const auto& i : exact.inside)
+        in += std::max(0.0, std::min(i[1], b) - std::max(i[0], a));
+    return in;
+}
+
+std::string insideText(const ChordResult& exact) {
+    std::string e = "; exact inside";
+    char buf[96];
+    for (const auto& in : exact.inside) {
+        std::snprintf(buf, sizeof buf, " [%.17g %.17g]", in[0], in[1]);
+        e += buf;
+    }
+    return e;
+}
+
+// Counts the ray's failed checks in `res`, keeping the text `describe(check)` gives for the first
+// kPrintPerKind rays per check and ray kind.
+void recordFailures(VariantResult& res, const std::array<bool, kChecks>& bad, RayKind kind,
+                    const std::function<std::string(int)>& describe) {
+    bool any = false;
+    for (int k = 0; k < kChecks; ++k) {
+        if (!bad[static_cast<std::size_t>(k)]) continue;
+        any = true;
+        ++res.failures[static_cast<std::size_t>(k)];
+        ++res.byKind[static_cast<std::size_t>(k)][kind];
+        if (res.printed[static_cast<std::size_t>(k)][kind] < kPrintPerKind) {
+            ++res.printed[static_cast<std::size_t>(k)][kind];
+            res.examples[static_cast<std::size_t>(k)].emplace_back(kind, describe(k));
+        }
+    }
+    if (any) ++res.failedRays;
+}
+
 struct CaseRun {
     std::string name;
     std::size_t rays = 0, ambiguous = 0, exactMisses = 0;
@@ -652,6 +705,9 @@ struct CaseRun {
     std::vector<VariantResult> results;
     std::vector<std::string> variantNames;
     TsfslBuildReport report; // of the one-brick file
+    std::size_t tets = 0, tetgenCells = 0;
+    double tetSeconds = 0;      // tetrahedralisation, proof and TetScene
+    double tetSceneSeconds = 0; // the TetScene alone
 };
 
 void checkRay(const Variant& v, const Variant& oneBrick, std::size_t index, const TestRay& tr,
@@ -741,13 +797,9 @@ void checkRay(const Variant& v, const Variant& oneBrick, std::size_t index, cons
         if (s.t0 < lastEnd - segTol) bad[kSegmentOverlap] = true;
         if (std::isfinite(lastEnd)) {
             res.maxDiscontinuity = std::max(res.maxDiscontinuity, std::abs(s.t0 - lastEnd));
-            if (s.t0 > lastEnd + segTol) {
-                // a gap: the domain must be absent there
-                double insideGap = 0;
-                for (const auto& in : exact.inside)
-                    insideGap += std::max(0.0, std::min(in[1], s.t0) - std::max(in[0], lastEnd));
-                if (insideGap > tol) bad[kSegmentGap] = true;
-            }
+            // a gap: the domain must be absent there
+            if (s.t0 > lastEnd + segTol && insideBetween(exact, lastEnd, s.t0) > tol)
+                bad[kSegmentGap] = true;
         }
         lastEnd = std::max(lastEnd, s.t1);
     }
@@ -765,47 +817,33 @@ void checkRay(const Variant& v, const Variant& oneBrick, std::size_t index, cons
         res.maxAbsErr = std::max(res.maxAbsErr, err / diag);
         if (exact.length > 1e-3 * diag) res.maxRelErr = std::max(res.maxRelErr, err / exact.length);
     }
-    bool any = false;
-    for (int k = 0; k < kChecks; ++k) {
-        if (!bad[static_cast<std::size_t>(k)]) continue;
-        any = true;
-        ++res.failures[static_cast<std::size_t>(k)];
-        ++res.byKind[static_cast<std::size_t>(k)][tr.kind];
-        auto& ex = res.examples[static_cast<std::size_t>(k)];
-        if (res.printed[static_cast<std::size_t>(k)][tr.kind] < kPrintPerKind) {
-            ++res.printed[static_cast<std::size_t>(k)][tr.kind];
-            char buf[768];
-            std::snprintf(buf, sizeof buf,
-                          "%s ray o=%s d=%s: length %.17g exact %.17g (exact for the stored "
-                          "float32 geometry: this file %.17g, one-brick file %.17g), "
-                          "|err|/D %.3g; steps %" PRIu64 " bound %" PRIu64
-                          "; lost %d events %u folded %u; %zu segments, sum %.17g",
-                          kKindNames[tr.kind], fmtVec(ray.origin).c_str(),
-                          fmtVec(ray.direction).c_str(), visited.length, exact.length,
-                          std::isnan(stored) ? storedChord(v, ray) : stored,
-                          std::isnan(storedOne) ? storedChord(oneBrick, ray) : storedOne,
-                          err / diag, visited.steps, bound, visited.lost, visited.lostEvents,
-                          visited.foldedCells, segs.size(), sum);
-            std::string e = buf;
-            if (k == kSegmentOverlap || k == kSegmentGap || k == kSegmentOrder || k == kLength ||
-                k == kLengthCrack || k == kLengthTangent) {
-                e += "; segments (brick cell: t0 t1)";
-                for (std::size_t i = 0; i < std::min<std::size_t>(segs.size(), 8); ++i) {
-                    std::snprintf(buf, sizeof buf, " [%u %u: %.17g %.17g]", segs[i].brick,
-                                  segs[i].cellIndex, segs[i].t0, segs[i].t1);
-                    e += buf;
-                }
-                if (segs.size() > 8) e += " ...";
-                e += "; exact inside";
-                for (const auto& in : exact.inside) {
-                    std::snprintf(buf, sizeof buf, " [%.17g %.17g]", in[0], in[1]);
-                    e += buf;
-                }
+    recordFailures(res, bad, tr.kind, [&](int k) {
+        char buf[768];
+        std::snprintf(buf, sizeof buf,
+                      "%s ray o=%s d=%s: length %.17g exact %.17g (exact for the stored "
+                      "float32 geometry: this file %.17g, one-brick file %.17g), "
+                      "|err|/D %.3g; steps %" PRIu64 " bound %" PRIu64
+                      "; lost %d events %u folded %u; %zu segments, sum %.17g",
+                      kKindNames[tr.kind], fmtVec(ray.origin).c_str(),
+                      fmtVec(ray.direction).c_str(), visited.length, exact.length,
+                      std::isnan(stored) ? storedChord(v, ray) : stored,
+                      std::isnan(storedOne) ? storedChord(oneBrick, ray) : storedOne, err / diag,
+                      visited.steps, bound, visited.lost, visited.lostEvents, visited.foldedCells,
+                      segs.size(), sum);
+        std::string e = buf;
+        if (k == kSegmentOverlap || k == kSegmentGap || k == kSegmentOrder || k == kLength ||
+            k == kLengthCrack || k == kLengthTangent) {
+            e += "; segments (brick cell: t0 t1)";
+            for (std::size_t i = 0; i < std::min<std::size_t>(segs.size(), 8); ++i) {
+                std::snprintf(buf, sizeof buf, " [%u %u: %.17g %.17g]", segs[i].brick,
+                              segs[i].cellIndex, segs[i].t0, segs[i].t1);
+                e += buf;
             }
-            ex.emplace_back(tr.kind, std::move(e));
+            if (segs.size() > 8) e += " ...";
+            e += insideText(exact);
         }
-    }
-    if (any) ++res.failedRays;
+        return e;
+    });
 }
 
 void printRun(const CaseRun& run) {
@@ -818,6 +856,9 @@ void printRun(const CaseRun& run) {
                 run.report.cells, run.report.faces, run.report.points);
     for (const auto n : run.report.faceSplits)
         std::printf(" %" PRId64, n);
+    std::printf("\n    tets: %zu (the centroid scheme, TetGen for %zu cells), made, proved and "
+                "prepared in %.2f s (the TetScene: %.3f s)",
+                run.tets, run.tetgenCells, run.tetSeconds, run.tetSceneSeconds);
     std::printf("\n    rays by kind:");
     for (int k = 0; k < kRayKinds; ++k)
         std::printf(" %s %" PRId64, kKindNames[k], run.raysByKind[static_cast<std::size_t>(k)]);
@@ -867,6 +908,202 @@ void checkMeshValid(const HardCase& c) {
     const FaceTriangulation tri = triangulateFaces(c.mesh);
     EXPECT_EQ(tri.counts[static_cast<std::size_t>(FaceSplit::Unresolved)], 0) << c.name;
     EXPECT_EQ(tri.counts[static_cast<std::size_t>(FaceSplit::BadQuad)], 0) << c.name;
+}
+
+// ---- the tet variant ----------------------------------------------------------------------------
+
+// The case tetrahedralised as the tetra library makes the comparison baselines: the centroid
+// scheme on the build's face triangulation, TetGen for the cells not star-shaped from their
+// centre, proved by exact predicates (the TetScene relies on every tet being positive).
+struct TetVariant {
+    TetMesh mesh;
+    std::unique_ptr<TetScene> scene; // null if the tets failed their proof
+    BoxTree tetBoxes;                // per tet (world)
+    std::size_t tetgenCells = 0;
+    double sceneSeconds = 0;
+};
+
+TetVariant makeTetVariant(const PolyMesh& mesh) {
+    TetVariant v;
+    const FaceTriangulation tri = triangulateFaces(mesh);
+    v.mesh = centroidTetrahedralization(mesh, tri);
+    const std::vector<Label> fans = fanCentroidIds(mesh, tri);
+    TetMeshCheck chk = checkTetMesh(mesh, tri, v.mesh, fans);
+    if (!chk.badCells.empty()) {
+        const std::vector<Label> refused =
+            retetrahedralizeCells(mesh, tri, fans, chk.badCells, v.mesh);
+        EXPECT_TRUE(refused.empty()) << refused.size() << " cells refused by TetGen";
+        v.tetgenCells = chk.badCells.size();
+        chk = checkTetMesh(mesh, tri, v.mesh, fans);
+    }
+    EXPECT_TRUE(chk.exact()) << chk.negativeTets << " negative, " << chk.flatTets << " flat, "
+                             << chk.nonConformingTriangles << " non-conforming, volume error "
+                             << chk.volumeError();
+    if (chk.negativeTets > 0 || chk.flatTets > 0) return v;
+    std::vector<std::array<std::uint32_t, 4>> tets(v.mesh.tets.size());
+    std::vector<Box3> boxes(v.mesh.tets.size());
+    for (std::size_t t = 0; t < tets.size(); ++t)
+        for (std::size_t k = 0; k < 4; ++k) {
+            tets[t][k] = static_cast<std::uint32_t>(v.mesh.tets[t][k]);
+            boxes[t].add(v.mesh.points[tets[t][k]]);
+        }
+    const auto t0 = std::chrono::steady_clock::now();
+    v.scene = std::make_unique<TetScene>(v.mesh.points, tets, std::vector<render::TetField>{});
+    v.sceneSeconds = secondsSince(t0);
+    v.tetBoxes = BoxTree(std::move(boxes));
+    return v;
+}
+
+// checkRay for the tets: the same checks, and no tet twice (a tet is convex: a ray crosses it
+// once) and steps <= the tets whose padded box the ray meets (each visited tet, those crossed at
+// one point included, is one of them).
+void checkTetRay(const TetVariant& v, std::size_t index, const TestRay& tr,
+                 const ChordResult& exact, double diag, VariantResult& res,
+                 std::vector<TetSegment>& segs) {
+    const Ray& ray = tr.ray;
+    const double tol = kLengthTol * diag;
+    const double segTol = 1e-9 * diag;
+    std::array<bool, kChecks> bad{};
+
+    segs.clear();
+    const TetRayStats visited = render::traceTetRay(*v.scene, ray, [&](const TetSegment& s) {
+        segs.push_back(s);
+        return true;
+    });
+    std::optional<TetRayStats> plain;
+    if (index % kPlainStride == 0) plain = render::traceTetRay(*v.scene, ray);
+    for (const TetRayStats* st : {&visited, plain ? &*plain : &visited}) {
+        if (st->lost) bad[kLost] = true;
+        if (st->lostEvents != 0) bad[kLostEvents] = true;
+        if (!std::isfinite(st->length)) bad[kNotFinite] = true;
+    }
+    const double err = std::abs(visited.length - exact.length);
+    if (!(err <= tol)) bad[kLength] = true;
+
+    // The distinct tets of the segments first; the box tree only where they do not suffice, and
+    // (rays through vertices and edges visit many tets at one point: asking it for all of them
+    // would take most of the variant's time) only on every kTetBoundStride-th ray, or where the
+    // steps exceed twice the tets crossed.
+    std::vector<std::uint32_t> crossed(segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i)
+        crossed[i] = segs[i].tet;
+    std::sort(crossed.begin(), crossed.end());
+    std::uint64_t met =
+        static_cast<std::uint64_t>(std::unique(crossed.begin(), crossed.end()) - crossed.begin());
+    if (met < segs.size()) bad[kTetTwice] = true;
+    bool asked = false;
+    if (visited.steps > met && (index % kTetBoundStride == 0 || visited.steps > 2 * met)) {
+        std::vector<std::uint32_t> hit;
+        v.tetBoxes.onLine(ray.origin, ray.direction, ray.tMin, ray.tMax, 1e-6 * diag, hit);
+        met = hit.size();
+        asked = true;
+    }
+    const std::uint64_t bound = asked || visited.steps <= met ? met : 2 * met;
+    if (visited.steps > bound) bad[kSteps] = true;
+    if (met > 0 && bound == met)
+        res.maxStepRatio = std::max(res.maxStepRatio,
+                                    static_cast<double>(visited.steps) / static_cast<double>(met));
+
+    // segments: in order, each at the points its weights give
+    double sum = 0, lastEnd = -kInf;
+    for (const TetSegment& s : segs) {
+        if (!std::isfinite(s.t0) || !std::isfinite(s.t1)) bad[kNotFinite] = true;
+        if (!(s.t0 < s.t1)) bad[kSegmentOrder] = true;
+        const auto& tet = v.mesh.tets[s.tet];
+        for (const auto& [w, t] :
+             {std::pair{&s.entryWeights, s.t0}, std::pair{&s.exitWeights, s.t1}}) {
+            double ws = 0;
+            Vec3 p;
+            for (std::size_t k = 0; k < 4; ++k) {
+                if (!std::isfinite((*w)[k]) || (*w)[k] < 0) bad[kWeights] = true;
+                ws += (*w)[k];
+                p += (*w)[k] * v.mesh.points[static_cast<std::size_t>(tet[k])];
+            }
+            if (!(std::abs(ws - 1) <= 1e-12) ||
+                !(norm(p - (ray.origin + t * ray.direction)) <= segTol))
+                bad[kWeights] = true;
+        }
+        sum += s.t1 - s.t0;
+        if (s.t0 < lastEnd - segTol) bad[kSegmentOverlap] = true;
+        if (std::isfinite(lastEnd)) {
+            res.maxDiscontinuity = std::max(res.maxDiscontinuity, std::abs(s.t0 - lastEnd));
+            if (s.t0 > lastEnd + segTol && insideBetween(exact, lastEnd, s.t0) > tol)
+                bad[kSegmentGap] = true;
+        }
+        lastEnd = std::max(lastEnd, s.t1);
+    }
+    if (std::abs(sum - visited.length) > segTol * 10 || segs.size() != visited.cells)
+        bad[kStatsMismatch] = true;
+    if (plain && (plain->length != visited.length || plain->steps != visited.steps ||
+                  plain->cells != visited.cells || plain->lostEvents != visited.lostEvents))
+        bad[kStatsMismatch] = true;
+
+    ++res.rays;
+    res.steps += static_cast<std::int64_t>(visited.steps);
+    res.segments += static_cast<std::int64_t>(segs.size());
+    if (std::isfinite(err)) {
+        res.maxAbsErr = std::max(res.maxAbsErr, err / diag);
+        if (exact.length > 1e-3 * diag) res.maxRelErr = std::max(res.maxRelErr, err / exact.length);
+    }
+    recordFailures(res, bad, tr.kind, [&](int k) {
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "%s ray o=%s d=%s: length %.17g exact %.17g, |err|/D %.3g; steps %" PRIu64
+                      " bound %" PRIu64 "; lost %d events %u; %zu segments, sum %.17g",
+                      kKindNames[tr.kind], fmtVec(ray.origin).c_str(),
+                      fmtVec(ray.direction).c_str(), visited.length, exact.length, err / diag,
+                      visited.steps, bound, visited.lost, visited.lostEvents, segs.size(), sum);
+        std::string e = buf;
+        if (k == kSegmentOverlap || k == kSegmentGap || k == kSegmentOrder || k == kLength ||
+            k == kTetTwice || k == kWeights) {
+            e += "; segments (tet: t0 t1)";
+            for (std::size_t i = 0; i < std::min<std::size_t>(segs.size(), 8); ++i) {
+                std::snprintf(buf, sizeof buf, " [%u: %.17g %.17g]", segs[i].tet, segs[i].t0,
+                              segs[i].t1);
+                e += buf;
+            }
+            if (segs.size() > 8) e += " ...";
+            e += insideText(exact);
+        }
+        return e;
+    });
+}
+
+// check(i, result, scratch) for every ray index i, in parallel; their results merged.
+template <class Scratch, class Check>
+VariantResult checkAllRays(std::size_t rays, const Check& check) {
+    VariantResult total;
+    const auto t0 = std::chrono::steady_clock::now();
+    std::mutex m;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays, 512),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          VariantResult local;
+                          Scratch scratch;
+                          for (std::size_t i = r.begin(); i != r.end(); ++i)
+                              check(i, local, scratch);
+                          const std::lock_guard<std::mutex> lock(m);
+                          total.merge(local);
+                      });
+    total.seconds = secondsSince(t0);
+    return total;
+}
+
+// No failure of any check, except near-tangent float32 chords (kLengthTangent) on at most
+// tangentRays / 200 rays.
+void expectNoFailures(const std::string& caseName, const std::string& variant,
+                      const VariantResult& total, std::size_t tangentRays) {
+    for (int k = 0; k < kChecks; ++k) {
+        const std::int64_t n = total.failures[static_cast<std::size_t>(k)];
+        if (k == kLengthTangent) {
+            // Not the traversal: the rendered length is the exact chord of the stored float32
+            // geometry, and rounding to float32 moves a near-tangent chord by more than
+            // 1e-6 D. Bounded, not excused: at most 0.5% of the rays.
+            EXPECT_LE(n, static_cast<std::int64_t>(tangentRays / 200))
+                << caseName << " " << variant << ": " << kCheckNames[k];
+        } else {
+            EXPECT_EQ(n, 0) << caseName << " " << variant << ": " << kCheckNames[k];
+        }
+    }
 }
 
 void runCase(const HardCase& c, std::uint64_t seed) {
@@ -936,34 +1173,32 @@ void runCase(const HardCase& c, std::uint64_t seed) {
 
     for (const Variant& v : variants) {
         run.variantNames.push_back(v.name + "(" + std::to_string(v.file->bricks.size()) + ")");
-        VariantResult total;
-        const auto t0 = std::chrono::steady_clock::now();
-        std::mutex m;
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 512),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                              VariantResult local;
-                              std::vector<Segment> segs;
-                              for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                  checkRay(v, variants[0], i, rays[i], exact[i], run.diag, local,
-                                           segs);
-                              const std::lock_guard<std::mutex> lock(m);
-                              total.merge(local);
-                          });
-        total.seconds = secondsSince(t0);
-        for (int k = 0; k < kChecks; ++k) {
-            const std::int64_t n = total.failures[static_cast<std::size_t>(k)];
-            if (k == kLengthTangent) {
-                // Not the traversal: the rendered length is the exact chord of the stored float32
-                // geometry, and rounding to float32 moves a near-tangent chord by more than
-                // 1e-6 D. Bounded, not excused: at most 0.5% of the rays.
-                EXPECT_LE(n, static_cast<std::int64_t>(rays.size() / 200))
-                    << c.name << " " << v.name << ": " << kCheckNames[k];
-            } else {
-                EXPECT_EQ(n, 0) << c.name << " " << v.name << ": " << kCheckNames[k];
-            }
-        }
+        const VariantResult total = checkAllRays<std::vector<Segment>>(
+            rays.size(), [&](std::size_t i, VariantResult& res, std::vector<Segment>& segs) {
+                checkRay(v, variants[0], i, rays[i], exact[i], run.diag, res, segs);
+            });
+        expectNoFailures(c.name, v.name, total, rays.size());
         run.results.push_back(total);
     }
+
+    // the tets of the case through the tet ray caster
+    const auto tTets = std::chrono::steady_clock::now();
+    const TetVariant tv = makeTetVariant(c.mesh);
+    run.tetSeconds = secondsSince(tTets);
+    run.tetSceneSeconds = tv.sceneSeconds;
+    run.tets = tv.mesh.tets.size();
+    run.tetgenCells = tv.tetgenCells;
+    if (!tv.scene) {
+        printRun(run);
+        return;
+    }
+    run.variantNames.push_back("tets(" + std::to_string(run.tets) + ")");
+    const VariantResult tetTotal = checkAllRays<std::vector<TetSegment>>(
+        rays.size(), [&](std::size_t i, VariantResult& res, std::vector<TetSegment>& segs) {
+            checkTetRay(tv, i, rays[i], exact[i], run.diag, res, segs);
+        });
+    expectNoFailures(c.name, "tets", tetTotal, 0);
+    run.results.push_back(tetTotal);
     printRun(run);
 }
 

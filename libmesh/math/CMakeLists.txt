@@ -1,5 +1,10 @@
-# math: the small vector type the mesh model and the renderer share (header-only).
-add_library(tsfsl_math INTERFACE)
+# math: what the mesh model, the tetrahedralisations and the renderer share: the small vector type
+# (header-only) and mean value coordinates (Ju, Schaefer, Warren 2005), which the renderer samples
+# with (§4.3.3) and the tetrahedralisations give their added points' values with.
+add_library(tsfsl_math STATIC src/MeanValueCoordinates.cpp)
 add_library(tsfsl::math ALIAS tsfsl_math)
-target_include_directories(tsfsl_math INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(tsfsl_math INTERFACE cxx_std_20)
+target_include_directories(tsfsl_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(tsfsl_math PUBLIC cxx_std_20)
+# (as render: the same numbers whichever library evaluates them)
+target_compile_options(tsfsl_math PRIVATE -ffp-contract=off)
+target_link_libraries(tsfsl_math PRIVATE tsfsl_warnings)

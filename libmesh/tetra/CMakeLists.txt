@@ -7,6 +7,10 @@ add_library(tsfsl_tetra
   src/CentroidTetrahedralization.cpp
   src/TetgenCells.cpp
   src/TetMeshCheck.cpp
+  src/TetFields.cpp
+  src/MinimalTetrahedralization.cpp
+  src/Tetrahedralize.cpp
+  src/TetPolyMesh.cpp
 )
 add_library(tsfsl::tetra ALIAS tsfsl_tetra)
 target_include_directories(tsfsl_tetra PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -14,4 +18,4 @@ target_include_directories(tsfsl_tetra PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 # (TETLIBRARY: tetgen.h as the library was built, which throws instead of exiting)
 target_compile_definitions(tsfsl_tetra PRIVATE TETLIBRARY)
 target_link_libraries(tsfsl_tetra PUBLIC tsfsl::builder tsfsl::mesh tsfsl::math
-                      PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} tsfsl_warnings)
+                      PRIVATE CGAL::CGAL TBB::tbb ${TETGEN_LIBRARY} tsfsl_warnings)

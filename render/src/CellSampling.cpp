@@ -1,7 +1,7 @@
 // Cell boundaries from the TSFSL links, and mean value interpolation over them (§4.3.3).
 #include "tsfsl/render/CellSampling.hpp"
 
-#include "tsfsl/render/MeanValueCoordinates.hpp"
+#include "tsfsl/math/MeanValueCoordinates.hpp"
 
 #include <algorithm>
 #include <cstddef>

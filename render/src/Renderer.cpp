@@ -47,11 +47,6 @@ std::string_view modeName(RenderMode m) {
 
 namespace {
 
-struct ThreadScratch {
-    CellBoundary cell;
-    RenderStats stats;
-};
-
 // The value of a point field at a face crossing (barycentric on the hit triangle).
 double faceValue(const std::vector<float>& field, const FaceHit& h) {
     return h.weights[0] * field[h.vertices[0]] + h.weights[1] * field[h.vertices[1]] +
@@ -60,7 +55,7 @@ double faceValue(const std::vector<float>& field, const FaceHit& h) {
 
 // Integrates one segment into `acc` with the requested sampling (paper §4.3.3, Table 2).
 void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, const RenderOptions& o,
-                      ThreadScratch& scratch, Radiance& acc) {
+                      CellBoundary& cell, RenderStats& stats, Radiance& acc) {
     const PreparedBrick& pb = scene.brick(s.brick);
     const std::vector<float>& field = pb.brick->fields[o.field];
     const TransferFunction& tf = *o.transfer;
@@ -76,11 +71,7 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
         return span > 0 ? fe + (fx - fe) * ((t - s.entry.t) / span) : fe;
     };
     const double v0 = linearAt(s.t0), v1 = linearAt(s.t1);
-    int samples = 0;
-    if (o.sampling == Sampling::MeanValue)
-        samples = o.mvSamples;
-    else if (o.sampling == Sampling::Adaptive && len > o.theta)
-        samples = 1;
+    const int samples = detail::samplesInside(o, len);
     if (samples == 0) {
         compositePiece(acc, tf(v0), tf(v1), len);
         return;
@@ -89,7 +80,7 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
     // the segment (§4.3.3: "barycentric interpolation in purely tetrahedral cells"): the samples
     // are taken, the weights not computed.
     const bool tetrahedral = pb.brick->kind == format::GeometryKind::Triangles;
-    if (!tetrahedral) gatherCellBoundary(pb.walker, pb.positions, s.cell, scratch.cell);
+    if (!tetrahedral) gatherCellBoundary(pb.walker, pb.positions, s.cell, cell);
     const Vec3 localOrigin = pb.local(ray.origin);
     TransferSample prev = tf(v0);
     double tPrev = s.t0;
@@ -97,8 +88,8 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
         const double t = s.t0 + len * (double(k) / (samples + 1));
         double v = linearAt(t); // kept where the weights cannot be formed
         if (!tetrahedral) {
-            sampleMeanValue(scratch.cell, field, localOrigin + ray.direction * t, v);
-            ++scratch.stats.meanValueSamples;
+            sampleMeanValue(cell, field, localOrigin + ray.direction * t, v);
+            ++stats.meanValueSamples;
         }
         const TransferSample cur = tf(v);
         compositePiece(acc, prev, cur, t - tPrev);
@@ -109,9 +100,15 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
     compositePiece(acc, prev, tf(v1), s.t1 - tPrev);
 }
 
-void checkOptions(const Scene& scene, const RenderOptions& o) {
+} // namespace
+
+int detail::samplesInside(const RenderOptions& o, double length) {
+    if (o.sampling == Sampling::MeanValue) return o.mvSamples;
+    return o.sampling == Sampling::Adaptive && length > o.theta ? 1 : 0;
+}
+
+void detail::checkRenderOptions(std::span<const format::FieldInfo> fields, const RenderOptions& o) {
     if (o.mode != RenderMode::Color) return;
-    const auto& fields = scene.file().fields;
     if (o.field >= fields.size())
         throw std::invalid_argument(fields.empty()
                                         ? "the file has no fields to render in color mode"
@@ -129,23 +126,9 @@ void checkOptions(const Scene& scene, const RenderOptions& o) {
     if (!(o.theta >= 0)) throw std::invalid_argument("RenderOptions::theta must be >= 0");
 }
 
-} // namespace
-
-RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
-    checkOptions(scene, options);
-    const auto start = std::chrono::steady_clock::now();
-    const auto& nodes = scene.file().nodes;
-    const std::vector<std::uint32_t> order =
-        camera.projection == Projection::Orthographic
-            ? format::bricksFrontToBack(
-                  nodes, {camera.direction.x, camera.direction.y, camera.direction.z})
-            : format::bricksFrontToBackFromEye(nodes, {camera.eye.x, camera.eye.y, camera.eye.z});
-
-    // Orthographic: every ray has the camera's direction, so the walk runs in view space.
-    std::optional<ViewSpace> view;
-    if (camera.projection == Projection::Orthographic)
-        view = makeViewSpace(scene, camera.right, camera.direction);
-
+RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& options,
+                                 const MakeTileTracer& makeTracer,
+                                 std::chrono::steady_clock::time_point start) {
     RenderResult result;
     FloatImage& img = result.image;
     img.width = camera.width;
@@ -159,75 +142,104 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
     const std::size_t tilesTotal = tilesX * tilesY;
     std::atomic<std::size_t> tilesDone{0};
     std::mutex progressMutex;
-    tbb::enumerable_thread_specific<ThreadScratch> scratch;
+    tbb::enumerable_thread_specific<RenderStats> threadStats;
 
-    tbb::parallel_for(
-        tbb::blocked_range2d<std::size_t>(0, tilesY, 1, 0, tilesX, 1),
-        [&](const tbb::blocked_range2d<std::size_t>& r) {
-            ThreadScratch& ts = scratch.local();
-            for (std::size_t ty = r.rows().begin(); ty != r.rows().end(); ++ty)
-                for (std::size_t tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
-                    const int y0 = int(ty) * tile, x0 = int(tx) * tile;
-                    const int y1 = std::min(img.height, y0 + tile);
-                    const int x1 = std::min(img.width, x0 + tile);
-                    // One visitor per tile (a std::function per pixel would allocate).
-                    Ray ray;
-                    Radiance acc;
-                    SegmentVisitor visit;
-                    if (options.mode == RenderMode::Color)
-                        visit = [&](const Segment& s) {
-                            ++ts.stats.segments;
-                            integrateSegment(scene, ray, s, options, ts, acc);
-                            return acc.a < options.terminationOpacity;
-                        };
-                    for (int py = y0; py < y1; ++py)
-                        for (int px = x0; px < x1; ++px) {
-                            ray = camera.primaryRay(px, py);
-                            acc = {};
-                            const RayStats rs =
-                                traceRay(scene, ray, order, visit, view ? &*view : nullptr);
-                            ++ts.stats.raysCast;
-                            ts.stats.raysEntered += rs.cells > 0;
-                            ts.stats.raysLost += rs.lost;
-                            ts.stats.steps += rs.steps;
-                            const std::size_t at =
-                                (std::size_t(py) * img.width + px) * img.channels;
-                            switch (options.mode) {
-                            case RenderMode::Color: {
-                                const Rgb& bg = options.background;
-                                img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
-                                img.pixels[at + 1] = float(acc.g + (1 - acc.a) * bg.g);
-                                img.pixels[at + 2] = float(acc.b + (1 - acc.a) * bg.b);
-                                break;
-                            }
-                            case RenderMode::Thickness:
-                                img.pixels[at] = float(rs.length);
-                                break;
-                            case RenderMode::Cells:
-                                img.pixels[at] = float(rs.cells);
-                                break;
-                            }
-                        }
-                    const std::size_t done = ++tilesDone;
-                    if (options.progress) {
-                        const std::lock_guard lock(progressMutex);
-                        options.progress(done, tilesTotal);
-                    }
-                }
-        });
+    tbb::parallel_for(tbb::blocked_range2d<std::size_t>(0, tilesY, 1, 0, tilesX, 1),
+                      [&](const tbb::blocked_range2d<std::size_t>& r) {
+                          RenderStats& stats = threadStats.local();
+                          for (std::size_t ty = r.rows().begin(); ty != r.rows().end(); ++ty)
+                              for (std::size_t tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
+                                  const int y0 = int(ty) * tile, x0 = int(tx) * tile;
+                                  const int y1 = std::min(img.height, y0 + tile);
+                                  const int x1 = std::min(img.width, x0 + tile);
+                                  Ray ray;
+                                  Radiance acc;
+                                  const TileTracer trace = makeTracer(ray, acc, stats);
+                                  for (int py = y0; py < y1; ++py)
+                                      for (int px = x0; px < x1; ++px) {
+                                          ray = camera.primaryRay(px, py);
+                                          acc = {};
+                                          const TracedRay rs = trace();
+                                          ++stats.raysCast;
+                                          stats.raysEntered += rs.cells > 0;
+                                          stats.raysLost += rs.lost;
+                                          stats.steps += rs.steps;
+                                          const std::size_t at =
+                                              (std::size_t(py) * img.width + px) * img.channels;
+                                          switch (options.mode) {
+                                          case RenderMode::Color: {
+                                              const Rgb& bg = options.background;
+                                              img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
+                                              img.pixels[at + 1] =
+                                                  float(acc.g + (1 - acc.a) * bg.g);
+                                              img.pixels[at + 2] =
+                                                  float(acc.b + (1 - acc.a) * bg.b);
+                                              break;
+                                          }
+                                          case RenderMode::Thickness:
+                                              img.pixels[at] = float(rs.length);
+                                              break;
+                                          case RenderMode::Cells:
+                                              img.pixels[at] = float(rs.cells);
+                                              break;
+                                          }
+                                      }
+                                  const std::size_t done = ++tilesDone;
+                                  if (options.progress) {
+                                      const std::lock_guard lock(progressMutex);
+                                      options.progress(done, tilesTotal);
+                                  }
+                              }
+                      });
 
-    for (const ThreadScratch& ts : scratch) {
+    for (const RenderStats& ts : threadStats) {
         RenderStats& s = result.stats;
-        s.raysCast += ts.stats.raysCast;
-        s.raysEntered += ts.stats.raysEntered;
-        s.raysLost += ts.stats.raysLost;
-        s.steps += ts.stats.steps;
-        s.segments += ts.stats.segments;
-        s.meanValueSamples += ts.stats.meanValueSamples;
+        s.raysCast += ts.raysCast;
+        s.raysEntered += ts.raysEntered;
+        s.raysLost += ts.raysLost;
+        s.steps += ts.steps;
+        s.segments += ts.segments;
+        s.meanValueSamples += ts.meanValueSamples;
     }
     result.stats.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
+}
+
+RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
+    detail::checkRenderOptions(scene.file().fields, options);
+    const auto start = std::chrono::steady_clock::now();
+    const auto& nodes = scene.file().nodes;
+    const std::vector<std::uint32_t> order =
+        camera.projection == Projection::Orthographic
+            ? format::bricksFrontToBack(
+                  nodes, {camera.direction.x, camera.direction.y, camera.direction.z})
+            : format::bricksFrontToBackFromEye(nodes, {camera.eye.x, camera.eye.y, camera.eye.z});
+
+    // Orthographic: every ray has the camera's direction, so the walk runs in view space.
+    std::optional<ViewSpace> view;
+    if (camera.projection == Projection::Orthographic)
+        view = makeViewSpace(scene, camera.right, camera.direction);
+    const ViewSpace* viewSpace = view ? &*view : nullptr;
+
+    tbb::enumerable_thread_specific<CellBoundary> cells;
+    return detail::renderTiles(
+        camera, options,
+        [&](const Ray& ray, Radiance& acc, RenderStats& stats) -> detail::TileTracer {
+            SegmentVisitor visit;
+            if (options.mode == RenderMode::Color)
+                visit = [&scene, &ray, &options, &cell = cells.local(), &stats,
+                         &acc](const Segment& s) {
+                    ++stats.segments;
+                    integrateSegment(scene, ray, s, options, cell, stats, acc);
+                    return acc.a < options.terminationOpacity;
+                };
+            return [&scene, &ray, &order, viewSpace, visit = std::move(visit)] {
+                const RayStats rs = traceRay(scene, ray, order, visit, viewSpace);
+                return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
+            };
+        },
+        start);
 }
 
 } // namespace tsfsl::render

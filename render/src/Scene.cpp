@@ -1,6 +1,7 @@
 #include "tsfsl/render/Scene.hpp"
 
 #include "BoundaryIndex.hpp"
+#include "EmbreeDevice.hpp"
 #include "tsfsl/formats/BrickScale.hpp"
 #include "tsfsl/formats/MeshBounds.hpp"
 
@@ -15,21 +16,6 @@
 namespace tsfsl::render {
 
 namespace {
-
-// One Embree device for the process: it owns Embree's thread pool and allocators.
-RTCDevice embreeDevice() {
-    struct Holder {
-        RTCDevice device = rtcNewDevice(nullptr);
-        ~Holder() {
-            if (device) rtcReleaseDevice(device);
-        }
-    };
-    static Holder holder;
-    if (!holder.device)
-        throw std::runtime_error("Embree: rtcNewDevice failed (error " +
-                                 std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
-    return holder.device;
-}
 
 // The geometry record of a face: every vertex its triangles use (centroid included; a
 // triangulated face's corners are polygon vertices).
@@ -110,7 +96,7 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
         }
     }
     if (faces.empty()) return;
-    RTCDevice device = embreeDevice();
+    RTCDevice device = detail::embreeDevice();
     index.scene = rtcNewScene(device);
     rtcSetSceneFlags(index.scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(index.scene, RTC_BUILD_QUALITY_MEDIUM);
@@ -151,20 +137,7 @@ bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double 
     q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity()); // (t < hit.t kept)
     q.found = false;
     q.tOffset = t0;
-    RTCRayHit rh{};
-    rh.ray.org_x = float(ray.o[0] + t0 * ray.d[0]);
-    rh.ray.org_y = float(ray.o[1] + t0 * ray.d[1]);
-    rh.ray.org_z = float(ray.o[2] + t0 * ray.d[2]);
-    rh.ray.dir_x = float(ray.d[0]);
-    rh.ray.dir_y = float(ray.d[1]);
-    rh.ray.dir_z = float(ray.d[2]);
-    rh.ray.tnear = 0;
-    rh.ray.tfar = std::nextafter(float(t1 - t0) * (1 + 1e-6f), HUGE_VALF);
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.ray.time = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = detail::segmentQuery(ray.o, ray.d, t0, t1);
     rtcIntersect1(index.scene, &q.context, &rh);
     if (!q.found) return false;
     hit = q.hit;

@@ -1,12 +1,12 @@
 #include "RenderOutputs.hpp"
 
 #include "ExitCodes.hpp"
+#include "PeakMemory.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
 #include "tsfsl/render/ColorLegend.hpp"
 
 #include <algorithm>
 #include <filesystem>
-#include <sys/resource.h>
 
 namespace tsfsl::tools {
 
@@ -17,11 +17,6 @@ namespace fs = std::filesystem;
 namespace {
 json rect(const PixelRect& r) {
     return json::array({r.x0, r.y0, r.x1, r.y1});
-}
-double peakRssBytes() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) * 1024.0;
 }
 } // namespace
 

@@ -22,6 +22,7 @@
 #include "InputOptions.hpp"
 #include "OutputTarget.hpp"
 #include "Stopwatch.hpp"
+#include "TetStep.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
 #include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/converters/OpenFoamWriter.hpp"
@@ -38,6 +39,7 @@
 #include <fmt/core.h>
 #include <fstream>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <system_error>
 #include <unistd.h>
@@ -123,8 +125,10 @@ std::string unwritableMesh(const tsfsl::PolyMesh& mesh) {
     for (const CheckFinding& f : report.findings) {
         if (f.severity != CheckSeverity::Fatal || f.count == 0) continue;
         std::string ids;
-        for (const std::int64_t id : f.firstIds)
-            ids += (ids.empty() ? "" : " ") + std::to_string(id);
+        for (const std::int64_t id : f.firstIds) {
+            if (!ids.empty()) ids += ' ';
+            ids += std::to_string(id);
+        }
         why += fmt::format(
             "{}{} {}{} ({}){}", why.empty() ? "" : "; ", f.count, f.description,
             ids.empty() ? "" : ": " + f.entity + " " + ids, f.name,
@@ -143,10 +147,28 @@ void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
     std::fflush(stderr);
 }
 
+// The report, as every output: a temporary file renamed into place, nothing left on failure.
+int writeReport(const std::string& reportPath, const nlohmann::json& report) {
+    const std::string tmp = reportPath + ".tmp-" + std::to_string(::getpid());
+    std::ofstream out(tmp);
+    out << report.dump(2) << '\n';
+    out.close();
+    std::error_code ec;
+    if (out) std::filesystem::rename(tmp, reportPath, ec);
+    if (!out || ec) {
+        const std::string why = out ? ec.message() : "cannot write the file";
+        std::filesystem::remove(tmp, ec);
+        fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, why);
+        return tsfsl::tools::kExitWriteFailed;
+    }
+    return tsfsl::tools::kExitOk;
+}
+
 int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& source,
                      const std::string& output, tsfsl::TsfslBuildOptions options,
                      const tsfsl::MeshReadOptions& read, const std::vector<std::string>& withPoint,
-                     const std::string& reportPath, bool quiet, double readSeconds) {
+                     const std::string& reportPath, nlohmann::json report, bool quiet,
+                     double readSeconds) {
     using namespace tsfsl;
     // --field names what is read and what is stored, the NAME_point copies of the named fields
     // included (no --field: every scalar field, the copies among them)
@@ -169,19 +191,8 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
     if (rc != tools::kExitOk) return rc;
     if (progress) std::fputc('\n', stderr);
     if (!reportPath.empty()) {
-        // temporary file + rename, as every output; a failed write leaves nothing behind
-        const std::string tmp = reportPath + ".tmp-" + std::to_string(::getpid());
-        std::ofstream out(tmp);
-        out << tsfslReportJson(r);
-        out.close();
-        std::error_code ec;
-        if (out) std::filesystem::rename(tmp, reportPath, ec);
-        if (!out || ec) {
-            const std::string why = out ? ec.message() : "cannot write the file";
-            std::filesystem::remove(tmp, ec);
-            fmt::print(stderr, "tsfsl-convert: error writing {}: {}\n", reportPath, why);
-            return tools::kExitWriteFailed;
-        }
+        report.update(nlohmann::json::parse(tsfslReportJson(r)));
+        if (const int w = writeReport(reportPath, report); w != tools::kExitOk) return w;
     }
     if (quiet) return tools::kExitOk;
     const TsfslBuildReport& b = r.build;
@@ -246,7 +257,22 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({16, 32}));
     app.add_flag(std::string(kMagnitude.flag), tsfsl.magnitudes,
                  "TSFSL: store |v| of vector fields as scalars (named |U|)");
-    app.add_option("--report", reportPath, "TSFSL: write the creation report as JSON to this file");
+    app.add_option("--report", reportPath,
+                   "write the report as JSON to this file: the TSFSL creation (.tsfsl output) "
+                   "and the tetrahedralisation (--tetrahedralize)");
+    std::string tetScheme;
+    app.add_option("--tetrahedralize", tetScheme,
+                   "write the mesh's tetrahedralisation instead of its cells (docs/"
+                   "tetrahedralization.md): centroid (the papers' equivalent tets, TetGen for the "
+                   "cells not star-shaped from their centre), minimal (the fewest tets: hex 5-6, "
+                   "prism 3, pyramid 2) or tetgen (TetGen for every cell); proved exact before "
+                   "anything is written; fields go with the tets")
+        ->check(CLI::IsMember({"centroid", "minimal", "tetgen"}));
+    bool allowInexactCells = false;
+    app.add_flag("--allow-inexact-cells", allowInexactCells,
+                 "--tetrahedralize: write the cells no tetrahedralisation can keep exact (a "
+                 "triangulated boundary that intersects itself) with their centroid tets, "
+                 "which overlap, instead of refusing the mesh");
     app.add_flag("--cell-to-point", cellToPoint,
                  "TSFSL, VTU: also store each cell field NAME as a point field NAME_point, the "
                  "average of the cells around each point (as VTK's vtkCellDataToPointData), for "
@@ -299,10 +325,26 @@ int main(int argc, char** argv) {
             return tools::kExitBadInput;
         }
     }
+    nlohmann::json report = nlohmann::json::object();
+    std::string tetSummary;
+    if (!tetScheme.empty()) {
+        try {
+            tools::TetStepResult r =
+                tools::tetrahedralizeStep(mesh, *parseTetScheme(tetScheme), allowInexactCells);
+            mesh = std::move(r.tets);
+            report["tetrahedralization"] = std::move(r.report);
+            tetSummary = std::move(r.summary);
+        } catch (const std::exception& e) {
+            fmt::print(stderr, "tsfsl-convert: error: {}: {}\n", input, e.what());
+            return tools::kExitBadInput;
+        }
+    }
     t0 = std::chrono::steady_clock::now();
-    if (kind == tools::OutputKind::Tsfsl)
+    if (kind == tools::OutputKind::Tsfsl) {
+        if (!quiet) fmt::print("{}", tetSummary);
         return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, withPoint, reportPath,
-                                quiet, readSeconds);
+                                std::move(report), quiet, readSeconds);
+    }
     // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.
     if (source.format == MeshFormat::OpenFoam) foam.settingsFrom = source.caseDir;
     const int rc = reportingErrors(source.path, output, [&] {
@@ -318,6 +360,9 @@ int main(int argc, char** argv) {
         }
     });
     if (rc != tools::kExitOk) return rc;
+    if (!reportPath.empty())
+        if (const int w = writeReport(reportPath, report); w != tools::kExitOk) return w;
+    if (!quiet) fmt::print("{}", tetSummary);
     if (!quiet)
         fmt::print("{} ({}, {}): {} cells, {} faces, {} points, {} patches, {} fields\n"
                    "  read {:.3f} s, wrote {} ({}) in {:.3f} s\n",

@@ -1,8 +1,9 @@
 // tsfsl-render FILE.tsfsl -o OUT.png: the reference ray caster (paper §4) over a .tsfsl file and
-// nothing else. Writes the image (PNG, or PFM for float output) and OUT.json beside it: camera,
-// options, transfer function, field, the scale of thickness and cell images, warnings, time per
-// frame, rays cast / entered / lost. With --legend, a colour bar with the field's name and range
-// is drawn into the PNG.
+// nothing else; with --engine tets, the classic tetrahedral ray caster on the tets of the file's
+// mesh (TetEngine.hpp), the baseline it is compared with. Writes the image (PNG, or PFM for float
+// output) and OUT.json beside it: camera, options, transfer function, field, the scale of thickness
+// and cell images, warnings, time per frame, rays cast / entered / lost. With --legend, a colour
+// bar with the field's name and range is drawn into the PNG.
 //
 // Exit codes (tools/common/ExitCodes.hpp): 0 rendered; 2 bad input or bad options (before
 // anything is written); 3 the output could not be written (nothing is left behind); 4 rendered,
@@ -11,10 +12,13 @@
 #include "RenderCommandLine.hpp"
 #include "RenderOutputs.hpp"
 #include "Stopwatch.hpp"
+#include "TetEngine.hpp"
+#include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
+#include "tsfsl/render/TetRenderer.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -51,6 +55,17 @@ int main(int argc, char** argv) {
                    "image to write: .png, or .pfm for float values (thickness, cells, color)")
         ->required();
     const tools::RenderCommandLine commandLine(app, args);
+    std::string engine = "tsfsl", tetScheme = "centroid";
+    app.add_option("--engine", engine,
+                   "tsfsl: the TSFSL walk (paper §4); tets: the classic tetrahedral ray caster on "
+                   "the tets of the file's mesh (the baseline, docs/tetrahedralization.md)")
+        ->check(CLI::IsMember({"tsfsl", "tets"}))
+        ->capture_default_str();
+    auto* tetSchemeOpt =
+        app.add_option("--tet-scheme", tetScheme,
+                       "--engine tets: centroid (the papers' equivalent tets), minimal or tetgen")
+            ->check(CLI::IsMember({"centroid", "minimal", "tetgen"}))
+            ->capture_default_str();
     app.add_option("--threads", threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, 1024));
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
@@ -68,6 +83,8 @@ int main(int argc, char** argv) {
     const int frames = args.frames;
     try {
         commandLine.check();
+        if (tetSchemeOpt->count() && engine != "tets")
+            throw BadInput("--tet-scheme applies to --engine tets only");
     } catch (const BadInput& e) {
         fmt::print(stderr, "tsfsl-render: {}\n", e.what());
         return tools::kExitBadInput;
@@ -100,19 +117,26 @@ int main(int argc, char** argv) {
     const double loadSeconds = tools::secondsSince(t0);
     const auto t1 = std::chrono::steady_clock::now();
     std::unique_ptr<Scene> scene;
+    tools::TetEngine tets;
     try {
-        scene = std::make_unique<Scene>(file);
+        if (engine == "tets")
+            tets = tools::prepareTetEngine(input, file, *parseTetScheme(tetScheme));
+        else
+            scene = std::make_unique<Scene>(file);
     } catch (const std::exception& e) {
         // (a file readTsfsl accepted that the ray setup cannot take: bad input, not a write)
         fmt::print(stderr, "tsfsl-render: preparing {}: {}\n", input, e.what());
         return tools::kExitBadInput;
     }
     const double prepareSeconds = tools::secondsSince(t1);
+    const auto [boundsLo, boundsHi] = format::meshBounds(file);
+    const Vec3 meshLo{boundsLo[0], boundsLo[1], boundsLo[2]},
+        meshHi{boundsHi[0], boundsHi[1], boundsHi[2]};
 
     // ---- options against the file -----------------------------------------------------------
     tools::RenderSetup setup;
     try {
-        setup = commandLine.setUp(file, scene->lo(), scene->hi());
+        setup = commandLine.setUp(file, meshLo, meshHi);
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-render: {}\n", e.what());
         return tools::kExitBadInput;
@@ -120,6 +144,7 @@ int main(int argc, char** argv) {
     RenderOptions& options = setup.options;
     const Camera& camera = setup.camera;
     std::vector<std::string>& warnings = setup.warnings;
+    if (!tets.warning.empty()) warnings.push_back(tets.warning);
 
     const bool tty = !quiet && ::isatty(2);
     if (tty)
@@ -135,7 +160,8 @@ int main(int argc, char** argv) {
     std::vector<double> frameSeconds;
     try {
         for (int f = 0; f < frames; ++f) {
-            result = renderFrame(*scene, camera, options);
+            result = scene ? renderFrame(*scene, camera, options)
+                           : renderTetFrame(*tets.scene, camera, options);
             frameSeconds.push_back(result.stats.seconds);
             if (tty) std::fputc('\n', stderr);
         }
@@ -155,7 +181,10 @@ int main(int argc, char** argv) {
     // ---- the image, OUT.json, everything written together -----------------------------------
     json report = tools::reportRun(run, input, setup);
     report["options"] = tools::optionsJson(options, workers, frames);
-    report["memory"]["prepared_bytes"] = scene->preparedBytes();
+    report["memory"]["prepared_bytes"] =
+        scene ? scene->preparedBytes() : tets.scene->preparedBytes();
+    report["engine"] = {{"name", engine}};
+    if (!scene) report["engine"]["tets"] = tets.report;
     try {
         tools::writeRenderOutputs(input, args, commandLine, setup, result.image, report);
     } catch (const tools::RenderOutputFailure& e) {
@@ -167,9 +196,10 @@ int main(int argc, char** argv) {
         for (const std::string& w : warnings)
             fmt::print(stderr, "tsfsl-render: warning: {}\n", w);
         fmt::print(stderr,
-                   "tsfsl-render: {} {}x{} {}{} in {:.3f} s/frame ({:.2f} M rays/s, {} threads); "
+                   "tsfsl-render: {}{} {}x{} {}{} in {:.3f} s/frame ({:.2f} M rays/s, {} threads); "
                    "load {:.2f} s, prepare {:.2f} s; {} rays entered, {} lost\n  wrote {} and {}\n",
-                   modeName(options.mode), camera.width, camera.height,
+                   scene ? "" : "tets engine: ", modeName(options.mode), camera.width,
+                   camera.height,
                    options.mode == RenderMode::Color ? samplingName(options.sampling) : "",
                    options.mode == RenderMode::Color ? " sampling" : "", frameMedian,
                    frameMedian > 0 ? st.raysCast / frameMedian / 1e6 : 0.0, workers, loadSeconds,

@@ -25,11 +25,13 @@ TetMesh centroidTetrahedralization(const PolyMesh& mesh, const FaceTriangulation
     const std::vector<Label> fanIds = fanCentroidIds(mesh, triangulation);
     for (Label f = 0; f < mesh.nFaces(); ++f)
         if (fanIds[static_cast<std::size_t>(f)] >= 0)
-            out.points.push_back(faceFan(mesh.points, mesh.face(f)).centroid);
+            out.addPoint(faceFan(mesh.points, mesh.face(f)).centroid,
+                         {AddedPointKind::FaceCentroid, f});
     const MeshGeometry geometry = computeMeshGeometry(mesh);
     const Label firstCentre = static_cast<Label>(out.points.size());
-    for (const CellGeometry& c : geometry.cells)
-        out.points.push_back(c.centre);
+    for (Label c = 0; c < mesh.nCells; ++c)
+        out.addPoint(geometry.cells[static_cast<std::size_t>(c)].centre,
+                     {AddedPointKind::CellCentre, c});
 
     std::vector<std::array<Label, 3>> triangles;
     for (Label c = 0; c < mesh.nCells; ++c)

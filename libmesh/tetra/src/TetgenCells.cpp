@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <algorithm>
 #include <cerrno>
+#include <fcntl.h>
 #include <optional>
 #include <string>
 #include <sys/wait.h>
@@ -17,12 +18,29 @@ namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 
-// What TetGen made of one input: every point (the input's first) and 4 ids per tet.
+// One cell's input: its boundary triangles, oriented out of the cell, as global point ids.
+struct CellInput {
+    Label cell = 0;
+    std::vector<std::array<Label, 3>> triangles;
+};
+
+// What TetGen made of one cell: the points it added inside (3 doubles each) and 4 ids per tet,
+// local (the cell's distinct boundary points first, in order of appearance, then the new ones).
 struct TetgenResult {
     int nPoints = 0;
-    std::vector<double> points; // 3 per point after the input's
+    std::vector<double> points;
     std::vector<int> tets;
 };
+
+// The cell's distinct boundary points, in order of appearance.
+std::vector<Label> boundaryPoints(const CellInput& c) {
+    std::vector<Label> global;
+    std::unordered_map<Label, int> local;
+    for (const auto& t : c.triangles)
+        for (const Label v : t)
+            if (local.emplace(v, int(global.size())).second) global.push_back(v);
+    return global;
+}
 
 bool writeAll(int fd, const void* data, std::size_t n) {
     const char* p = static_cast<const char*>(data);
@@ -34,80 +52,26 @@ bool writeAll(int fd, const void* data, std::size_t n) {
     return true;
 }
 
-// TetGen ("pYQ") on `in` in a child process: TetGen 1.5's library build frees its mesh twice when
-// it gives up on an input (terminatetetgen, then the destructor), which would take the whole
-// program down. A child that fails or crashes means TetGen cannot take this input: nullopt.
-std::optional<TetgenResult> tetrahedralizeIsolated(tetgenio& in) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("TetGen: cannot create a pipe");
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-        ::close(fds[0]), ::close(fds[1]);
-        throw std::runtime_error("TetGen: cannot fork");
-    }
-    if (pid == 0) { // the child: run TetGen, send the result, leave without cleaning up
-        ::close(fds[0]);
-        tetgenio out;
-        char switches[] = "pYQ";
-        try {
-            tetrahedralize(switches, &in, &out);
-        } catch (...) {
-            ::_exit(2);
-        }
-        const int head[3] = {out.numberofpoints, out.numberoftetrahedra, out.numberofcorners};
-        const bool ok =
-            writeAll(fds[1], head, sizeof head) &&
-            writeAll(fds[1], out.pointlist + 3 * std::size_t(in.numberofpoints),
-                     sizeof(double) * 3 * std::size_t(out.numberofpoints - in.numberofpoints)) &&
-            writeAll(fds[1], out.tetrahedronlist,
-                     sizeof(int) * std::size_t(out.numberofcorners) *
-                         std::size_t(out.numberoftetrahedra));
-        ::_exit(ok ? 0 : 3);
-    }
-    ::close(fds[1]);
-    std::vector<char> bytes;
-    char buffer[1 << 16];
-    for (;;) {
-        const ssize_t r = ::read(fds[0], buffer, sizeof buffer);
+bool readAll(int fd, void* data, std::size_t n) {
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+        const ssize_t r = ::read(fd, p, n);
         if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) break;
-        bytes.insert(bytes.end(), buffer, buffer + r);
+        if (r <= 0) return false;
+        p += r, n -= std::size_t(r);
     }
-    ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.size() < 3 * sizeof(int))
-        return std::nullopt;
-    int head[3];
-    std::copy_n(bytes.data(), sizeof head, reinterpret_cast<char*>(head));
-    TetgenResult r;
-    r.nPoints = head[0];
-    const std::size_t newPoints = std::size_t(std::max(0, head[0] - in.numberofpoints));
-    const std::size_t nTets = std::size_t(std::max(0, head[1]));
-    if (head[2] != 4 ||
-        bytes.size() != sizeof head + newPoints * 3 * sizeof(double) + nTets * 4 * sizeof(int))
-        return std::nullopt;
-    r.points.resize(3 * newPoints);
-    r.tets.resize(4 * nTets);
-    // (std::copy_n: memcpy may not be given the null data() of an empty vector)
-    const char* at = bytes.data() + sizeof head;
-    std::copy_n(at, r.points.size() * sizeof(double), reinterpret_cast<char*>(r.points.data()));
-    at += r.points.size() * sizeof(double);
-    std::copy_n(at, r.tets.size() * sizeof(int), reinterpret_cast<char*>(r.tets.data()));
-    return r;
+    return true;
 }
 
-// One cell's boundary triangles (oriented out of the cell, ids into `points`) as TetGen's input;
-// its tets go into out.tets and out.tetCell, its new points into `points`. False if TetGen
-// cannot take the cell.
-bool tetrahedralizeCell(const std::vector<std::array<Label, 3>>& triangles, Label cell,
-                        std::vector<Vec3>& points, TetMesh& out) {
+// TetGen ("pYQ") on one cell, in the child: the result on the pipe as a header {nPoints, nTets,
+// corners} and the data. False when TetGen gave up: the child must then leave at once, since
+// TetGen 1.5's library build frees its mesh twice after giving up (terminatetetgen, then the
+// destructor).
+bool tetrahedralizeInChild(const CellInput& c, std::span<const Vec3> points, int fd) {
+    const std::vector<Label> global = boundaryPoints(c);
     std::unordered_map<Label, int> local;
-    std::vector<Label> global;
-    for (const auto& t : triangles)
-        for (const Label v : t)
-            if (local.emplace(v, int(global.size())).second) global.push_back(v);
+    for (std::size_t i = 0; i < global.size(); ++i)
+        local.emplace(global[i], int(i));
     tetgenio in;
     in.firstnumber = 0;
     in.numberofpoints = int(global.size());
@@ -116,9 +80,9 @@ bool tetrahedralizeCell(const std::vector<std::array<Label, 3>>& triangles, Labe
         const Vec3& p = points[std::size_t(global[i])];
         in.pointlist[3 * i] = p.x, in.pointlist[3 * i + 1] = p.y, in.pointlist[3 * i + 2] = p.z;
     }
-    in.numberoffacets = int(triangles.size());
-    in.facetlist = new tetgenio::facet[triangles.size()];
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
+    in.numberoffacets = int(c.triangles.size());
+    in.facetlist = new tetgenio::facet[c.triangles.size()];
+    for (std::size_t i = 0; i < c.triangles.size(); ++i) {
         tetgenio::facet& f = in.facetlist[i];
         tetgenio::init(&f);
         f.numberofpolygons = 1;
@@ -127,40 +91,116 @@ bool tetrahedralizeCell(const std::vector<std::array<Label, 3>>& triangles, Labe
         f.polygonlist[0].numberofvertices = 3;
         f.polygonlist[0].vertexlist = new int[3];
         for (int k = 0; k < 3; ++k)
-            f.polygonlist[0].vertexlist[k] = local.at(triangles[i][std::size_t(k)]);
+            f.polygonlist[0].vertexlist[k] = local.at(c.triangles[i][std::size_t(k)]);
     }
-    const std::optional<TetgenResult> result = tetrahedralizeIsolated(in);
-    if (!result) return false;
-    const int nIn = in.numberofpoints;
-    if (result->nPoints < nIn)
-        throw TetrahedralizationError(cell, "TetGen changed the boundary of cell " +
-                                                std::to_string(cell));
+    tetgenio out;
+    char switches[] = "pYQ";
+    try {
+        tetrahedralize(switches, &in, &out);
+    } catch (...) {
+        return false;
+    }
+    const int head[3] = {out.numberofpoints, out.numberoftetrahedra, out.numberofcorners};
+    return writeAll(fd, head, sizeof head) &&
+           writeAll(fd, out.pointlist + 3 * std::size_t(in.numberofpoints),
+                    sizeof(double) * 3 * std::size_t(std::max(0, head[0] - in.numberofpoints))) &&
+           writeAll(fd, out.tetrahedronlist,
+                    sizeof(int) * std::size_t(std::max(0, head[2])) *
+                        std::size_t(std::max(0, head[1])));
+}
+
+// TetGen on cells [from, end) in one child process, which reports each cell as it finishes (its
+// result; a refused cell as a header of zero points). A refused cell ends the child (see above),
+// and so does a crash: the results of the cells before come back in `results`, and the index of
+// the cell after the last one tried is returned; results[i] stays empty for a refused cell.
+std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
+                     std::span<const Vec3> points,
+                     std::vector<std::optional<TetgenResult>>& results) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("TetGen: cannot create a pipe");
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(fds[0]), ::close(fds[1]);
+        throw std::runtime_error("TetGen: cannot fork");
+    }
+    if (pid == 0) { // the child: leave without cleaning up, whatever happens
+        ::close(fds[0]);
+        // (glibc's report of TetGen's double free is no message for the user: the cell is
+        // reported as refused)
+        if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
+        for (std::size_t i = from; i < cells.size(); ++i)
+            if (!tetrahedralizeInChild(cells[i], points, fds[1])) {
+                const int refused = 0;
+                writeAll(fds[1], &refused, sizeof refused);
+                ::_exit(2);
+            }
+        ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::size_t next = from;
+    for (; next < cells.size(); ++next) {
+        int head[3];
+        if (!readAll(fds[0], &head[0], sizeof(int)) || head[0] == 0) {
+            ++next; // refused, or the child crashed in TetGen: this cell has no result
+            break;
+        }
+        if (!readAll(fds[0], &head[1], 2 * sizeof(int))) {
+            ++next;
+            break;
+        }
+        const std::size_t nIn = boundaryPoints(cells[next]).size();
+        const std::size_t newPoints = std::size_t(std::max<long>(0, long(head[0]) - long(nIn)));
+        const std::size_t nTets = std::size_t(std::max(0, head[1]));
+        TetgenResult r;
+        r.nPoints = head[0];
+        r.points.resize(3 * newPoints);
+        r.tets.resize(std::size_t(std::max(0, head[2])) * nTets);
+        if (!readAll(fds[0], r.points.data(), r.points.size() * sizeof(double)) ||
+            !readAll(fds[0], r.tets.data(), r.tets.size() * sizeof(int))) {
+            ++next;
+            break;
+        }
+        if (head[2] == 4) results[next] = std::move(r);
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return next;
+}
+
+// Appends TetGen's result for one cell to `out` (its new points as CellInterior points of the
+// cell), each tet oriented positively with exact predicates.
+void appendCellTets(const CellInput& c, const TetgenResult& r, TetMesh& out) {
+    std::vector<Label> global = boundaryPoints(c);
+    const int nIn = int(global.size());
+    if (r.nPoints < nIn)
+        throw TetrahedralizationError(c.cell, "TetGen changed the boundary of cell " +
+                                                  std::to_string(c.cell));
     // TetGen keeps the input points first ("Y": none added on the boundary); the rest are inside.
-    for (int i = nIn; i < result->nPoints; ++i) {
-        global.push_back(Label(points.size()));
-        const double* q = &result->points[3 * std::size_t(i - nIn)];
-        points.push_back({q[0], q[1], q[2]});
+    for (int i = nIn; i < r.nPoints; ++i) {
+        const double* q = &r.points[3 * std::size_t(i - nIn)];
+        global.push_back(out.addPoint({q[0], q[1], q[2]}, {AddedPointKind::CellInterior, c.cell}));
     }
-    for (std::size_t t = 0; t < result->tets.size() / 4; ++t) {
+    const auto at = [&](Label v) {
+        const Vec3& p = out.points[std::size_t(v)];
+        return Kernel::Point_3(p.x, p.y, p.z);
+    };
+    for (std::size_t t = 0; t < r.tets.size() / 4; ++t) {
         std::array<Label, 4> tet{};
         for (std::size_t k = 0; k < 4; ++k) {
-            const int v = result->tets[4 * t + k];
-            if (v < 0 || v >= result->nPoints)
-                throw TetrahedralizationError(cell, "TetGen returned a bad point id for cell " +
-                                                        std::to_string(cell));
+            const int v = r.tets[4 * t + k];
+            if (v < 0 || v >= r.nPoints)
+                throw TetrahedralizationError(c.cell, "TetGen returned a bad point id for cell " +
+                                                          std::to_string(c.cell));
             tet[k] = global[std::size_t(v)];
         }
-        const auto at = [&](Label v) {
-            const Vec3& p = points[std::size_t(v)];
-            return Kernel::Point_3(p.x, p.y, p.z);
-        };
         // orient it positively (exactly), whatever TetGen's convention
         if (CGAL::orientation(at(tet[0]), at(tet[1]), at(tet[2]), at(tet[3])) == CGAL::NEGATIVE)
             std::swap(tet[1], tet[2]);
         out.tets.push_back(tet);
-        out.tetCell.push_back(cell);
+        out.tetCell.push_back(c.cell);
     }
-    return true;
 }
 
 } // namespace
@@ -171,27 +211,42 @@ std::vector<Label> retetrahedralizeCells(const PolyMesh& mesh,
                                          std::span<const Label> cells, TetMesh& tets) {
     std::vector<Label> refused;
     if (cells.empty()) return refused;
-    // TetGen's tets for each cell it takes, beside the mesh's (their new points go into
-    // tets.points at once)
-    TetMesh made;
-    std::vector<Label> replaced;
     const CellFaces cellFaces = buildCellFaces(mesh);
-    std::vector<std::array<Label, 3>> triangles, faceTriangles;
-    for (const Label c : cells) {
-        triangles.clear();
-        for (const Label f : cellFaces.of(c)) {
+    std::vector<CellInput> inputs(cells.size());
+    std::vector<std::array<Label, 3>> faceTriangles;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        inputs[i].cell = cells[i];
+        for (const Label f : cellFaces.of(cells[i])) {
             faceTriangles.clear();
             appendFaceTriangles(mesh, triangulation, f, fanCentroid[std::size_t(f)], faceTriangles);
-            const bool owned = mesh.owner[std::size_t(f)] == c;
+            const bool owned = mesh.owner[std::size_t(f)] == cells[i];
             for (std::array<Label, 3> t : faceTriangles) {
                 if (!owned) std::swap(t[1], t[2]); // out of this cell
-                triangles.push_back(t);
+                inputs[i].triangles.push_back(t);
             }
         }
-        const bool ok = tetrahedralizeCell(triangles, c, tets.points, made);
-        (ok ? replaced : refused).push_back(c);
     }
-    // the replaced cells' own tets out, TetGen's in
+    // one child for all the cells, and another after each cell TetGen refuses
+    std::vector<std::optional<TetgenResult>> results(cells.size());
+    for (std::size_t from = 0; from < cells.size();)
+        from = std::max(from + 1, runChild(inputs, from, tets.points, results));
+
+    // TetGen's tets for each cell it took (their new points go into tets.points at once), the
+    // replaced cells' own tets out
+    TetMesh made;
+    made.points = std::move(tets.points);
+    made.added = std::move(tets.added);
+    std::vector<Label> replaced;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (results[i]) {
+            appendCellTets(inputs[i], *results[i], made);
+            replaced.push_back(cells[i]);
+        } else {
+            refused.push_back(cells[i]);
+        }
+    }
+    tets.points = std::move(made.points);
+    tets.added = std::move(made.added);
     const auto isReplaced = [&](Label c) {
         return std::binary_search(replaced.begin(), replaced.end(), c);
     };

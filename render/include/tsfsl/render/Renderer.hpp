@@ -4,13 +4,16 @@
 #pragma once
 
 #include "tsfsl/render/Camera.hpp"
+#include "tsfsl/render/EmissionAbsorption.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 #include "tsfsl/render/Scene.hpp"
 #include "tsfsl/render/TransferFunction.hpp"
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string_view>
 
 namespace tsfsl::render {
@@ -66,5 +69,40 @@ struct RenderResult {
 // Color mode without a transfer function, mvSamples < 1, theta < 0.
 [[nodiscard]] RenderResult renderFrame(const Scene& scene, const Camera& camera,
                                        const RenderOptions& options);
+
+// What renderFrame shares with the tetrahedral ray caster (TetRenderer.hpp), so that their images
+// compare pixel for pixel.
+namespace detail {
+
+// What the frame loop needs of one traced ray (both ray casters' ray stats have it).
+struct TracedRay {
+    bool lost = false;
+    std::uint64_t steps = 0;
+    std::uint32_t cells = 0;
+    double length = 0;
+};
+// Traces the tile's current ray.
+using TileTracer = std::function<TracedRay()>;
+// Called once per tile, on the thread that renders it, with the tile's ray (set per pixel), its
+// radiance (cleared per pixel; a Color mode tracer composites into it) and the thread's stats (for
+// segments and mean value samples). One tracer per tile: a std::function per pixel would allocate.
+using MakeTileTracer =
+    std::function<TileTracer(const Ray& ray, Radiance& acc, RenderStats& threadStats)>;
+
+// The frame loop: the camera's rays, in tiles in parallel (oneTBB), each pixel written as
+// options.mode asks (Color over options.background), options.progress called, the threads' stats
+// merged, stats.seconds counted from `start`.
+[[nodiscard]] RenderResult renderTiles(const Camera& camera, const RenderOptions& options,
+                                       const MakeTileTracer& makeTracer,
+                                       std::chrono::steady_clock::time_point start);
+
+// The samples a segment of length `length` takes inside (Sampling's rule): mvSamples for
+// MeanValue, one for Adaptive above theta, none otherwise.
+[[nodiscard]] int samplesInside(const RenderOptions& options, double length);
+
+// renderFrame's option checks against a scene's fields (std::invalid_argument, as renderFrame).
+void checkRenderOptions(std::span<const format::FieldInfo> fields, const RenderOptions& options);
+
+} // namespace detail
 
 } // namespace tsfsl::render

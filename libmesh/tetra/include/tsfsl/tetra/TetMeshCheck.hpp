@@ -21,11 +21,17 @@ struct TetMeshCheck {
     std::int64_t nonConformingTriangles = 0;
     // Boundary-face triangles in no tet, and single-tet triangles that are no boundary triangle.
     std::int64_t missingBoundaryTriangles = 0, extraBoundaryTriangles = 0;
-    double tetVolume = 0;        // the sum of the tets' volumes
+    double tetVolume = 0; // the sum of the tets' volumes
+    // The sum of their absolute volumes: above tetVolume where tets overlap (negative tets of a
+    // cell not star-shaped from its centre cancel in tetVolume, not here), the measure of the
+    // +12% VTK's triangle filter gives on such cells.
+    double absoluteTetVolume = 0;
     double enclosedVolume = 0;   // the volume the triangulated boundary encloses
     std::vector<Label> badCells; // cells with a negative or flat tet, ascending, each once
 
     [[nodiscard]] double volumeError() const; // |tetVolume - enclosedVolume| / enclosedVolume
+    // (absoluteTetVolume - enclosedVolume) / enclosedVolume: 0 for a valid tetrahedralisation
+    [[nodiscard]] double overlapError() const;
     [[nodiscard]] bool exact(double volumeTolerance = 1e-12) const;
 };
 
@@ -35,6 +41,21 @@ struct TetMeshCheck {
 [[nodiscard]] TetMeshCheck checkTetMesh(const PolyMesh& mesh,
                                         const FaceTriangulation& triangulation, const TetMesh& tets,
                                         std::span<const Label> fanCentroid);
+
+// The cells with a tet that is not positive (exact orientation), ascending: checkTetMesh's
+// badCells without the rest of the check (parallel).
+[[nodiscard]] std::vector<Label> cellsWithBadTets(const TetMesh& tets);
+
+// Whether the cell's triangulated boundary (its faces split as `triangulation` says) intersects
+// itself: two of its triangles that share no point meet (CGAL's exact do_intersect). Such a cell
+// has no tetrahedralisation with that boundary; TetGen refuses it. (Triangles that share a point
+// are not tested, so a fold at a shared vertex or edge goes unseen: false does not prove the
+// boundary is simple.)
+[[nodiscard]] bool cellBoundaryIntersectsItself(const PolyMesh& mesh,
+                                                const FaceTriangulation& triangulation,
+                                                std::span<const Label> fanCentroid,
+                                                const TetMesh& tets, const CellFaces& cellFaces,
+                                                Label cell);
 
 // The point id of each face's fan centroid in a centroid tetrahedralisation (-1: no fan).
 [[nodiscard]] std::vector<Label> fanCentroidIds(const PolyMesh& mesh,

@@ -27,14 +27,14 @@
 //    angles. Without this, the weights are off by ~1e-16 / |s| (2e-9 at 1e-8 of the cell size
 //    from the plane of a reflex face of an L-shaped cell), though linear fields still come out
 //    right: the error only moves the triangle's mean vector, which linear precision never sees.
-#include "tsfsl/render/MeanValueCoordinates.hpp"
+#include "tsfsl/math/MeanValueCoordinates.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
 
-namespace tsfsl::render {
+namespace tsfsl {
 
 namespace {
 
@@ -187,4 +187,4 @@ bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
     return true;
 }
 
-} // namespace tsfsl::render
+} // namespace tsfsl

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <span>
 
-namespace tsfsl::render {
+namespace tsfsl {
 
 // weights[i] belongs to vertices[i]; `triangles` index into `vertices` and form a closed surface,
 // consistently oriented (either way round). Give x and the vertices in one frame near the cell
@@ -28,4 +28,4 @@ bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
                       std::span<const std::array<std::uint32_t, 3>> triangles,
                       std::span<double> weights);
 
-} // namespace tsfsl::render
+} // namespace tsfsl

@@ -30,3 +30,8 @@ add_executable(vtk-tet-volume vtk-tet-volume.cpp)
 target_link_libraries(vtk-tet-volume PRIVATE ${tet_peer_modules} CLI11::CLI11 fmt::fmt
                                              nlohmann_json::nlohmann_json tsfsl_warnings)
 vtk_module_autoinit(TARGETS vtk-tet-volume MODULES ${tet_peer_modules})
+
+# A tetrahedralisation and its check without writing the tets (the meshes too large for a .vtu).
+add_executable(tsfsl-bench-tetra tetra_bench.cpp)
+target_link_libraries(tsfsl-bench-tetra PRIVATE tsfsl::tetra tsfsl::converters CLI11::CLI11
+                                                fmt::fmt nlohmann_json::nlohmann_json tsfsl_warnings)

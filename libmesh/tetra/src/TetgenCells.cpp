@@ -3,11 +3,14 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <algorithm>
 #include <cerrno>
+#include <exception>
 #include <fcntl.h>
 #include <optional>
+#include <span>
 #include <string>
 #include <sys/wait.h>
 #include <tetgen.h>
+#include <thread>
 #include <unistd.h>
 #include <unordered_map>
 #include <vector>
@@ -114,8 +117,7 @@ bool tetrahedralizeInChild(const CellInput& c, std::span<const Vec3> points, int
 // and so does a crash: the results of the cells before come back in `results`, and the index of
 // the cell after the last one tried is returned; results[i] stays empty for a refused cell.
 std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
-                     std::span<const Vec3> points,
-                     std::vector<std::optional<TetgenResult>>& results) {
+                     std::span<const Vec3> points, std::span<std::optional<TetgenResult>> results) {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error("TetGen: cannot create a pipe");
     const pid_t pid = ::fork();
@@ -124,14 +126,18 @@ std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
         throw std::runtime_error("TetGen: cannot fork");
     }
     if (pid == 0) { // the child: leave without cleaning up, whatever happens
-        ::close(fds[0]);
+        // Only its own pipe's write end stays open (as fd 3): another thread's pipe inherited
+        // here would keep that thread's reader waiting for this child to end.
+        if (::dup2(fds[1], 3) < 0) ::_exit(3);
         // (glibc's report of TetGen's double free is no message for the user: the cell is
         // reported as refused)
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
+        ::close_range(4, ~0U, 0);
+        const int out = 3;
         for (std::size_t i = from; i < cells.size(); ++i)
-            if (!tetrahedralizeInChild(cells[i], points, fds[1])) {
+            if (!tetrahedralizeInChild(cells[i], points, out)) {
                 const int refused = 0;
-                writeAll(fds[1], &refused, sizeof refused);
+                writeAll(out, &refused, sizeof refused);
                 ::_exit(2);
             }
         ::_exit(0);
@@ -226,10 +232,30 @@ std::vector<Label> retetrahedralizeCells(const PolyMesh& mesh,
             }
         }
     }
-    // one child for all the cells, and another after each cell TetGen refuses
+    // A child per core, each for its share of the cells, and another after each cell TetGen
+    // refuses. (The children only read the parent's memory and write to their pipe.)
     std::vector<std::optional<TetgenResult>> results(cells.size());
-    for (std::size_t from = 0; from < cells.size();)
-        from = std::max(from + 1, runChild(inputs, from, tets.points, results));
+    const std::size_t nThreads = std::clamp<std::size_t>(
+        std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, cells.size() / 64));
+    std::vector<std::thread> threads;
+    std::vector<std::exception_ptr> failed(nThreads);
+    for (std::size_t k = 0; k < nThreads; ++k) {
+        const std::size_t b = cells.size() * k / nThreads, e = cells.size() * (k + 1) / nThreads;
+        threads.emplace_back([&, k, b, e] {
+            try {
+                const std::span<const CellInput> mine(inputs.data() + b, e - b);
+                const std::span<std::optional<TetgenResult>> out(results.data() + b, e - b);
+                for (std::size_t from = 0; from < mine.size();)
+                    from = std::max(from + 1, runChild(mine, from, tets.points, out));
+            } catch (...) {
+                failed[k] = std::current_exception();
+            }
+        });
+    }
+    for (std::thread& t : threads)
+        t.join();
+    for (const std::exception_ptr& e : failed)
+        if (e) std::rethrow_exception(e);
 
     // TetGen's tets for each cell it took (their new points go into tets.points at once), the
     // replaced cells' own tets out

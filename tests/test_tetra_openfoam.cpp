@@ -222,6 +222,17 @@ TEST(TetraOpenFoam, CellsWithoutTetsAreRefusedByNameAndNothingIsWritten) {
         EXPECT_TRUE(fs::is_empty(scratch.path())) << dir << ": something was written";
     }
     EXPECT_TRUE(refusedOne); // (poly-ascii has such a cell)
+    // options that need --tetrahedralize
+    const std::string dir = quoted(fs::path(gCases.front()));
+    const fs::path out = scratch.path() / "x.vtu";
+    for (const std::string& args :
+         {dir + " -o " + quoted(out) + " --allow-inexact-cells",
+          dir + " -o " + quoted(out) + " --report " + quoted(scratch.path() / "r.json")}) {
+        const auto r = runTool(gConvert, args);
+        EXPECT_EQ(r.exitCode, 2) << args;
+        EXPECT_NE(r.err.find("--tetrahedralize"), std::string::npos) << r.err;
+        EXPECT_TRUE(fs::is_empty(scratch.path())) << args;
+    }
 }
 
 TEST(TetraOpenFoam, TetOnlyTsfslHasACellPerTet) {

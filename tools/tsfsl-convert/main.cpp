@@ -300,6 +300,18 @@ int main(int argc, char** argv) {
         return tools::kExitBadInput;
     }
 
+    if (allowInexactCells && tetScheme.empty()) {
+        fmt::print(stderr, "tsfsl-convert: error: --allow-inexact-cells applies to "
+                           "--tetrahedralize only\n");
+        return tools::kExitBadInput;
+    }
+    if (!reportPath.empty() && kind != tools::OutputKind::Tsfsl && tetScheme.empty()) {
+        fmt::print(stderr, "tsfsl-convert: error: --report needs .tsfsl output or "
+                           "--tetrahedralize (the report is of the TSFSL creation and of the "
+                           "tetrahedralisation)\n");
+        return tools::kExitBadInput;
+    }
+
     PolyMesh mesh;
     MeshSource source;
     auto t0 = std::chrono::steady_clock::now();

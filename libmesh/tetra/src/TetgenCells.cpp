@@ -3,9 +3,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <algorithm>
 #include <cerrno>
-#include <exception>
 #include <fcntl.h>
 #include <optional>
+#include <poll.h>
 #include <span>
 #include <string>
 #include <sys/wait.h>
@@ -51,17 +51,6 @@ bool writeAll(int fd, const void* data, std::size_t n) {
         const ssize_t w = ::write(fd, p, n);
         if (w <= 0) return false;
         p += w, n -= std::size_t(w);
-    }
-    return true;
-}
-
-bool readAll(int fd, void* data, std::size_t n) {
-    char* p = static_cast<char*>(data);
-    while (n > 0) {
-        const ssize_t r = ::read(fd, p, n);
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) return false;
-        p += r, n -= std::size_t(r);
     }
     return true;
 }
@@ -112,12 +101,21 @@ bool tetrahedralizeInChild(const CellInput& c, std::span<const Vec3> points, int
                         std::size_t(std::max(0, head[1])));
 }
 
-// TetGen on cells [from, end) in one child process, which reports each cell as it finishes (its
-// result; a refused cell as a header of zero points). A refused cell ends the child (see above),
-// and so does a crash: the results of the cells before come back in `results`, and the index of
-// the cell after the last one tried is returned; results[i] stays empty for a refused cell.
-std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
-                     std::span<const Vec3> points, std::span<std::optional<TetgenResult>> results) {
+// A child process running TetGen on cells [next, end) of `cells`, which reports each cell as it
+// finishes (its result; a refused cell as a header of zero points). A refused cell ends the child
+// (see above), and so does a crash.
+struct Child {
+    pid_t pid = -1;
+    int fd = -1;          // the read end of its pipe
+    std::size_t next = 0; // the cell it works on
+    std::size_t end = 0;
+    std::vector<char> buf; // what it has sent and is not parsed yet
+};
+
+// Starts a child for cells [child.next, child.end). Called from one thread only, with no other
+// thread of ours allocating: a child forked while another thread holds an allocator lock (ASan's)
+// would wait for it forever.
+void startChild(std::span<const CellInput> cells, std::span<const Vec3> points, Child& child) {
     int fds[2];
     if (::pipe(fds) != 0) throw std::runtime_error("TetGen: cannot create a pipe");
     const pid_t pid = ::fork();
@@ -126,15 +124,15 @@ std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
         throw std::runtime_error("TetGen: cannot fork");
     }
     if (pid == 0) { // the child: leave without cleaning up, whatever happens
-        // Only its own pipe's write end stays open (as fd 3): another thread's pipe inherited
-        // here would keep that thread's reader waiting for this child to end.
+        // Only its own pipe's write end stays open (as fd 3): another child's pipe inherited here
+        // would keep the parent waiting for this child to end.
         if (::dup2(fds[1], 3) < 0) ::_exit(3);
         // (glibc's report of TetGen's double free is no message for the user: the cell is
         // reported as refused)
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
         ::close_range(4, ~0U, 0);
         const int out = 3;
-        for (std::size_t i = from; i < cells.size(); ++i)
+        for (std::size_t i = child.next; i < child.end; ++i)
             if (!tetrahedralizeInChild(cells[i], points, out)) {
                 const int refused = 0;
                 writeAll(out, &refused, sizeof refused);
@@ -143,36 +141,103 @@ std::size_t runChild(std::span<const CellInput> cells, std::size_t from,
         ::_exit(0);
     }
     ::close(fds[1]);
-    std::size_t next = from;
-    for (; next < cells.size(); ++next) {
+    child.pid = pid;
+    child.fd = fds[0];
+    child.buf.clear();
+}
+
+// Takes the complete reports at the front of child.buf: each done cell's result into `results`,
+// child.next past it (and past a refused one). `inputPoints[i]`: cell i's distinct boundary
+// points.
+void parseReports(Child& child, std::span<const std::size_t> inputPoints,
+                  std::span<std::optional<TetgenResult>> results) {
+    std::size_t at = 0;
+    while (child.next < child.end) {
+        const std::size_t left = child.buf.size() - at;
         int head[3];
-        if (!readAll(fds[0], &head[0], sizeof(int)) || head[0] == 0) {
-            ++next; // refused, or the child crashed in TetGen: this cell has no result
+        if (left < sizeof(int)) break;
+        std::copy_n(child.buf.data() + at, sizeof(int), reinterpret_cast<char*>(head));
+        if (head[0] == 0) { // refused: the child ends
+            at += sizeof(int);
+            ++child.next;
             break;
         }
-        if (!readAll(fds[0], &head[1], 2 * sizeof(int))) {
-            ++next;
-            break;
-        }
-        const std::size_t nIn = boundaryPoints(cells[next]).size();
+        if (left < sizeof head) break;
+        std::copy_n(child.buf.data() + at, sizeof head, reinterpret_cast<char*>(head));
+        const std::size_t nIn = inputPoints[child.next];
         const std::size_t newPoints = std::size_t(std::max<long>(0, long(head[0]) - long(nIn)));
         const std::size_t nTets = std::size_t(std::max(0, head[1]));
-        TetgenResult r;
-        r.nPoints = head[0];
-        r.points.resize(3 * newPoints);
-        r.tets.resize(std::size_t(std::max(0, head[2])) * nTets);
-        if (!readAll(fds[0], r.points.data(), r.points.size() * sizeof(double)) ||
-            !readAll(fds[0], r.tets.data(), r.tets.size() * sizeof(int))) {
-            ++next;
-            break;
+        const std::size_t corners = std::size_t(std::max(0, head[2]));
+        const std::size_t bytes =
+            sizeof head + newPoints * 3 * sizeof(double) + corners * nTets * sizeof(int);
+        if (left < bytes) break;
+        const char* data = child.buf.data() + at + sizeof head;
+        if (corners == 4) {
+            // (std::copy_n: memcpy may not be given the null data() of an empty vector)
+            TetgenResult r;
+            r.nPoints = head[0];
+            r.points.resize(3 * newPoints);
+            r.tets.resize(4 * nTets);
+            std::copy_n(data, r.points.size() * sizeof(double),
+                        reinterpret_cast<char*>(r.points.data()));
+            std::copy_n(data + r.points.size() * sizeof(double), r.tets.size() * sizeof(int),
+                        reinterpret_cast<char*>(r.tets.data()));
+            results[child.next] = std::move(r);
         }
-        if (head[2] == 4) results[next] = std::move(r);
+        at += bytes;
+        ++child.next;
     }
-    ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    child.buf.erase(child.buf.begin(), child.buf.begin() + std::ptrdiff_t(at));
+}
+
+// TetGen on every cell: a child per core, each for its share of the cells, and a new one after
+// each cell TetGen refuses (or a crash), all run from this one thread with poll().
+void runChildren(std::span<const CellInput> cells, std::span<const Vec3> points,
+                 std::span<std::optional<TetgenResult>> results) {
+    std::vector<std::size_t> inputPoints(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i)
+        inputPoints[i] = boundaryPoints(cells[i]).size();
+    const std::size_t n = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1,
+                                                  std::max<std::size_t>(1, cells.size() / 64));
+    std::vector<Child> children(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        children[k].next = cells.size() * k / n;
+        children[k].end = cells.size() * (k + 1) / n;
+        if (children[k].next < children[k].end) startChild(cells, points, children[k]);
     }
-    return next;
+    char chunk[1 << 16];
+    std::vector<pollfd> fds;
+    for (;;) {
+        fds.clear();
+        for (const Child& c : children)
+            if (c.fd >= 0) fds.push_back({c.fd, POLLIN, 0});
+        if (fds.empty()) break;
+        if (::poll(fds.data(), nfds_t(fds.size()), -1) < 0) {
+            if (errno == EINTR) continue;
+            throw std::runtime_error("TetGen: poll failed");
+        }
+        for (Child& c : children) {
+            if (c.fd < 0) continue;
+            const auto f =
+                std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == c.fd; });
+            if (f == fds.end() || f->revents == 0) continue;
+            const ssize_t r = ::read(c.fd, chunk, sizeof chunk);
+            if (r < 0 && errno == EINTR) continue;
+            if (r > 0) {
+                c.buf.insert(c.buf.end(), chunk, chunk + r);
+                parseReports(c, inputPoints, results);
+                continue;
+            }
+            // the child is done, refused a cell or crashed: a crash leaves its cell unreported
+            ::close(c.fd);
+            c.fd = -1;
+            int status = 0;
+            while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            if (c.next < c.end && !(WIFEXITED(status) && WEXITSTATUS(status) == 2)) ++c.next;
+            if (c.next < c.end) startChild(cells, points, c);
+        }
+    }
 }
 
 // Appends TetGen's result for one cell to `out` (its new points as CellInterior points of the
@@ -232,30 +297,8 @@ std::vector<Label> retetrahedralizeCells(const PolyMesh& mesh,
             }
         }
     }
-    // A child per core, each for its share of the cells, and another after each cell TetGen
-    // refuses. (The children only read the parent's memory and write to their pipe.)
     std::vector<std::optional<TetgenResult>> results(cells.size());
-    const std::size_t nThreads = std::clamp<std::size_t>(
-        std::thread::hardware_concurrency(), 1, std::max<std::size_t>(1, cells.size() / 64));
-    std::vector<std::thread> threads;
-    std::vector<std::exception_ptr> failed(nThreads);
-    for (std::size_t k = 0; k < nThreads; ++k) {
-        const std::size_t b = cells.size() * k / nThreads, e = cells.size() * (k + 1) / nThreads;
-        threads.emplace_back([&, k, b, e] {
-            try {
-                const std::span<const CellInput> mine(inputs.data() + b, e - b);
-                const std::span<std::optional<TetgenResult>> out(results.data() + b, e - b);
-                for (std::size_t from = 0; from < mine.size();)
-                    from = std::max(from + 1, runChild(mine, from, tets.points, out));
-            } catch (...) {
-                failed[k] = std::current_exception();
-            }
-        });
-    }
-    for (std::thread& t : threads)
-        t.join();
-    for (const std::exception_ptr& e : failed)
-        if (e) std::rethrow_exception(e);
+    runChildren(inputs, tets.points, results);
 
     // TetGen's tets for each cell it took (their new points go into tets.points at once), the
     // replaced cells' own tets out

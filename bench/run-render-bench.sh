@@ -85,23 +85,9 @@ out=$(realpath "$out")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
+. "$root/bench/lib.sh" # jget, ratio, timed (the median below replaces its own)
 median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "nan"; else print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
 minmax() { sort -g | awk 'NR==1{lo=$1} {hi=$1} END {printf "%s-%s", lo, hi}'; }
-# jget FILE KEY.PATH: a value of a JSON file (one JSON object, or the last line of JSON lines)
-jget() { python3 -c "import json,sys
-t=open(sys.argv[1]).read().strip()
-try: d=json.loads(t)
-except ValueError: d=json.loads(t.splitlines()[-1])
-for k in sys.argv[2].split('.'): d=d[int(k)] if isinstance(d, list) else d[k]
-print(d)" "$1" "$2"; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN {if (b > 0) printf "%.2fx", a / b; else printf "n/a"}'; }
-# timed NAME CMD...: runs CMD, appends "wall_s rss_kib" to $tmp/NAME, stdout to $tmp/NAME.stdout
-timed() {
-    local tname=$1; shift
-    /usr/bin/time -f '%e %M' -o "$tmp/time" "$@" > "$tmp/$tname.stdout" 2> "$tmp/err" ||
-        { echo "failed: $*" >&2; cat "$tmp/err" >&2; return 1; }
-    cat "$tmp/time" >> "$tmp/$tname"
-}
 
 # The .tsfsl file (and, for the peer, the .vtu), and the field.
 tsfsl=$input

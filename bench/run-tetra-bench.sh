@@ -60,22 +60,9 @@ trap 'rm -rf "$tmp"' EXIT
 pfield=${field}_point
 w=${size%x*} h=${size#*x}
 
+. "$root/bench/lib.sh" # jget, ratio, timed (the median below replaces its own)
 median() { sort -g | awk '{a[NR]=$1} END {if (NR == 0) print "nan"; else print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }
-jget() { python3 -c "import json,sys
-t=open(sys.argv[1]).read().strip()
-try: d=json.loads(t)
-except ValueError: d=json.loads(t.splitlines()[-1])
-for k in sys.argv[2].split('.'): d=d[int(k)] if isinstance(d, list) else d[k]
-print(d)" "$1" "$2"; }
-ratio() { awk -v a="$1" -v b="$2" 'BEGIN {if (b > 0) printf "%.2fx", a / b; else printf "n/a"}'; }
 mb() { awk -v b="$1" 'BEGIN {printf "%.1f", b / 1e6}'; }
-# timed NAME CMD...: runs CMD, appends "wall_s rss_kib" to $tmp/NAME, stdout to $tmp/NAME.stdout
-timed() {
-    local tname=$1; shift
-    /usr/bin/time -f '%e %M' -o "$tmp/time" "$@" > "$tmp/$tname.stdout" 2> "$tmp/err" ||
-        { echo "failed: $*" >&2; cat "$tmp/err" >&2; return 1; }
-    cat "$tmp/time" >> "$tmp/$tname"
-}
 col() { awk -v c="$2" '{print $c}' "$tmp/$1" | median; }
 
 echo "case: $input; field $field; $(nproc) cores; $runs runs; output in $out"

@@ -64,7 +64,11 @@ PolyMesh readTsfslMesh(const fs::path& file, const TsfslImportOptions& options,
     } catch (const std::exception& e) { // cannot be read at all (the OS's reason)
         fail(file, e.what());
     }
+    return tsfslMesh(tf, file, options, info);
+}
 
+PolyMesh tsfslMesh(const format::TsfslFile& tf, const fs::path& file,
+                   const TsfslImportOptions& options, TsfslImportInfo* info) {
     // Fields kept: all, or those named (each must be there).
     std::vector<std::size_t> keep;
     if (options.fields.empty()) {

@@ -1,5 +1,6 @@
 // What both ray casters' Embree BVHs (Scene.cpp, TetScene.cpp) share: one device for the process
-// (it owns Embree's thread pool and allocators), and the query ray of the ray setup.
+// (it owns Embree's thread pool and allocators), the scene of user primitives they build, and the
+// query ray of the ray setup.
 #pragma once
 
 #include <cmath>
@@ -9,6 +10,11 @@ namespace tsfsl::render::detail {
 
 // Throws std::runtime_error when Embree cannot make a device.
 RTCDevice embreeDevice();
+
+// A committed scene (robust, medium build quality) of `count` user primitives, `userData` given to
+// `bounds` and `intersect`. Throws std::runtime_error naming `what` where Embree fails.
+RTCScene userPrimitiveScene(unsigned count, void* userData, RTCBoundsFunction bounds,
+                            RTCIntersectFunctionN intersect, const char* what);
 
 // The Embree ray for the part [t0, t1] of the line o + t d: from o + t0 d, in float, its far end
 // padded by a relative 1e-6 and one float step, so that the float BVH culls nothing the double

@@ -96,21 +96,8 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
         }
     }
     if (faces.empty()) return;
-    RTCDevice device = detail::embreeDevice();
-    index.scene = rtcNewScene(device);
-    rtcSetSceneFlags(index.scene, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(index.scene, RTC_BUILD_QUALITY_MEDIUM);
-    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(geometry, unsigned(faces.size()));
-    rtcSetGeometryUserData(geometry, &index);
-    rtcSetGeometryBoundsFunction(geometry, boundsOf, nullptr);
-    rtcSetGeometryIntersectFunction(geometry, intersectEntry);
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(index.scene, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(index.scene);
-    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
-        throw std::runtime_error("Embree: building the ray setup BVH failed");
+    index.scene = detail::userPrimitiveScene(unsigned(faces.size()), &index, boundsOf,
+                                             intersectEntry, "the ray setup BVH");
 }
 
 bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,

@@ -323,21 +323,8 @@ TetScene::TetScene(std::span<const Vec3> points, std::span<const std::array<std:
     if (boundary_.empty()) return;
     const Vec3 padding{pad, pad, pad};
     bvh.lo = lo_ - origin_ - 2 * padding, bvh.hi = hi_ - origin_ + 2 * padding;
-    RTCDevice device = detail::embreeDevice();
-    bvh.scene = rtcNewScene(device);
-    rtcSetSceneFlags(bvh.scene, RTC_SCENE_FLAG_ROBUST);
-    rtcSetSceneBuildQuality(bvh.scene, RTC_BUILD_QUALITY_MEDIUM);
-    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(geometry, unsigned(boundary_.size()));
-    rtcSetGeometryUserData(geometry, &bvh);
-    rtcSetGeometryBoundsFunction(geometry, Bvh::boundsOf, nullptr);
-    rtcSetGeometryIntersectFunction(geometry, Bvh::intersect);
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(bvh.scene, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(bvh.scene);
-    if (rtcGetDeviceError(device) != RTC_ERROR_NONE)
-        throw std::runtime_error("Embree: building the tet scene's BVH failed");
+    bvh.scene = detail::userPrimitiveScene(unsigned(boundary_.size()), &bvh, Bvh::boundsOf,
+                                           Bvh::intersect, "the tet scene's BVH");
 }
 
 TetScene::~TetScene() = default;

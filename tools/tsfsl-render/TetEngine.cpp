@@ -13,7 +13,7 @@ namespace tsfsl::tools {
 TetEngine prepareTetEngine(const std::filesystem::path& input, const format::TsfslFile& file,
                            TetScheme scheme) {
     auto t0 = std::chrono::steady_clock::now();
-    const PolyMesh mesh = readTsfslMesh(input);
+    const PolyMesh mesh = tsfslMesh(file, input);
     const double importSeconds = secondsSince(t0);
     const Tetrahedralization t = tetrahedralize(mesh, scheme, false);
     t0 = std::chrono::steady_clock::now();

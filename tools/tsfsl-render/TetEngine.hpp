@@ -1,8 +1,9 @@
 // tsfsl-render --engine tets: the classic tetrahedral ray caster (render's TetScene and
 // renderTetFrame) on the tets of the file's mesh, the baseline the TSFSL walk is compared with.
-// The .tsfsl is read back as a mesh (TsfslImporter.hpp), tetrahedralised by the scheme asked for
-// (tetra's Tetrahedralize.hpp), and its fields carried to the tets (TetFields.hpp) in the file's
-// order, so that --field, the transfer function and OUT.json are the TSFSL engine's.
+// The .tsfsl (as tsfsl-render read it) is taken back as a mesh (TsfslImporter.hpp), tetrahedralised
+// by the scheme asked for (tetra's Tetrahedralize.hpp), and its fields carried to the tets
+// (TetFields.hpp) in the file's order, so that --field, the transfer function and OUT.json are the
+// TSFSL engine's.
 #pragma once
 
 #include "tsfsl/formats/TsfslFormat.hpp"

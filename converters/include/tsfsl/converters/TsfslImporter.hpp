@@ -22,6 +22,7 @@
 //    some are missing; TsfslImportInfo says how many).
 #pragma once
 
+#include "tsfsl/formats/TsfslFormat.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <cstdint>
@@ -46,6 +47,10 @@ struct TsfslImportInfo {
 // reader's byte offset and section), that cannot be read, or a field asked for that it lacks.
 PolyMesh readTsfslMesh(const std::filesystem::path& file, const TsfslImportOptions& options = {},
                        TsfslImportInfo* info = nullptr);
+
+// The same for a file already read (readTsfsl): `file` names it in the messages.
+PolyMesh tsfslMesh(const format::TsfslFile& tf, const std::filesystem::path& file,
+                   const TsfslImportOptions& options = {}, TsfslImportInfo* info = nullptr);
 
 // True if the path ends in ".tsfsl" (any case) or is a file that starts with the format's magic.
 bool isTsfslPath(const std::filesystem::path& path);

@@ -15,6 +15,11 @@ add_library(tsfsl_render
   src/BitmapFont.cpp
   src/ColorLegend.cpp
   src/Renderer.cpp
+  src/BrickClassification.cpp
+  src/BrickPlan.cpp
+  src/EffectKernels.cpp
+  src/Effects.cpp
+  src/ReadableDefaults.cpp
   src/TetScene.cpp
   src/TetTraversal.cpp
   src/TetRenderer.cpp

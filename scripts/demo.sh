@@ -3,8 +3,9 @@
 # prism filled with general polyhedra by TetGen + OpenFOAM's polyDualMesh, exported by OpenFOAM
 # to Fluent, imported from both and reported, converted to a .vtu for ParaView, and converted to
 # the bricked TSFSL representation (.tsfsl), whose report tsfsl-stats then prints from the file,
-# rendered by the CPU reference tsfsl-render and by the GL viewer tsfsl-view, whose screenshot is
-# compared with the CPU's image (PSNR).
+# rendered by the CPU reference tsfsl-render (plainly, and as a scene with a degree of interest:
+# scripts/demo-scene.json) and by the GL viewer tsfsl-view, whose screenshot is compared with the
+# CPU's image (PSNR).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 scripts/setup.sh
@@ -30,6 +31,11 @@ echo "demo: wrote $sample/lprism-poly.tsfsl (creation report: $sample/lprism-pol
 "$bin/tsfsl-render/tsfsl-render" "$sample/lprism-poly.tsfsl" -o "$sample/lprism-poly.png" \
     --pfm "$sample/lprism-poly.pfm" --field '|C|' --sampling linear
 echo "demo: rendered $sample/lprism-poly.png (camera, options and timings: $sample/lprism-poly.json)"
+# A scene (docs/scene.md): two shells of |C| picked by a degree of interest, shaded, inside the
+# mesh's silhouette.
+"$bin/tsfsl-render/tsfsl-render" "$sample/lprism-poly.tsfsl" -o "$sample/lprism-poly-scene.png" \
+    --scene scripts/demo-scene.json
+echo "demo: rendered the scene scripts/demo-scene.json (a DOI, focus+context) to $sample/lprism-poly-scene.png"
 # The same picture on the GPU (tsfsl-view, OpenGL 4.3; headless: under xvfb-run without a
 # display), compared with the CPU's float image.
 gl=()

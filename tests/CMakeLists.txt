@@ -51,6 +51,7 @@ tsfsl_add_test(test_transfer_function test_transfer_function.cpp LIBS tsfsl::ren
 tsfsl_add_test(test_image_io test_image_io.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_color_legend test_color_legend.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_render_effects test_render_effects.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
 # the classic tetrahedral ray caster (the baseline): exact chords on Kuhn boxes, closed-form frames,
 # its images against renderFrame's on the same tet mesh
 tsfsl_add_test(test_tet_traversal test_tet_traversal.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
@@ -66,6 +67,9 @@ target_link_libraries(test_render_cli PRIVATE tsfsl::converters tsfsl::render ts
 target_include_directories(test_render_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME tools.render-cli COMMAND test_render_cli $<TARGET_FILE:tsfsl-render>)
 set_tests_properties(tools.render-cli PROPERTIES TIMEOUT 300)
+# the strict reader of --scene S.json, against docs/scene.schema.json and docs/scene.md's examples
+tsfsl_add_test(test_scene_file test_scene_file.cpp LIBS tsfsl_render_common)
+target_compile_definitions(test_scene_file PRIVATE TSFSL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # converters
 tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::converters tsfsl_test_support)

@@ -7,6 +7,7 @@
 // entered, none lost; colour with cell and linear sampling at PSNR >= 40 dB, with early ray
 // termination seen. A test that cannot get a GL context fails (runWithGlContext).
 #include "GpuFrameInputs.hpp"
+#include "support/FieldIndex.hpp"
 #include "support/GlslTestSupport.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
@@ -121,11 +122,7 @@ std::vector<View> views() {
     return v;
 }
 
-std::size_t fieldIndex(const format::TsfslFile& f, const std::string& name) {
-    for (std::size_t i = 0; i < f.fields.size(); ++i)
-        if (f.fields[i].name == name) return i;
-    throw std::runtime_error("no field " + name);
-}
+using tsfsl::test::fieldIndex;
 
 viewer::GpuFrame renderGpu(Case& c, const render::Camera& camera, const render::RenderOptions& o) {
     return c.gpu->render(tools::gpuView(camera), tools::gpuRays(camera), tools::gpuOptions(o));

@@ -394,6 +394,285 @@ TEST_F(RenderCli, EmptyImageIsWarnedAboutInEveryMode) {
     }
 }
 
+// --- scenes (--scene S.json, docs/scene.md) -------------------------------------------------
+
+// A 6 x 5 x 4 hexahedral box for the effects: the cell field cellId (no point copy), the point
+// field q = x + 2y^2 - z (range [-1, 3]), and the cell field s with its point copy s_point (what
+// tsfsl-convert --cell-to-point writes), so that iso has a point field to cross.
+fs::path writeFieldBox(const fs::path& dir) {
+    tsfsl::HexBoxOptions o;
+    o.nx = 6, o.ny = 5, o.nz = 4;
+    tsfsl::PolyMesh mesh = tsfsl::makeHexBox(o);
+    tsfsl::Field q{"q", tsfsl::FieldCentring::Point, 1, {}};
+    tsfsl::Field sPoint{"s_point", tsfsl::FieldCentring::Point, 1, {}};
+    for (const tsfsl::Vec3& p : mesh.points) {
+        q.values.push_back(p.x + 2 * p.y * p.y - p.z);
+        sPoint.values.push_back(p.x);
+    }
+    tsfsl::Field s{"s", tsfsl::FieldCentring::Cell, 1, {}};
+    for (tsfsl::Label c = 0; c < mesh.nCells; ++c)
+        s.values.push_back((double(c % o.nx) + 0.5) / o.nx); // x of the cell's centre
+    mesh.fields.push_back(std::move(q));
+    mesh.fields.push_back(std::move(s));
+    mesh.fields.push_back(std::move(sPoint));
+    const fs::path path = dir / "fields.tsfsl";
+    tsfsl::TsfslBuildOptions options;
+    options.maxBrickCells = 40;
+    (void)tsfsl::exportTsfsl(mesh, {"generated-fields", "generated", ""}, path, options);
+    return path;
+}
+
+fs::path writeScene(const fs::path& path, const json& scene) {
+    std::ofstream(path) << scene.dump(2) << '\n';
+    return path;
+}
+
+// How many pixel values differ (images of different sizes: all of them).
+std::size_t differingValues(const FloatImage& a, const FloatImage& b) {
+    if (a.width != b.width || a.height != b.height || a.channels != b.channels)
+        return std::max(a.pixels.size(), b.pixels.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        n += a.pixels[i] != b.pixels[i]; // exact: the same render gives the same floats
+    return n;
+}
+
+TEST_F(RenderCli, SceneWithPlainKeysRendersWhatTheFlagsRender) {
+    const fs::path scene =
+        writeScene(out("plain.json"),
+                   {{"field", "cellId"},
+                    {"width", 40},
+                    {"height", 30},
+                    {"background", {0.1, 0.2, 0.3}},
+                    {"sampling", "cell"},
+                    {"transfer_function", {{"colormap", "inferno"}, {"window", {10, 100}}}}});
+    RunResult r = render(boxArg + " -o " + quoted(out("flags.pfm")) +
+                         " --field cellId --width 40 --height 30 --background 0.1 0.2 0.3"
+                         " --sampling cell --colormap inferno --window 10 100 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = render(boxArg + " -o " + quoted(out("scene.pfm")) + " --scene " + quoted(scene) + " -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(slurp(out("flags.pfm")) == slurp(out("scene.pfm"))) << "the PFMs' bytes differ";
+    const FloatImage a = tsfsl::render::readPfm(out("flags.pfm"));
+    const FloatImage b = tsfsl::render::readPfm(out("scene.pfm"));
+    EXPECT_EQ(b.width, 40);
+    EXPECT_EQ(b.height, 30);
+    EXPECT_EQ(differingValues(a, b), 0u);
+    const json fj = json::parse(slurp(out("flags.json")));
+    const json sj = json::parse(slurp(out("scene.json")));
+    EXPECT_TRUE(fj["scene"].is_null());
+    EXPECT_EQ(sj["scene"], scene.string());
+    EXPECT_EQ(sj["camera"], fj["camera"]);
+    EXPECT_EQ(sj["transfer_function"], fj["transfer_function"]);
+    EXPECT_EQ(sj["options"]["sampling"], fj["options"]["sampling"]);
+}
+
+TEST_F(RenderCli, CommandLineOverridesTheScene) {
+    const fs::path scene = writeScene(out("s.json"), {{"width", 40}, {"height", 30}});
+    const RunResult r = render(boxArg + " -o " + quoted(out("x.pfm")) + " --scene " +
+                               quoted(scene) + " --width 24 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const FloatImage img = tsfsl::render::readPfm(out("x.pfm"));
+    EXPECT_EQ(img.width, 24);
+    EXPECT_EQ(img.height, 30); // the scene's, where the command line says nothing
+    const json j = json::parse(slurp(out("x.json")));
+    EXPECT_EQ(j["camera"]["width"], 24);
+    EXPECT_EQ(j["camera"]["height"], 30);
+    EXPECT_EQ(j["scene"], scene.string());
+}
+
+// OUT.json's camera, copied into a scene, replays the render ray for ray (docs/scene.md).
+TEST_F(RenderCli, SceneCameraFromOutJsonReplaysTheRender) {
+    for (const char* projection : {"perspective", "orthographic"}) {
+        SCOPED_TRACE(projection);
+        const std::string p = projection;
+        const std::string common = boxArg + " --field cellId -q";
+        RunResult r = render(common + " -o " + quoted(out(p + ".pfm")) +
+                             " --width 40 --height 30 --view 30 20 1.3 --projection " + p);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const json camera = json::parse(slurp(out(p + ".json")))["camera"];
+        ASSERT_EQ(camera["projection"], p);
+        const fs::path scene = writeScene(out(p + "-scene.json"), {{"camera", camera}});
+        r = render(common + " -o " + quoted(out(p + "-replay.pfm")) + " --scene " + quoted(scene));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        // the same camera (up and right recomputed from eye, target and up, to the last bits)
+        const json replayed = json::parse(slurp(out(p + "-replay.json")))["camera"];
+        for (const auto& [key, value] : camera.items()) {
+            SCOPED_TRACE(key);
+            if (!value.is_array()) {
+                EXPECT_EQ(replayed[key], value);
+                continue;
+            }
+            for (std::size_t k = 0; k < 3; ++k)
+                EXPECT_NEAR(replayed[key][k].get<double>(), value[k].get<double>(), 1e-12);
+        }
+        const FloatImage a = tsfsl::render::readPfm(out(p + ".pfm"));
+        const FloatImage b = tsfsl::render::readPfm(out(p + "-replay.pfm"));
+        EXPECT_EQ(b.width, 40);
+        EXPECT_EQ(b.height, 30);
+        EXPECT_EQ(differingValues(a, b), 0u);
+
+        // a direction that disagrees with eye, target and up: refused, nothing written
+        json edited = camera;
+        edited["direction"] = {camera["direction"][1], camera["direction"][0],
+                               camera["direction"][2]};
+        const fs::path bad = writeScene(out(p + "-edited.json"), {{"camera", edited}});
+        r = render(common + " -o " + quoted(out(p + "-bad.pfm")) + " --scene " + quoted(bad));
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_TRUE(contains(r.err, "camera.direction")) << r.err;
+        EXPECT_TRUE(contains(r.err, bad.string())) << r.err;
+        EXPECT_FALSE(fs::exists(out(p + "-bad.pfm")));
+        EXPECT_FALSE(fs::exists(out(p + "-bad.json")));
+    }
+}
+
+TEST_F(RenderCli, BadScenesExitWith2NamingTheFileAndTheKeyAndWriteNothing) {
+    const json brush = {{"field", "cellId"}, {"range", {0, 10}}};
+    struct Case {
+        const char* what;
+        json scene;
+        std::vector<std::string> messages; // each a part of what stderr must say
+    };
+    const std::vector<Case> cases = {
+        {"an unknown top-level key", {{"widht", 40}}, {"widht", "unknown key"}},
+        {"a range with LO > HI in an operand",
+         {{"doi", {{"or", {brush, {{"field", "cellId"}, {"range", {2, 1}}}}}}}},
+         {"doi.or[1].range"}},
+        {"a range that is no pair",
+         {{"doi", {{"or", {brush, {{"field", "cellId"}, {"range", json::array({2})}}}}}}},
+         {"doi.or[1].range"}},
+        {"an unknown optical model", {{"optical_model", "volume"}}, {"optical_model", "volume"}},
+        {"a brush on a field the file lacks",
+         {{"doi", {{"field", "nope"}, {"range", {0, 1}}}}},
+         {"doi.field", "no field", "nope"}},
+        {"a nested brush on a field the file lacks",
+         {{"doi", {{"and", {brush, {{"field", "nope"}, {"range", {0, 1}}}}}}}},
+         {"doi.and[1]", "no field", "nope"}},
+        {"iso values without the iso model", {{"iso_values", json::array({50})}}, {"iso_values"}},
+        {"iso values with optical model dvr",
+         {{"optical_model", "dvr"}, {"iso_values", json::array({50})}},
+         {"iso_values"}},
+        {"the iso model without iso values", {{"optical_model", "iso"}}, {"iso_values"}},
+        {"surface_opacity without boundary surface",
+         {{"boundary", "none"}, {"surface_opacity", 0.5}},
+         {"surface_opacity"}},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        SCOPED_TRACE(c.what);
+        const fs::path scene = writeScene(out("bad" + std::to_string(i) + ".json"), c.scene);
+        const RunResult r = render(boxArg + " -o " + quoted(out("x.png")) + " --scene " +
+                                   quoted(scene) + " --width 16 --height 12");
+        EXPECT_EQ(r.exitCode, 2) << r.err;
+        EXPECT_TRUE(contains(r.err, scene.string())) << r.err;
+        for (const std::string& m : c.messages)
+            EXPECT_TRUE(contains(r.err, m)) << m << " in: " << r.err;
+        EXPECT_FALSE(fs::exists(out("x.png")));
+        EXPECT_FALSE(fs::exists(out("x.json")));
+    }
+}
+
+TEST_F(RenderCli, EveryOpticalModelWithEveryBoundaryRenders) {
+    const fs::path fields = writeFieldBox(dir.path());
+    const char* models[] = {"dvr", "shaded-cell-faces", "smooth-iso", "iso"};
+    const char* boundaries[] = {"none", "silhouette", "shaded-backface", "surface"};
+    for (const char* model : models)
+        for (const char* boundary : boundaries) {
+            const std::string m = model, b = boundary, where = m + ", " + b;
+            SCOPED_TRACE(where);
+            const std::string name = m + "-" + b;
+            const RunResult r =
+                render(quoted(fields) + " -o " + quoted(out(name + ".pfm")) +
+                       " --field q --width 32 --height 24 -q --optical-model " + m +
+                       " --boundary " + b + (m == "iso" ? " --iso-values 0.5 1.5" : ""));
+            ASSERT_EQ(r.exitCode, 0) << r.err;
+            const json j = json::parse(slurp(out(name + ".json")));
+            const json& e = j["effects"];
+            EXPECT_EQ(e["optical_model"], m);
+            EXPECT_EQ(e["boundary"], b);
+            EXPECT_EQ(e["shading"], false);
+            EXPECT_EQ(e["doi"], false);
+            EXPECT_EQ(e["clip_planes"], 0);
+            if (m == "iso")
+                EXPECT_EQ(e["iso_values"], json::array({0.5, 1.5}));
+            else
+                EXPECT_FALSE(e.contains("iso_values")) << e;
+            EXPECT_TRUE(j["scene"].is_null());
+            EXPECT_EQ(j["rays"]["lost"], 0);
+            // something shows: the box fills the middle of the view
+            const FloatImage img = tsfsl::render::readPfm(out(name + ".pfm"));
+            ASSERT_EQ(img.width, 32);
+            ASSERT_EQ(img.height, 24);
+            EXPECT_TRUE(
+                std::any_of(img.pixels.begin(), img.pixels.end(), [](float v) { return v != 0; }));
+        }
+    // a cell field with a point copy: iso crosses s_point
+    RunResult r = render(quoted(fields) + " -o " + quoted(out("s.pfm")) +
+                         " --field s --width 32 --height 24 -q --optical-model iso "
+                         "--iso-values 0.5");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(json::parse(slurp(out("s.json")))["field"]["name"], "s_point");
+    // a cell field without one: refused, naming the copy it needs
+    r = render(quoted(fields) + " -o " + quoted(out("c.pfm")) +
+               " --field cellId --width 32 --height 24 --optical-model iso --iso-values 50");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "cellId_point")) << r.err;
+    EXPECT_FALSE(fs::exists(out("c.pfm")));
+    EXPECT_FALSE(fs::exists(out("c.json")));
+}
+
+// A DOI that is 0 throughout the mesh makes every brick empty (docs/scene.md, "Empty bricks"):
+// nothing of the volume is drawn, the boundary still is.
+TEST_F(RenderCli, DoiOutsideTheFieldEmptiesEveryBrick) {
+    const fs::path scene = writeScene(
+        out("doi.json"), {{"field", "cellId"},
+                          {"background", {0.2, 0.3, 0.4}},
+                          {"doi", {{"field", "cellId"}, {"range", {500, 600}}, {"smooth", 10}}}});
+    const std::string common =
+        boxArg + " --scene " + quoted(scene) + " --width 32 --height 24 -q -o ";
+    RunResult r = render(common + quoted(out("none.pfm")) + " --boundary none");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    json j = json::parse(slurp(out("none.json")));
+    EXPECT_EQ(j["effects"]["doi"], true);
+    EXPECT_EQ(j["effects"]["skip_empty_bricks"], true);
+    EXPECT_GT(j["bricks"]["total"].get<long>(), 1);
+    EXPECT_EQ(j["bricks"]["empty"], j["bricks"]["total"]);
+    const FloatImage img = tsfsl::render::readPfm(out("none.pfm"));
+    ASSERT_EQ(img.channels, 3);
+    std::size_t notBackground = 0;
+    for (std::size_t i = 0; i < img.pixels.size(); i += 3)
+        notBackground +=
+            img.pixels[i] != 0.2f || img.pixels[i + 1] != 0.3f || img.pixels[i + 2] != 0.4f;
+    EXPECT_EQ(notBackground, 0u);
+    // an empty brick's boundary is still drawn
+    r = render(common + quoted(out("silhouette.pfm")) + " --boundary silhouette");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    j = json::parse(slurp(out("silhouette.json")));
+    EXPECT_EQ(j["bricks"]["empty"], j["bricks"]["total"]);
+    EXPECT_GT(differingValues(img, tsfsl::render::readPfm(out("silhouette.pfm"))), 0u);
+}
+
+TEST_F(RenderCli, InteractionQualityHalvesTheDefaultImageOnly) {
+    RunResult r = render(boxArg + " -o " + quoted(out("half.pfm")) + " --quality interaction -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    FloatImage img = tsfsl::render::readPfm(out("half.pfm"));
+    EXPECT_EQ(img.width, 512);
+    EXPECT_EQ(img.height, 384);
+    // a size given explicitly is kept; the other is still halved
+    r = render(boxArg + " -o " + quoted(out("w.pfm")) + " --quality interaction --width 40 -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    img = tsfsl::render::readPfm(out("w.pfm"));
+    EXPECT_EQ(img.width, 40);
+    EXPECT_EQ(img.height, 384);
+    // and so is one the scene gives
+    const fs::path scene = writeScene(out("q.json"), {{"quality", "interaction"}, {"width", 40}});
+    r = render(boxArg + " -o " + quoted(out("s.pfm")) + " --scene " + quoted(scene) + " -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    img = tsfsl::render::readPfm(out("s.pfm"));
+    EXPECT_EQ(img.width, 40);
+    EXPECT_EQ(img.height, 384);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {

@@ -2,6 +2,7 @@
 // with an opacity-only transfer function gives 1 - exp(-sigma * thickness) per pixel; on
 // tetrahedra the mean value samples equal linear interpolation; the option checks refuse what a
 // file cannot give.
+#include "support/FieldIndex.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
@@ -36,12 +37,7 @@ format::TsfslFile build(const PolyMesh& mesh, std::int64_t maxBrickCells) {
     return buildTsfslFile(mesh, o);
 }
 
-std::size_t fieldIndex(const format::TsfslFile& f, const std::string& name) {
-    for (std::size_t i = 0; i < f.fields.size(); ++i)
-        if (f.fields[i].name == name) return i;
-    ADD_FAILURE() << "no field " << name;
-    return 0;
-}
+using test::fieldIndex;
 
 // Kuhn's six tetrahedra per cube of an n^3 grid (HardCaseMeshes.hpp), graded so that the
 // tetrahedra differ in shape.

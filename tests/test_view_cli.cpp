@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -180,6 +181,33 @@ TEST_F(ViewCli, FailsAsTsfslRenderDoes) {
                                                          " --width 32 --height 24 -q");
     EXPECT_EQ(ok.exitCode, 0) << ok.err;
     EXPECT_TRUE(fs::exists(out("ok.png")) && fs::exists(out("ok.json")));
+}
+
+// --scene: plain keys are taken as tsfsl-render takes them; an effect the GPU ray caster does not
+// draw is refused, not dropped (docs/scene.md).
+TEST_F(ViewCli, SceneEffectsBeyondPlainDvrAreRefused) {
+    const fs::path box =
+        writeMesh(dir.path(), "box", tsfsl::test::hard::hexBox(4, 4, 4, 0.2, 3), 1 << 20);
+    auto scene = [&](const std::string& name, const json& j) {
+        std::ofstream(out(name)) << j.dump() << '\n';
+        return out(name);
+    };
+    const fs::path effect = scene("effect.json", {{"boundary", "silhouette"}});
+    RunResult r = tsfsl::test::runTool(gView, quoted(box) + " --scene " + quoted(effect) +
+                                                  " --screenshot " + quoted(out("e.png")) + " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "renders plain DVR only")) << r.err;
+    EXPECT_FALSE(fs::exists(out("e.png")));
+    EXPECT_FALSE(fs::exists(out("e.json")));
+
+    const fs::path plain = scene("plain.json", {{"width", 32}, {"height", 24}});
+    r = tsfsl::test::runTool(gView, quoted(box) + " --scene " + quoted(plain) + " --screenshot " +
+                                        quoted(out("p.pfm")) + " -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const FloatImage img = tsfsl::render::readPfm(out("p.pfm"));
+    EXPECT_EQ(img.width, 32);
+    EXPECT_EQ(img.height, 24);
+    EXPECT_EQ(json::parse(tsfsl::test::slurp(out("p.json")))["scene"], plain.string());
 }
 
 } // namespace

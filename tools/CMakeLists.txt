@@ -21,7 +21,9 @@ target_link_libraries(tsfsl_tools_common PUBLIC CLI11::CLI11 fmt::fmt
 # What the renderers' tools share (tsfsl-render, tsfsl-view): their command line, its checks, the
 # render setup it asks for, and what a render writes (the image, OUT.json).
 add_library(tsfsl_render_common STATIC render-common/RenderCommandLine.cpp
-                                       render-common/RenderOutputs.cpp)
+                                       render-common/RenderOutputs.cpp
+                                       render-common/SceneFile.cpp
+                                       render-common/SceneSetup.cpp)
 target_include_directories(tsfsl_render_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render-common)
 target_link_libraries(tsfsl_render_common PUBLIC tsfsl::render tsfsl_tools_common CLI11::CLI11
                                                  nlohmann_json::nlohmann_json

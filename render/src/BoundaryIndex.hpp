@@ -6,6 +6,7 @@
 #pragma once
 
 #include "RayFaceIntersection.hpp"
+#include "tsfsl/render/BrickTraversal.hpp"
 
 #include <cstdint>
 #include <embree3/rtcore.h>
@@ -36,5 +37,22 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
 // where they are crossed beyond excludeBefore. False if there is none.
 bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
                 std::span<const std::uint32_t> exclude, double excludeBefore, FaceHit& hit);
+
+// The first crossing of a face of the mesh boundary (a back link outside the mesh, not merely
+// outside the brick) at t in [tMin, tMax], either way: `entering` when the ray goes into the
+// face's cell. The faces in `exclude` are skipped. False if there is none.
+bool nextMeshBoundaryCrossing(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin,
+                              double tMax, std::span<const std::uint32_t> exclude, FaceHit& hit,
+                              bool& entering);
+
+namespace detail {
+// The mesh boundary crossings of brick `brickIndex` in [tb0, tb1] (within rounding, as the walk
+// reports them), in ray order, from its BVH: for a brick whose volume is not walked. A crossing
+// through an edge or a vertex of several faces is reported once. False when the visitor asked to
+// stop.
+bool boundaryCrossings(const PreparedBrick& pb, std::uint32_t brickIndex,
+                       const detail::RayFrame& ray, double tb0, double tb1,
+                       const BoundaryVisitor& onBoundary);
+} // namespace detail
 
 } // namespace tsfsl::render

@@ -113,11 +113,11 @@ struct CellExit {
 template <bool ViewAligned> class BrickWalk {
 public:
     BrickWalk(const PreparedBrick& pb, std::uint32_t brickIndex, const Ray& ray, double tb0,
-              double tb1, const SegmentVisitor* onSegment, RayStats& stats,
-              const detail::BrickArrays& b, const detail::RayFrame& frame,
+              double tb1, const SegmentVisitor* onSegment, const BoundaryVisitor* onBoundary,
+              RayStats& stats, const detail::BrickArrays& b, const detail::RayFrame& frame,
               const detail::RayFrame& setupFrame)
         : pb_(pb), brickIndex_(brickIndex), ray_(ray), tb0_(tb0), tb1_(tb1), onSegment_(onSegment),
-          stats_(stats), b_(b), frame_(frame), setupFrame_(setupFrame),
+          onBoundary_(onBoundary), stats_(stats), b_(b), frame_(frame), setupFrame_(setupFrame),
           // Crossings computed from different triangles of one point differ by rounding; this is
           // far below any length that matters and far above that rounding.
           tol_(1e-9 * pb.scale + 1e-12 * std::fabs(tb1)),
@@ -154,6 +154,7 @@ private:
     // where to look for the next entry (also after a lost walk: just beyond where it was lost).
     Walked walkSubmesh(FaceHit entry, double& tFrom) {
         FaceSide cell{entry.face, true}; // a boundary face's own cell is the one in front
+        if (!reportBoundary(entry, true)) return Walked::Stopped;
         for (std::uint64_t steps = 1;; ++steps) {
             ++stats_.steps;
             CellExit exit;
@@ -167,8 +168,10 @@ private:
             keepMoving(cell, entry.t, exit);
             exit.hit.t = std::max(exit.hit.t, entry.t);
             if (!emitSegment(cell, exit.cellIndex, entry, exit.hit)) return Walked::Stopped;
+            const bool leaves = leavesSubmesh(exit.side());
+            if (leaves && !reportBoundary(exit.hit, false)) return Walked::Stopped;
             if (exit.hit.t >= tb1_) return Walked::LeftBox;
-            if (leavesSubmesh(exit.side())) {
+            if (leaves) {
                 tFrom = exit.hit.t;
                 return Walked::LeftSubmesh;
             }
@@ -287,6 +290,17 @@ private:
     [[nodiscard]] bool leavesSubmesh(FaceSide s) const {
         return s.cellInFront && format::isOutside(format::linkOf(b_.words[s.face]));
     }
+    // Hands a crossing of the submesh boundary to the boundary visitor where it is one of the mesh
+    // boundary inside the box (a face to another brick's cell lies outside the box, or on its
+    // plane), within rounding: a mesh boundary on the box's face (the root box's) is crossed
+    // where the box is, give or take the rounding of either. False when the visitor asked to stop.
+    bool reportBoundary(const FaceHit& h, bool entering) const {
+        if (!onBoundary_ || h.t < tb0_ - tol_ || h.t > tb1_ + tol_ ||
+            format::linkOf(b_.words[h.face]) != format::kLinkOutsideMesh)
+            return true;
+        return (*onBoundary_)(BoundaryCrossing{brickIndex_, h, entering});
+    }
+
     // Crossing `s` leads into a cell of the current zero-length run.
     [[nodiscard]] bool leadsIntoRun(FaceSide s) const {
         return !leavesSubmesh(s) && run_.has(pb_.walker.cellOf({s.face, !s.cellInFront}));
@@ -315,6 +329,7 @@ private:
     const Ray& ray_;
     double tb0_, tb1_; // the ray's interval inside the brick's box
     const SegmentVisitor* onSegment_;
+    const BoundaryVisitor* onBoundary_;
     RayStats& stats_;
     const detail::BrickArrays& b_;
     detail::RayFrame frame_, setupFrame_;
@@ -344,27 +359,57 @@ ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direc
     return v;
 }
 
+bool detail::boundaryCrossings(const PreparedBrick& pb, std::uint32_t brickIndex,
+                               const detail::RayFrame& ray, double tb0, double tb1,
+                               const BoundaryVisitor& onBoundary) {
+    const double tol = 1e-9 * pb.scale + 1e-12 * std::fabs(tb1);
+    RecentEntries reported; // the faces crossed at the current t (an edge: two faces, one crossing)
+    double t = tb0 - tol;   // (a boundary on the box's face: see reportBoundary)
+    for (;;) {
+        BoundaryCrossing c;
+        c.brick = brickIndex;
+        if (!nextMeshBoundaryCrossing(*pb.boundary, ray, t, tb1 + tol, reported.list(t, tol), c.hit,
+                                      c.entering))
+            return true;
+        const bool repeat = !reported.list(c.hit.t, tol).empty();
+        if (repeat && reported.n == RecentEntries::kMax) return true; // (a vertex of 16 faces)
+        reported.note(c.hit.face, c.hit.t, tol);
+        t = c.hit.t;
+        if (!repeat && !onBoundary(c)) return false;
+    }
+}
+
 RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint32_t> order,
-                  const SegmentVisitor& onSegment, const ViewSpace* view) {
+                  const SegmentVisitor& onSegment, const ViewSpace* view,
+                  const TraceExtras& extras) {
     RayStats stats;
     const SegmentVisitor* visitor = onSegment ? &onSegment : nullptr;
+    const BoundaryVisitor* onBoundary = extras.onBoundary;
     for (const std::uint32_t i : order) {
         const PreparedBrick& pb = scene.brick(i);
+        const std::uint8_t kind = extras.skipVolume.empty() ? 0 : extras.skipVolume[i];
+        const bool structured = kind == 2 && extras.onStructured;
+        const bool skip = kind != 0 && !structured;
+        if (skip && !onBoundary) continue;
         const auto [tb0, tb1] = detail::boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
         if (!(tb0 < tb1) || !pb.boundary->scene) continue;
         const Vec3 local = pb.local(ray.origin);
         const detail::RayFrame setup(local, ray.direction);
         bool go;
-        if (view) {
+        if (structured) {
+            go = (*extras.onStructured)(i, tb0, tb1);
+        } else if (skip) {
+            go = detail::boundaryCrossings(pb, i, setup, tb0, tb1, *onBoundary);
+        } else if (view) {
             detail::BrickArrays b = pb.boundary->arrays;
             b.pos = view->positions[i].data();
             const Vec3 o{dot(view->e0, local), dot(view->e1, local), dot(view->e2, local)};
-            go = BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, stats, b,
+            go = BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats, b,
                                  detail::RayFrame::alongZ(o), setup)
                      .run();
         } else {
-            go = BrickWalk<false>(pb, i, ray, tb0, tb1, visitor, stats, pb.boundary->arrays, setup,
-                                  setup)
+            go = BrickWalk<false>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats,
+                                  pb.boundary->arrays, setup, setup)
                      .run();
         }
         if (!go) break;

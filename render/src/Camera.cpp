@@ -39,6 +39,8 @@ Camera makeCamera(const ViewSpec& spec, const Vec3& lo, const Vec3& hi) {
                                     std::to_string(spec.height));
     if (!(spec.zoom > 0) || !std::isfinite(spec.zoom))
         throw std::invalid_argument("zoom must be > 0");
+    if (spec.parallelScale && !(*spec.parallelScale > 0 && std::isfinite(*spec.parallelScale)))
+        throw std::invalid_argument("the parallel scale must be finite and > 0");
     if (!(spec.viewAngle > 0 && spec.viewAngle < 180))
         throw std::invalid_argument("view angle must be in (0, 180) degrees");
     if (!finite(lo) || !finite(hi) || lo.x > hi.x || lo.y > hi.y || lo.z > hi.z)
@@ -94,7 +96,8 @@ Camera makeCamera(const ViewSpec& spec, const Vec3& lo, const Vec3& hi) {
             if (along < radius) cam.eye = cam.eye - cam.direction * (radius - along);
         }
         // The bounding sphere fills the smaller image dimension at zoom 1.
-        const double halfHeight = radius / spec.zoom / std::min(1.0, aspect);
+        const double halfHeight =
+            spec.parallelScale ? *spec.parallelScale : radius / spec.zoom / std::min(1.0, aspect);
         cam.parallelScale = halfHeight;
         cam.pixelHeight = 2 * halfHeight / spec.height;
         cam.pixelWidth = cam.pixelHeight;

@@ -53,4 +53,23 @@ bool sampleMeanValue(CellBoundary& cell, std::span<const float> pointField, cons
     return true;
 }
 
+Vec3 cellGradient(const CellBoundary& cell, std::span<const float> pointField) {
+    Vec3 sum;
+    double sixVolume = 0;
+    if (cell.positions.empty()) return {};
+    const Vec3 o = cell.positions[0]; // (volumes relative to a corner: no cancellation)
+    for (const auto& t : cell.triangles) {
+        const Vec3 a = cell.positions[t[0]] - o, b = cell.positions[t[1]] - o,
+                   c = cell.positions[t[2]] - o;
+        const Vec3 areaTwice = cross(b - a, c - a); // outward
+        const double mean = (double(pointField[cell.vertices[t[0]]]) +
+                             pointField[cell.vertices[t[1]]] + pointField[cell.vertices[t[2]]]) /
+                            3;
+        sum += areaTwice * (0.5 * mean);
+        sixVolume += dot(a, cross(b, c));
+    }
+    if (!(sixVolume > 0)) return {};
+    return sum * (6 / sixVolume);
+}
+
 } // namespace tsfsl::render

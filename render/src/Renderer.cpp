@@ -1,5 +1,7 @@
 #include "tsfsl/render/Renderer.hpp"
 
+#include "BrickClassification.hpp"
+#include "EffectKernels.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/CellSampling.hpp"
@@ -8,6 +10,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -46,12 +50,6 @@ std::string_view modeName(RenderMode m) {
 }
 
 namespace {
-
-// The value of a point field at a face crossing (barycentric on the hit triangle).
-double faceValue(const std::vector<float>& field, const FaceHit& h) {
-    return h.weights[0] * field[h.vertices[0]] + h.weights[1] * field[h.vertices[1]] +
-           h.weights[2] * field[h.vertices[2]];
-}
 
 // Integrates one segment into `acc` with the requested sampling (paper §4.3.3, Table 2).
 void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, const RenderOptions& o,
@@ -124,6 +122,62 @@ void detail::checkRenderOptions(std::span<const format::FieldInfo> fields, const
                                     fields[o.field].name + "' is cell-centred");
     if (o.mvSamples < 1) throw std::invalid_argument("RenderOptions::mvSamples must be >= 1");
     if (!(o.theta >= 0)) throw std::invalid_argument("RenderOptions::theta must be >= 0");
+    checkEffects(fields, o);
+}
+
+void detail::checkEffects(std::span<const format::FieldInfo> fields, const RenderOptions& o) {
+    const Effects& e = o.effects;
+    auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+    if (o.mode != RenderMode::Color) {
+        if (!e.plain())
+            fail("effects (optical model, boundary, shading, DOI, clip) need color mode");
+        return;
+    }
+    const bool cellField = fields[o.field].centring == format::Centring::Cell;
+    if (e.model == OpticalModel::Iso) {
+        if (e.isoValues.empty()) fail("the iso optical model needs at least one iso value");
+        for (double w : e.isoValues)
+            if (!std::isfinite(w)) fail("iso values must be finite");
+        if (cellField)
+            fail("the iso optical model needs a point-centred field (the crossing inside a cell); "
+                 "'" +
+                 fields[o.field].name + "' is cell-centred (tsfsl-convert --cell-to-point)");
+    } else if (!e.isoValues.empty()) {
+        fail("iso values apply to the iso optical model only");
+    }
+    if (!(e.isoOpacity > 0 && e.isoOpacity <= 1)) fail("the iso opacity must be in (0, 1]");
+    if (!(e.surfaceOpacity > 0 && e.surfaceOpacity <= 1))
+        fail("the surface opacity must be in (0, 1]");
+    if (!(e.silhouetteExponent > 0 && std::isfinite(e.silhouetteExponent)))
+        fail("the silhouette exponent must be finite and > 0");
+    const Lighting& l = e.light;
+    for (double v : {l.ambient, l.diffuse, l.specular, l.shininess})
+        if (!(v >= 0 && std::isfinite(v))) fail("lighting terms must be finite and >= 0");
+    if (!(e.focus.focusAlpha >= 0 && e.focus.focusAlpha <= 1))
+        fail("the focus alpha must be in [0, 1]");
+    if (e.focus.lambda > 1) fail("a constant lambda must be in [0, 1]");
+    for (const ClipPlane& p : e.clip)
+        if (!(norm(p.normal) > 0) || !std::isfinite(norm(p.normal)) ||
+            !std::isfinite(norm(p.origin)))
+            fail("a clip plane needs a finite origin and a finite, non-zero normal");
+    if (e.hasDoi) {
+        std::vector<const DegreeOfInterest*> stack{&e.doi};
+        while (!stack.empty()) {
+            const DegreeOfInterest* d = stack.back();
+            stack.pop_back();
+            if (d->op == DegreeOfInterest::Op::Brush) {
+                const Brush& b = d->brush;
+                if (b.field >= fields.size()) fail("a DOI brush's field index is out of range");
+                if (!(b.lo <= b.hi) || !std::isfinite(b.lo) || !std::isfinite(b.hi) ||
+                    !(b.smooth >= 0) || !std::isfinite(b.smooth))
+                    fail("a DOI brush needs a finite range lo <= hi and a smooth width >= 0");
+            } else {
+                if (d->operands.empty()) fail("a DOI and/or needs at least one operand");
+                for (const DegreeOfInterest& c : d->operands)
+                    stack.push_back(&c);
+            }
+        }
+    }
 }
 
 RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& options,
@@ -135,6 +189,9 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
     img.height = camera.height;
     img.channels = options.mode == RenderMode::Color ? 3 : 1;
     img.pixels.assign(std::size_t(img.width) * img.height * img.channels, 0.0f);
+    if (options.depth)
+        result.depth.assign(std::size_t(img.width) * img.height,
+                            std::numeric_limits<double>::infinity());
 
     const int tile = std::max(1, options.tileSize);
     const std::size_t tilesX = (img.width + tile - 1) / tile,
@@ -144,53 +201,54 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
     std::mutex progressMutex;
     tbb::enumerable_thread_specific<RenderStats> threadStats;
 
-    tbb::parallel_for(tbb::blocked_range2d<std::size_t>(0, tilesY, 1, 0, tilesX, 1),
-                      [&](const tbb::blocked_range2d<std::size_t>& r) {
-                          RenderStats& stats = threadStats.local();
-                          for (std::size_t ty = r.rows().begin(); ty != r.rows().end(); ++ty)
-                              for (std::size_t tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
-                                  const int y0 = int(ty) * tile, x0 = int(tx) * tile;
-                                  const int y1 = std::min(img.height, y0 + tile);
-                                  const int x1 = std::min(img.width, x0 + tile);
-                                  Ray ray;
-                                  Radiance acc;
-                                  const TileTracer trace = makeTracer(ray, acc, stats);
-                                  for (int py = y0; py < y1; ++py)
-                                      for (int px = x0; px < x1; ++px) {
-                                          ray = camera.primaryRay(px, py);
-                                          acc = {};
-                                          const TracedRay rs = trace();
-                                          ++stats.raysCast;
-                                          stats.raysEntered += rs.cells > 0;
-                                          stats.raysLost += rs.lost;
-                                          stats.steps += rs.steps;
-                                          const std::size_t at =
-                                              (std::size_t(py) * img.width + px) * img.channels;
-                                          switch (options.mode) {
-                                          case RenderMode::Color: {
-                                              const Rgb& bg = options.background;
-                                              img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
-                                              img.pixels[at + 1] =
-                                                  float(acc.g + (1 - acc.a) * bg.g);
-                                              img.pixels[at + 2] =
-                                                  float(acc.b + (1 - acc.a) * bg.b);
-                                              break;
-                                          }
-                                          case RenderMode::Thickness:
-                                              img.pixels[at] = float(rs.length);
-                                              break;
-                                          case RenderMode::Cells:
-                                              img.pixels[at] = float(rs.cells);
-                                              break;
-                                          }
-                                      }
-                                  const std::size_t done = ++tilesDone;
-                                  if (options.progress) {
-                                      const std::lock_guard lock(progressMutex);
-                                      options.progress(done, tilesTotal);
-                                  }
-                              }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range2d<std::size_t>(0, tilesY, 1, 0, tilesX, 1),
+        [&](const tbb::blocked_range2d<std::size_t>& r) {
+            RenderStats& stats = threadStats.local();
+            for (std::size_t ty = r.rows().begin(); ty != r.rows().end(); ++ty)
+                for (std::size_t tx = r.cols().begin(); tx != r.cols().end(); ++tx) {
+                    const int y0 = int(ty) * tile, x0 = int(tx) * tile;
+                    const int y1 = std::min(img.height, y0 + tile);
+                    const int x1 = std::min(img.width, x0 + tile);
+                    Ray ray;
+                    Radiance acc;
+                    const TileTracer trace = makeTracer(ray, acc, stats);
+                    for (int py = y0; py < y1; ++py)
+                        for (int px = x0; px < x1; ++px) {
+                            ray = camera.primaryRay(px, py);
+                            acc = {};
+                            const TracedRay rs = trace();
+                            if (options.depth)
+                                result.depth[std::size_t(py) * img.width + px] = acc.depth;
+                            ++stats.raysCast;
+                            stats.raysEntered += rs.cells > 0;
+                            stats.raysLost += rs.lost;
+                            stats.steps += rs.steps;
+                            const std::size_t at =
+                                (std::size_t(py) * img.width + px) * img.channels;
+                            switch (options.mode) {
+                            case RenderMode::Color: {
+                                const Rgb& bg = options.background;
+                                img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
+                                img.pixels[at + 1] = float(acc.g + (1 - acc.a) * bg.g);
+                                img.pixels[at + 2] = float(acc.b + (1 - acc.a) * bg.b);
+                                break;
+                            }
+                            case RenderMode::Thickness:
+                                img.pixels[at] = float(rs.length);
+                                break;
+                            case RenderMode::Cells:
+                                img.pixels[at] = float(rs.cells);
+                                break;
+                            }
+                        }
+                    const std::size_t done = ++tilesDone;
+                    if (options.progress) {
+                        const std::lock_guard lock(progressMutex);
+                        options.progress(done, tilesTotal);
+                    }
+                }
+        });
 
     for (const RenderStats& ts : threadStats) {
         RenderStats& s = result.stats;
@@ -222,24 +280,63 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
         view = makeViewSpace(scene, camera.right, camera.direction);
     const ViewSpace* viewSpace = view ? &*view : nullptr;
 
+    // Brick classification (§3.2): the bricks the scene shows nothing of are not walked.
+    const auto tClassify = std::chrono::steady_clock::now();
+    std::vector<std::uint8_t> skip;
+    if (options.plan) {
+        if (options.plan->classes.size() != scene.brickCount())
+            throw std::invalid_argument("RenderOptions::plan was made for another scene");
+        for (BrickClass c : options.plan->classes)
+            skip.push_back(std::uint8_t(c));
+    } else {
+        skip = detail::emptyBricks(scene, options);
+    }
+    const double classifySeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - tClassify).count();
+    const auto emptyCount = std::uint64_t(std::count(skip.begin(), skip.end(), 1));
+    const auto structuredCount = std::uint64_t(std::count(skip.begin(), skip.end(), 2));
+    TraceExtras extras;
+    if (emptyCount + structuredCount > 0) extras.skipVolume = skip;
+
     tbb::enumerable_thread_specific<CellBoundary> cells;
-    return detail::renderTiles(
-        camera, options,
-        [&](const Ray& ray, Radiance& acc, RenderStats& stats) -> detail::TileTracer {
-            SegmentVisitor visit;
-            if (options.mode == RenderMode::Color)
-                visit = [&scene, &ray, &options, &cell = cells.local(), &stats,
-                         &acc](const Segment& s) {
-                    ++stats.segments;
-                    integrateSegment(scene, ray, s, options, cell, stats, acc);
-                    return acc.a < options.terminationOpacity;
+    RenderResult result;
+    if (options.mode == RenderMode::Color && (!options.effects.plain() || structuredCount > 0)) {
+        detail::EffectsFrame frame;
+        frame.scene = &scene;
+        frame.options = &options;
+        frame.order = order;
+        frame.view = viewSpace;
+        frame.skipVolume = extras.skipVolume;
+        frame.cells = &cells;
+        frame.plan = options.plan;
+        if (detail::needsGradients(scene, options))
+            frame.gradients = detail::cellGradients(scene, options.field);
+        if (options.effects.hasDoi)
+            detail::planDoi(options.effects.doi, frame.doi, frame.doiFields);
+        result = detail::renderTiles(camera, options, detail::effectsTracer(frame), start);
+    } else {
+        result = detail::renderTiles(
+            camera, options,
+            [&](const Ray& ray, Radiance& acc, RenderStats& stats) -> detail::TileTracer {
+                SegmentVisitor visit;
+                if (options.mode == RenderMode::Color)
+                    visit = [&scene, &ray, &options, &cell = cells.local(), &stats,
+                             &acc](const Segment& s) {
+                        ++stats.segments;
+                        integrateSegment(scene, ray, s, options, cell, stats, acc);
+                        return acc.a < options.terminationOpacity;
+                    };
+                return [&scene, &ray, &order, viewSpace, &extras, visit = std::move(visit)] {
+                    const RayStats rs = traceRay(scene, ray, order, visit, viewSpace, extras);
+                    return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
                 };
-            return [&scene, &ray, &order, viewSpace, visit = std::move(visit)] {
-                const RayStats rs = traceRay(scene, ray, order, visit, viewSpace);
-                return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
-            };
-        },
-        start);
+            },
+            start);
+    }
+    result.stats.emptyBricks = emptyCount;
+    result.stats.structuredBricks = structuredCount;
+    result.stats.classifySeconds = classifySeconds;
+    return result;
 }
 
 } // namespace tsfsl::render

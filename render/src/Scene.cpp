@@ -45,6 +45,10 @@ struct EntryQuery {
     FaceHit hit;
     bool found;
     double tOffset; // the Embree ray starts at t = tOffset of ours
+    // nextMeshBoundaryCrossing: mesh boundary faces only, crossed either way (`entering` says
+    // which), the excluded faces never.
+    bool anyMeshBoundary = false;
+    bool entering = false;
 };
 
 void intersectEntry(const RTCIntersectFunctionNArguments* args) {
@@ -53,10 +57,21 @@ void intersectEntry(const RTCIntersectFunctionNArguments* args) {
     const auto* index = static_cast<const BoundaryIndex*>(args->geometryUserPtr);
     const std::uint32_t face = index->faces[args->primID];
     const bool excluded = std::find(q->exclude.begin(), q->exclude.end(), face) != q->exclude.end();
-    // Entering the cell in front: the same test as leaving the (absent) cell behind.
-    if (!detail::crossFace(index->arrays, *q->ray, face, /*frontCell=*/false,
-                           excluded ? std::max(q->tMin, q->excludeBefore) : q->tMin, q->hit))
+    if (q->anyMeshBoundary) {
+        if (excluded || format::linkOf(index->arrays.words[face]) != format::kLinkOutsideMesh)
+            return;
+        // Entering the cell in front (the same test as leaving the absent cell behind), or
+        // leaving it.
+        const bool in = detail::crossFace(index->arrays, *q->ray, face, false, q->tMin, q->hit);
+        const bool out =
+            !in && detail::crossFace(index->arrays, *q->ray, face, true, q->tMin, q->hit);
+        if (!in && !out) return;
+        q->entering = in;
+    } else if (!detail::crossFace(index->arrays, *q->ray, face, /*frontCell=*/false,
+                                  excluded ? std::max(q->tMin, q->excludeBefore) : q->tMin,
+                                  q->hit)) {
         return;
+    }
     q->found = true;
     auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
     // Let Embree cull boxes beyond the best hit, conservatively (float, rounded up).
@@ -100,8 +115,11 @@ void buildBoundaryIndex(BoundaryIndex& index, const detail::BrickArrays& arrays,
                                              intersectEntry, "the ray setup BVH");
 }
 
-bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
-                std::span<const std::uint32_t> exclude, double excludeBefore, FaceHit& hit) {
+namespace {
+
+// The nearest hit of the query's kind along the ray at t in [tMin, tMax].
+bool nearestHit(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
+                EntryQuery& q) {
     if (!index.scene || !(tMin <= tMax)) return false;
     // Clip to the boxes of all boundary faces first, so that the float ray Embree sees starts
     // near the brick (its rounding error then scales with the brick, not with the ray origin).
@@ -115,19 +133,39 @@ bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double 
         if (ray.d[a] == 0 && (ray.o[a] < index.lo[a] || ray.o[a] > index.hi[a])) return false;
     }
     if (!(t0 <= t1)) return false;
-    EntryQuery q;
     rtcInitIntersectContext(&q.context);
     q.ray = &ray;
     q.tMin = tMin;
-    q.exclude = exclude;
-    q.excludeBefore = excludeBefore;
     q.hit.t = std::nextafter(tMax, std::numeric_limits<double>::infinity()); // (t < hit.t kept)
     q.found = false;
     q.tOffset = t0;
     RTCRayHit rh = detail::segmentQuery(ray.o, ray.d, t0, t1);
     rtcIntersect1(index.scene, &q.context, &rh);
-    if (!q.found) return false;
+    return q.found;
+}
+
+} // namespace
+
+bool firstEntry(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin, double tMax,
+                std::span<const std::uint32_t> exclude, double excludeBefore, FaceHit& hit) {
+    EntryQuery q;
+    q.exclude = exclude;
+    q.excludeBefore = excludeBefore;
+    if (!nearestHit(index, ray, tMin, tMax, q)) return false;
     hit = q.hit;
+    return true;
+}
+
+bool nextMeshBoundaryCrossing(const BoundaryIndex& index, const detail::RayFrame& ray, double tMin,
+                              double tMax, std::span<const std::uint32_t> exclude, FaceHit& hit,
+                              bool& entering) {
+    EntryQuery q;
+    q.exclude = exclude;
+    q.excludeBefore = 0;
+    q.anyMeshBoundary = true;
+    if (!nearestHit(index, ray, tMin, tMax, q)) return false;
+    hit = q.hit;
+    entering = q.entering;
     return true;
 }
 

@@ -4,6 +4,7 @@
 #include "tsfsl/render/TetTraversal.hpp"
 
 #include <chrono>
+#include <stdexcept>
 #include <vector>
 
 namespace tsfsl::render {
@@ -51,6 +52,9 @@ void integrateSegment(const TetScene& scene, const TetSegment& s, const RenderOp
 RenderResult renderTetFrame(const TetScene& scene, const Camera& camera,
                             const RenderOptions& options) {
     detail::checkRenderOptions(scene.fieldInfos(), options);
+    if (!options.effects.plain())
+        throw std::invalid_argument("the tet engine renders plain DVR only: no optical model but "
+                                    "dvr, no boundary, shading, DOI or clip planes");
     const auto start = std::chrono::steady_clock::now();
     return detail::renderTiles(
         camera, options,

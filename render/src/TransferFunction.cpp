@@ -163,7 +163,7 @@ bool unit(double v) {
     return v >= 0 && v <= 1;
 } // false for NaN
 
-// Shared by the constructor and fromJsonFile (which prefixes the file and key); `what` names the
+// Shared by the constructor and fromJsonText (which prefixes the source and key); `what` names the
 // curve in the message.
 template <class P, class Values>
 void checkCurve(const std::vector<P>& points, const char* what, Values values) {
@@ -275,7 +275,6 @@ TransferSample TransferFunction::operator()(double s) const {
 
 TransferFunction TransferFunction::fromJsonFile(const std::filesystem::path& file, double fieldMin,
                                                 double fieldMax, double defaultDensity) {
-    using nlohmann::json;
     const std::string name = file.string();
     auto fail = [&](const std::string& what) {
         return std::runtime_error(fmt::format("{}: {}", name, what));
@@ -285,6 +284,16 @@ TransferFunction TransferFunction::fromJsonFile(const std::filesystem::path& fil
     if (!in) throw fail(fmt::format("cannot open: {}", std::strerror(errno)));
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     if (in.bad()) throw fail("cannot read the file");
+    return fromJsonText(text, name, fieldMin, fieldMax, defaultDensity);
+}
+
+TransferFunction TransferFunction::fromJsonText(std::string_view text, const std::string& source,
+                                                double fieldMin, double fieldMax,
+                                                double defaultDensity) {
+    using nlohmann::json;
+    auto fail = [&](const std::string& what) {
+        return std::runtime_error(fmt::format("{}: {}", source, what));
+    };
 
     // nlohmann keeps the last of duplicated keys silently; a strict format refuses them. The last
     // key seen locates a number overflow, which nlohmann reports without a position.
@@ -304,7 +313,7 @@ TransferFunction TransferFunction::fromJsonFile(const std::filesystem::path& fil
     };
     json root;
     try {
-        root = json::parse(text, noDuplicates);
+        root = json::parse(text.begin(), text.end(), noDuplicates);
     } catch (const json::parse_error& e) {
         throw fail(
             fmt::format("not valid JSON at byte {} (counting from 1): {}", e.byte, e.what()));

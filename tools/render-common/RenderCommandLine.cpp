@@ -1,5 +1,7 @@
 #include "RenderCommandLine.hpp"
 
+#include "tsfsl/render/ReadableDefaults.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -100,25 +102,46 @@ RenderCommandLine::RenderCommandLine(CLI::App& app, RenderArgs& args) : args_(ar
             ->expected(2);
     densityOpt = app.add_option("--density", density,
                                 "extinction at full opacity, per world unit (>= 0; "
-                                "default: 4 / mesh diagonal)");
+                                "default: an optical depth of about one, docs/scene.md)");
     transferOpt =
         app.add_option("--transfer", transferPath, "transfer function JSON (docs/rendering.md)");
-    app.add_option("--mode", modeText, "color | thickness | cells")
-        ->check(CLI::IsMember({"color", "thickness", "cells"}));
-    app.add_option("--projection", projectionText, "orthographic | perspective")
-        ->check(CLI::IsMember({"orthographic", "perspective"}));
-    app.add_option("--view", view, "AZIMUTH ELEVATION ZOOM (degrees, degrees, factor)")
-        ->expected(3);
-    app.add_option("--eye", eye, "X Y Z: explicit eye position")->expected(3);
-    app.add_option("--target", target, "X Y Z: point looked at (default: mesh centre)")
-        ->expected(3);
-    app.add_option("--up", up, "X Y Z: up direction (default: +y)")->expected(3);
-    app.add_option("--width", spec.width, "image width in pixels (default 1024)")
-        ->check(CLI::Range(1, 16384));
-    app.add_option("--height", spec.height, "image height in pixels (default 768)")
-        ->check(CLI::Range(1, 16384));
+    mode_ = app.add_option("--mode", modeText, "color | thickness | cells")
+                ->check(CLI::IsMember({"color", "thickness", "cells"}));
+    projection_ = app.add_option("--projection", projectionText, "orthographic | perspective")
+                      ->check(CLI::IsMember({"orthographic", "perspective"}));
+    view_ = app.add_option("--view", view, "AZIMUTH ELEVATION ZOOM (degrees, degrees, factor)")
+                ->expected(3);
+    eye_ = app.add_option("--eye", eye, "X Y Z: explicit eye position")->expected(3);
+    target_ = app.add_option("--target", target, "X Y Z: point looked at (default: mesh centre)")
+                  ->expected(3);
+    up_ = app.add_option("--up", up, "X Y Z: up direction (default: +y)")->expected(3);
+    width_ = app.add_option("--width", spec.width, "image width in pixels (default 1024)")
+                 ->check(CLI::Range(1, 16384));
+    height_ = app.add_option("--height", spec.height, "image height in pixels (default 768)")
+                  ->check(CLI::Range(1, 16384));
+    scene_ = app.add_option("--scene", args.scenePath,
+                            "scene JSON (docs/scene.md): camera, field, transfer function, "
+                            "effects, DOI; options given here override it");
+    opticalModel_ =
+        app.add_option("--optical-model", args.opticalModel,
+                       "dvr | shaded-cell-faces | smooth-iso | iso (default dvr; docs/scene.md)")
+            ->check(CLI::IsMember({"dvr", "shaded-cell-faces", "smooth-iso", "iso"}));
+    isoValues_ = app.add_option("--iso-values", args.isoValues,
+                                "--optical-model iso: the field values of the iso-surfaces");
+    boundary_ = app.add_option("--boundary", args.boundary,
+                               "none | silhouette | shaded-backface | surface: how the mesh "
+                               "boundary is drawn (default none)")
+                    ->check(CLI::IsMember({"none", "silhouette", "shaded-backface", "surface"}));
+    shading_ = app.add_flag("--shading", args.shading,
+                            "gradient lighting of the volume (dvr, smooth-iso)");
+    cameraOptions_ = {projection_, view_, eye_, target_, up_};
+    quality_ = app.add_option("--quality", args.quality,
+                              "interaction | static | presentation: the hybrid paper's Table 1 "
+                              "settings (docs/scene.md); explicit options win")
+                   ->check(CLI::IsMember({"interaction", "static", "presentation"}));
     viewAngleOpt = app.add_option("--view-angle", spec.viewAngle,
                                   "perspective: vertical view angle, degrees (0, 180)");
+    cameraOptions_.push_back(viewAngle_);
     backgroundOpt =
         app.add_option("--background", background, "color mode: R G B in [0, 1] (default black)")
             ->expected(3);
@@ -142,7 +165,43 @@ bool RenderCommandLine::pfmOutput() const {
     return lower(fs::path(args_.output).extension().string()) == ".pfm";
 }
 
+std::string RenderCommandLine::nameOf(const CLI::Option* o) const {
+    if (o->count() == 0)
+        for (const auto& [opt, key] : sceneKeys_)
+            if (opt == o) return args_.scene->path + ": " + key;
+    return o->get_name();
+}
+
+namespace {
+
+// The same file, whether or not it exists yet.
+bool sameFile(const fs::path& a, const fs::path& b) {
+    std::error_code ea, eb;
+    if (fs::exists(a, ea) && fs::exists(b, eb)) return fs::equivalent(a, b, ea);
+    return fs::weakly_canonical(a, ea) == fs::weakly_canonical(b, eb);
+}
+
+} // namespace
+
 void RenderCommandLine::check() const {
+    mergeScene();
+    // A render never writes over what it reads: the image, OUT.json and the PFM copy against the
+    // input, the scene and the transfer function.
+    if (!args_.output.empty()) {
+        const fs::path out(args_.output);
+        std::vector<std::pair<fs::path, std::string>> outputs = {
+            {out, args_.outputFlag}, {fs::path(out).replace_extension(".json"), "OUT.json"}};
+        if (!args_.pfmPath.empty()) outputs.emplace_back(args_.pfmPath, "--pfm");
+        for (const auto& [in, what] :
+             {std::pair{args_.input, "the input"}, std::pair{args_.scenePath, "the --scene file"},
+              std::pair{args_.transferPath, "the --transfer file"}})
+            if (!in.empty())
+                for (const auto& [o, flag] : outputs)
+                    if (sameFile(in, o))
+                        throw BadInput(fmt::format("{} would be written to {}, {} ({}): choose "
+                                                   "another output name",
+                                                   flag, o.string(), what, in));
+    }
     const std::string &output = args_.output, &modeText = args_.mode,
                       &projectionText = args_.projection, &pfmPath = args_.pfmPath;
     const double theta = args_.theta, density = args_.density;
@@ -164,12 +223,17 @@ void RenderCommandLine::check() const {
     if (!color)
         for (const CLI::Option* o : {fieldOpt, samplingOpt, thetaOpt, mvSamplesOpt, colormapOpt,
                                      windowOpt, densityOpt, transferOpt, pfmOpt, backgroundOpt})
-            if (o->count())
-                throw BadInput(o->get_name() + " applies to --mode color only (not --mode " +
+            if (given(o))
+                throw BadInput(nameOf(o) + " applies to --mode color only (not --mode " + modeText +
+                               ")");
+    if (!color)
+        for (const CLI::Option* o : {opticalModel_, isoValues_, boundary_, shading_})
+            if (given(o))
+                throw BadInput(nameOf(o) + ": effects apply to --mode color only (not --mode " +
                                modeText + ")");
     if (densityOpt->count() && !(std::isfinite(density) && density >= 0))
         throw BadInput(fmt::format("--density {}: the density must be a finite number >= 0 "
-                                   "(0: transparent); leave it out for 4 / mesh diagonal",
+                                   "(0: transparent); leave it out for the readable default",
                                    density));
     if (thetaOpt->count() && !(std::isfinite(theta) && theta >= 0))
         throw BadInput(fmt::format("--theta {}: the threshold must be a finite length >= 0; "
@@ -210,7 +274,6 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
                       &colormap = args_.colormap, &transferPath = args_.transferPath;
     double theta = args_.theta;
     const double density = args_.density;
-    const int mvSamples = args_.mvSamples;
     const std::vector<double>&window = args_.window, &view = args_.view, &eye = args_.eye,
           &target = args_.target, &up = args_.up, &background = args_.background;
     ViewSpec spec = args_.spec;
@@ -231,7 +294,13 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         projectionText == "perspective" ? Projection::Perspective : Projection::Orthographic;
     if (!view.empty()) spec.azimuth = view[0], spec.elevation = view[1], spec.zoom = view[2];
     spec.eye = toVec(eye), spec.target = toVec(target), spec.up = toVec(up);
-    camera = makeCamera(spec, meshLo, meshHi);
+    // the scene's camera where the command line names none of the camera's options
+    const bool cliCamera = std::any_of(cameraOptions_.begin(), cameraOptions_.end(),
+                                       [](const CLI::Option* o) { return o->count() > 0; });
+    if (args_.scene && args_.scene->camera && !cliCamera)
+        setUpSceneCamera(meshLo, meshHi, out);
+    else
+        camera = makeCamera(spec, meshLo, meshHi);
     if (background.size() == 3)
         options.background = {float(background[0]), float(background[1]), float(background[2])};
     const double diagonal = norm(meshHi - meshLo);
@@ -261,10 +330,17 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         }
         const bool cellField = fields[fi].centring == format::Centring::Cell;
         Sampling s;
-        if (samplingText == "auto")
-            s = cellField                         ? Sampling::Cell
-                : args_.pointSampling == "linear" ? Sampling::Linear
-                                                  : Sampling::MeanValue;
+        int mvSamples = this->args_.mvSamples;
+        if (samplingText == "auto" && (!cellField || args_.opticalModel == "iso")) {
+            // (iso-surfaces lie inside cells: a cell field's point copy, NAME_point, below)
+            s = args_.pointSampling == "linear" ? Sampling::Linear : Sampling::MeanValue;
+            // the hybrid paper's Table 1 settings (docs/scene.md)
+            if (args_.quality == "interaction") s = Sampling::Linear;
+            if ((args_.quality == "static" || args_.quality == "presentation") &&
+                s == Sampling::MeanValue && !given(mvSamplesOpt))
+                mvSamples = 4;
+        } else if (samplingText == "auto")
+            s = Sampling::Cell;
         else if (samplingText == "cell")
             s = Sampling::Cell;
         else if (samplingText == "linear")
@@ -273,14 +349,15 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
             s = Sampling::MeanValue;
         else
             s = Sampling::Adaptive;
-        if (mvSamplesOpt->count() && s != Sampling::MeanValue)
+        if (given(mvSamplesOpt) && s != Sampling::MeanValue)
             throw std::invalid_argument(
-                "--mv-samples applies to mean-value sampling only (this render samples " +
+                nameOf(mvSamplesOpt) +
+                " applies to mean-value sampling only (this render samples " +
                 std::string(samplingName(s)) + ")");
-        if (thetaOpt->count() && s != Sampling::Adaptive)
-            throw std::invalid_argument(
-                "--theta applies to adaptive sampling only (this render samples " +
-                std::string(samplingName(s)) + ")");
+        if (given(thetaOpt) && s != Sampling::Adaptive)
+            throw std::invalid_argument(nameOf(thetaOpt) +
+                                        " applies to adaptive sampling only (this render samples " +
+                                        std::string(samplingName(s)) + ")");
         if (s != Sampling::Cell && cellField) {
             const std::string& n = fields[fi].name;
             const std::string pointName = pointFieldName(n);
@@ -320,22 +397,42 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
                                 "colour",
                                 fields[fi].name, lo));
         }
-        if (!thetaOpt->count()) {
+        if (!given(thetaOpt)) {
             // The mean cell size: the edge of a cube of the mean cell volume (bounding box
             // volume over cells is an upper bound; good enough for a default).
             const Vec3 e = meshHi - meshLo;
             theta = std::cbrt(e.x * e.y * e.z / double(std::max<std::uint64_t>(1, cells)));
         }
         options.theta = theta;
-        const double defaultDensity = densityOpt->count() ? density : 4 / diagonal;
-        if (!transferPath.empty()) {
-            transfer = std::make_unique<TransferFunction>(
-                TransferFunction::fromJsonFile(transferPath, defaultLo, defaultHi, defaultDensity));
-        } else {
+        // The transfer function: --transfer, else the scene's (with --window and --colormap
+        // over it), else the colour map over the window. Without a density the readable
+        // default (ReadableDefaults.hpp), which needs the curve first.
+        auto build = [&](double d) {
+            if (!transferPath.empty())
+                return TransferFunction::fromJsonFile(transferPath, defaultLo, defaultHi, d);
             const double wlo = window.empty() ? defaultLo : window[0];
             const double whi = window.empty() ? defaultHi : window[1];
-            transfer = std::make_unique<TransferFunction>(
-                TransferFunction::fromColormap(colormap, wlo, whi, defaultDensity));
+            if (args_.sceneTransferJson.empty())
+                return TransferFunction::fromColormap(colormap, wlo, whi, d);
+            const TransferFunction t = TransferFunction::fromJsonText(
+                args_.sceneTransferJson, args_.scene->path + ": transfer_function", defaultLo,
+                defaultHi, d);
+            std::vector<ColorPoint> colors =
+                colormap_->count() ? TransferFunction::fromColormap(colormap, 0, 1, 0).colors()
+                                   : t.colors();
+            return TransferFunction(std::move(colors), t.opacity(),
+                                    window.empty() ? t.lo() : window[0],
+                                    window.empty() ? t.hi() : window[1], t.density());
+        };
+        if (densityOpt->count()) {
+            transfer = std::make_unique<TransferFunction>(build(density));
+        } else {
+            TransferFunction probe = build(1);
+            if (build(2).density() == probe.density()) // the JSON gives its density
+                transfer = std::make_unique<TransferFunction>(std::move(probe));
+            else
+                transfer = std::make_unique<TransferFunction>(build(readableDensity(
+                    probe, file, fi, camera.direction, 4 / std::max(diagonal, 1e-300))));
         }
         if (hi >= lo && (hi < transfer->lo() || lo > transfer->hi()))
             warnings.push_back(fmt::format(
@@ -350,6 +447,7 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         fieldJson["units"] = legendSpec.units.empty() ? json(nullptr) : json(legendSpec.units);
         legendSpec.title = fields[fi].name;
         legendSpec.lo = transfer->lo(), legendSpec.hi = transfer->hi();
+        setUpEffects(file, out);
     } else {
         legendSpec.title = options.mode == RenderMode::Thickness ? "thickness" : "cells";
         legendSpec.units =

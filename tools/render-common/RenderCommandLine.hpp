@@ -5,6 +5,7 @@
 #pragma once
 
 #include "FlagNames.hpp"
+#include "SceneFile.hpp"
 #include "tsfsl/formats/TsfslFormat.hpp"
 #include "tsfsl/math/Vec3.hpp"
 #include "tsfsl/render/Camera.hpp"
@@ -16,6 +17,8 @@
 #include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,6 +40,13 @@ struct RenderArgs {
     std::string output, fieldName, sampling = "auto", mode = "color", projection = "orthographic",
                                    colormap = "viridis", transferPath, pfmPath,
                                    legendSide = "right";
+    // Effects (docs/scene.md): the flags, and the scene file the rest comes from.
+    std::string scenePath, opticalModel = "dvr", boundary = "none", quality;
+    std::string input; // the tool's FILE, set before check(): no output may replace it
+    std::vector<double> isoValues;
+    bool shading = false;
+    std::optional<SceneFile> scene; // read by RenderCommandLine::check
+    std::string sceneTransferJson;  // the scene's transfer_function (when --transfer is not given)
     double theta = 0, density = 0;
     int mvSamples = 1, frames = 1;
     std::vector<double> window, view, eye, target, up, background;
@@ -60,6 +70,9 @@ struct RenderSetup {
     nlohmann::json field = nullptr; // OUT.json "field": name, centring, range, units
     std::vector<std::string> warnings;
     render::LegendSpec legend;
+    // The scene's bricks.unstructured_memory_mib / structured_resolution: the tool plans the
+    // bricks once (render::planBricks) and hands the plan to every frame.
+    std::optional<render::BrickPlanOptions> brickPlan;
 };
 
 class RenderCommandLine {
@@ -69,7 +82,8 @@ public:
     RenderCommandLine(CLI::App& app, RenderArgs& args);
 
     // The options alone, before anything is read: each a clear error (BadInput), never a silent
-    // default. Call after parsing.
+    // default. Reads --scene first and takes from it every value the command line does not
+    // give (a bad scene: BadInput naming the file and the key path). Call after parsing.
     void check() const;
     // The options against the file whose mesh spans [meshLo, meshHi]: the field and its
     // sampling, the transfer function, the camera. Throws std::invalid_argument (or the transfer
@@ -81,7 +95,25 @@ public:
     [[nodiscard]] bool legendRequested() const;
 
 private:
+    // The option is given: on the command line, or by the scene for it.
+    [[nodiscard]] bool given(const CLI::Option* o) const {
+        return o->count() > 0 || fromScene_.contains(o);
+    }
+    // How a message names it: "--theta", or "S.json: theta" when the scene gave it.
+    [[nodiscard]] std::string nameOf(const CLI::Option* o) const;
+    void mergeScene() const;                                                  // SceneSetup.cpp
+    void setUpEffects(const format::TsfslFile& file, RenderSetup& out) const; // SceneSetup.cpp
+    void setUpSceneCamera(const Vec3& meshLo, const Vec3& meshHi, RenderSetup& out) const;
+
     RenderArgs& args_;
+    mutable bool merged_ = false;
+    mutable std::set<const CLI::Option*> fromScene_;
+    mutable std::vector<std::pair<const CLI::Option*, std::string>> sceneKeys_; // option -> key
+    CLI::Option *scene_ = nullptr, *opticalModel_ = nullptr, *isoValues_ = nullptr,
+                *boundary_ = nullptr, *shading_ = nullptr, *quality_ = nullptr, *width_ = nullptr,
+                *height_ = nullptr, *mode_ = nullptr, *projection_ = nullptr, *view_ = nullptr,
+                *eye_ = nullptr, *target_ = nullptr, *up_ = nullptr;
+    std::vector<const CLI::Option*> cameraOptions_; // the options that place the camera
     CLI::Option *field_ = nullptr, *sampling_ = nullptr, *theta_ = nullptr, *mvSamples_ = nullptr,
                 *colormap_ = nullptr, *window_ = nullptr, *density_ = nullptr, *transfer_ = nullptr,
                 *viewAngle_ = nullptr, *background_ = nullptr, *pfm_ = nullptr,
@@ -95,6 +127,9 @@ std::string metadataUnits(const std::string& metadata, const std::string* field 
 // The point-centred copy of cell field `cellField` that tsfsl-convert --cell-to-point writes:
 // NAME_point, and for the magnitude |V| of a vector field |V_point|.
 std::string pointFieldName(const std::string& cellField);
+
+// OUT.json's "effects" object (docs/scene.md).
+nlohmann::json effectsJson(const render::Effects& effects);
 
 // OUT.json's "camera" and "options" objects (docs/rendering.md).
 nlohmann::json cameraJson(const render::Camera& camera);

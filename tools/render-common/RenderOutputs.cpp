@@ -47,6 +47,12 @@ json reportRun(const RenderRun& run, const std::string& input, RenderSetup& setu
                  {"per_s", frame > 0 ? double(run.raysCast) / frame : 0.0}};
     std::error_code sizeError;
     const std::uintmax_t fileBytes = fs::file_size(input, sizeError);
+    j["bricks"] = {{"total", run.bricks},
+                   {"empty", run.emptyBricks},
+                   {"structured", run.structuredBricks},
+                   {"unstructured", run.bricks - run.emptyBricks - run.structuredBricks},
+                   {"grid_bytes", run.gridBytes},
+                   {"classify_s", run.classifySeconds}};
     j["memory"] = {{"peak_rss_bytes", peakRssBytes()},
                    {"file_bytes", sizeError ? json(nullptr) : json(fileBytes)}};
     return j;
@@ -115,6 +121,8 @@ void writeRenderOutputs(const std::string& input, const RenderArgs& args,
     j["background"] =
         json::array({options.background.r, options.background.g, options.background.b});
     j["field"] = setup.field;
+    j["scene"] = args.scenePath.empty() ? json(nullptr) : json(args.scenePath);
+    j["effects"] = options.mode == RenderMode::Color ? effectsJson(options.effects) : json(nullptr);
     j["transfer_function"] = transfer ? json::parse(transfer->json()) : json(nullptr);
     j["scale"] = scaleJson;
     j["legend"] = legendJson;

@@ -26,17 +26,23 @@ struct RenderRun {
     std::vector<double> frameSeconds; // each frame's
     std::uint64_t raysCast = 0, raysEntered = 0, raysLost = 0, steps = 0, segments = 0,
                   meanValueSamples = 0;
+    // the brick classification (docs/scene.md): counts, the time to classify (and resample, once
+    // for all frames), the resampled grids' bytes
+    std::uint64_t bricks = 0, emptyBricks = 0, structuredBricks = 0, gridBytes = 0;
+    double classifySeconds = 0;
     [[nodiscard]] double frameMedian() const;
 };
 
 // OUT.json's "time" (load, prepare, the median frame and every frame), "rays" (the counts and
-// rays/s at the median frame) and "memory" (peak RSS, the input's size; the tool adds its own
-// keys); adds the warning of an empty image to setup.warnings when no ray entered the mesh.
+// rays/s at the median frame), "bricks" (total, empty, classify_s) and "memory" (peak RSS, the
+// input's size; the tool adds its own keys); adds the warning of an empty image to setup.warnings
+// when no ray entered the mesh.
 [[nodiscard]] nlohmann::json reportRun(const RenderRun& run, const std::string& input,
                                        RenderSetup& setup);
 
 // Encodes `image` as the options ask, writes it, args.pfmPath if given, and OUT.json (the
-// output's name with .json): `report`'s keys and input, image, camera, background, field,
+// output's name with .json): `report`'s keys and input, image, camera, background, field, scene,
+// effects,
 // transfer_function, scale, legend and warnings from `setup`. Throws RenderOutputFailure.
 void writeRenderOutputs(const std::string& input, const RenderArgs& args,
                         const RenderCommandLine& commandLine, RenderSetup& setup,

@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
     const fs::path jsonPath = fs::path(outPath).replace_extension(".json");
     const std::string& pfmPath = args.pfmPath;
     const int frames = args.frames;
+    args.input = input;
     try {
         commandLine.check();
         if (tetSchemeOpt->count() && engine != "tets")
@@ -158,7 +159,13 @@ int main(int argc, char** argv) {
     // ---- render ------------------------------------------------------------------------------
     RenderResult result;
     std::vector<double> frameSeconds;
+    BrickPlan plan; // the scene's resampled bricks (docs/scene.md), made once for every frame
     try {
+        if (setup.brickPlan) {
+            if (!scene) throw BadInput("--engine tets: the scene's bricks.* are the TSFSL walk's");
+            plan = planBricks(*scene, options, *setup.brickPlan);
+            options.plan = &plan;
+        }
         for (int f = 0; f < frames; ++f) {
             result = scene ? renderFrame(*scene, camera, options)
                            : renderTetFrame(*tets.scene, camera, options);
@@ -176,6 +183,10 @@ int main(int argc, char** argv) {
     run.frameSeconds = frameSeconds;
     run.raysCast = st.raysCast, run.raysEntered = st.raysEntered, run.raysLost = st.raysLost;
     run.steps = st.steps, run.segments = st.segments, run.meanValueSamples = st.meanValueSamples;
+    run.bricks = file.bricks.size(), run.emptyBricks = st.emptyBricks;
+    run.structuredBricks = st.structuredBricks;
+    run.classifySeconds = options.plan ? plan.seconds : st.classifySeconds;
+    run.gridBytes = plan.gridBytes;
     const double frameMedian = run.frameMedian();
 
     // ---- the image, OUT.json, everything written together -----------------------------------
@@ -184,6 +195,7 @@ int main(int argc, char** argv) {
     report["memory"]["prepared_bytes"] =
         scene ? scene->preparedBytes() : tets.scene->preparedBytes();
     report["engine"] = {{"name", engine}};
+
     if (!scene) report["engine"]["tets"] = tets.report;
     try {
         tools::writeRenderOutputs(input, args, commandLine, setup, result.image, report);

@@ -56,6 +56,10 @@ viewer::GpuFrameOptions gpuOptions(const render::RenderOptions& options) {
         g.mode = viewer::GpuMode::Cells;
         break;
     }
+    if (!options.effects.plain())
+        throw std::invalid_argument(
+            "the GPU viewer renders plain DVR only (optical model dvr, no boundary, shading, DOI "
+            "or clip planes): render this scene with tsfsl-render");
     if (options.mode == render::RenderMode::Color) {
         if (options.sampling != render::Sampling::Cell &&
             options.sampling != render::Sampling::Linear)

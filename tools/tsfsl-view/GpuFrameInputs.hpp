@@ -14,7 +14,8 @@ namespace tsfsl::tools {
 [[nodiscard]] viewer::GpuView gpuView(const render::Camera& camera);
 // 6 doubles per pixel, rows from the top (in parallel over rows).
 [[nodiscard]] std::vector<double> gpuRays(const render::Camera& camera);
-// Throws std::invalid_argument for what the GPU does not offer: mean-value and adaptive sampling.
+// Throws std::invalid_argument for what the GPU does not offer: mean-value and adaptive sampling,
+// effects beyond plain DVR (docs/scene.md).
 [[nodiscard]] viewer::GpuFrameOptions gpuOptions(const render::RenderOptions& options);
 
 } // namespace tsfsl::tools

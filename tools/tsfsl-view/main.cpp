@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
     if (const auto rc = tools::parseCommandLine(app, argc, argv)) return *rc;
     const bool screenshot = !args.output.empty();
     try {
+        args.input = input;
         commandLine.check();
         if (!screenshot && !args.pfmPath.empty()) throw tools::BadInput("--pfm needs --screenshot");
     } catch (const tools::BadInput& e) {
@@ -126,6 +127,10 @@ int main(int argc, char** argv) {
     try {
         setup = commandLine.setUp(file, meshLo, meshHi);
         gpuOptions = tools::gpuOptions(setup.options);
+        if (setup.brickPlan)
+            throw std::invalid_argument(
+                "the GPU viewer renders plain DVR only: it resamples no "
+                "bricks (the scene's bricks.*; render it with tsfsl-render)");
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
         return tools::kExitBadInput;
@@ -174,6 +179,7 @@ int main(int argc, char** argv) {
     run.frameSeconds = frameSeconds;
     run.raysCast = st.raysCast, run.raysEntered = st.raysEntered, run.raysLost = st.raysLost;
     run.steps = st.steps, run.segments = st.segments;
+    run.bricks = file.bricks.size(); // (the GPU walks every brick: none classified empty)
     const double frameMedian = run.frameMedian();
     json report = tools::reportRun(run, input, setup);
     report["options"] = tools::optionsJson(setup.options, 0, args.frames);

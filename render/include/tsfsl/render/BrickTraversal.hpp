@@ -40,6 +40,32 @@ struct RayStats {
 // Called for each segment, front to back; return false to stop the ray (early termination).
 using SegmentVisitor = std::function<bool(const Segment&)>;
 
+// Where the ray enters or leaves the mesh inside a brick's box: a crossing of a face whose back
+// link is outside the mesh (not merely outside the brick), for the boundary techniques.
+struct BoundaryCrossing {
+    std::uint32_t brick = 0;
+    FaceHit hit;
+    bool entering = false; // into the mesh: the face's cell lies beyond the crossing
+};
+// Called for each crossing in ray order with the segments; return false to stop the ray. A
+// crossing exactly on a plane between two bricks may be reported by both (the caller merges
+// crossings at one t).
+using BoundaryVisitor = std::function<bool(const BoundaryCrossing&)>;
+
+// Called for a brick the walk leaves to the caller (a resampled brick, BrickPlan.hpp) with the
+// ray's interval in its box; return false to stop the ray.
+using BrickVisitor = std::function<bool(std::uint32_t brick, double tb0, double tb1)>;
+
+// What a trace does beyond handing segments on (brick classification, docs/scene.md).
+struct TraceExtras {
+    const BoundaryVisitor* onBoundary = nullptr;
+    // Per brick, a BrickClass: 0 walked; 1 (empty) no volume walk, its boundary crossings still
+    // found (through the ray setup's BVH) when onBoundary is set; 2 (structured) handed to
+    // onStructured instead of the walk.
+    std::span<const std::uint8_t> skipVolume;
+    const BrickVisitor* onStructured = nullptr;
+};
+
 // Orthographic rays share one direction, so the renderer rotates each brick's vertices into view
 // space once per frame (paper §4.3.2: "transforming all vertices of a brick from world space to
 // view space"); each ray's walk is then the same watertight test with the shear left out. The
@@ -56,7 +82,8 @@ struct ViewSpace {
 // direction, e.g. from format::bricksFrontToBack; bricks the ray misses cost a box test).
 // With `view` (from makeViewSpace for exactly this ray direction) the walk runs in view space.
 RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint32_t> order,
-                  const SegmentVisitor& onSegment, const ViewSpace* view = nullptr);
+                  const SegmentVisitor& onSegment, const ViewSpace* view = nullptr,
+                  const TraceExtras& extras = {});
 
 // The same with the brick order computed for the ray and no visitor: thickness and counts only.
 RayStats traceRay(const Scene& scene, const Ray& ray);

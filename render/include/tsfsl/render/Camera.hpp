@@ -31,6 +31,9 @@ struct ViewSpec {
     std::optional<Vec3> eye, target, up;
     int width = 1024, height = 768;
     double viewAngle = 30; // perspective: vertical view angle, degrees
+    // Orthographic: half the image's world height (VTK's ParallelScale), replacing the framing
+    // by zoom; for replaying a camera (a render's OUT.json).
+    std::optional<double> parallelScale;
 };
 
 struct Camera {
@@ -49,8 +52,9 @@ struct Camera {
     [[nodiscard]] Ray primaryRay(int px, int py) const;
 };
 
-// Throws std::invalid_argument for a size < 1, a zoom <= 0, a view angle outside (0, 180), an
-// eye at the target, an up vector parallel to the view direction, or empty/non-finite bounds.
+// Throws std::invalid_argument for a size < 1, a zoom <= 0, a parallel scale <= 0, a view angle
+// outside (0, 180), an eye at the target, an up vector parallel to the view direction, or
+// empty/non-finite bounds.
 [[nodiscard]] Camera makeCamera(const ViewSpec& spec, const Vec3& lo, const Vec3& hi);
 
 } // namespace tsfsl::render

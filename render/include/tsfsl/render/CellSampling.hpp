@@ -36,4 +36,9 @@ void gatherCellBoundary(const format::BrickWalker& walker, std::span<const doubl
 bool sampleMeanValue(CellBoundary& cell, std::span<const float> pointField, const Vec3& x,
                      double& value);
 
+// The cell's gradient of `pointField` by the divergence theorem over its triangulated boundary
+// (Green-Gauss: the sum of mean triangle value times area vector, over the volume), exact for a
+// linear field; brick-local. The zero vector for a cell of no volume.
+[[nodiscard]] Vec3 cellGradient(const CellBoundary& cell, std::span<const float> pointField);
+
 } // namespace tsfsl::render

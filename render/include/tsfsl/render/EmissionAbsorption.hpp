@@ -10,12 +10,15 @@
 #include "tsfsl/render/TransferFunction.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace tsfsl::render {
 
 struct Radiance {
     double r = 0, g = 0, b = 0; // premultiplied
     double a = 0;               // opacity so far
+    // The ray parameter of the first surface composited (compositeSurface), +inf while none.
+    double depth = std::numeric_limits<double>::infinity();
 };
 
 inline void compositePiece(Radiance& acc, const TransferSample& sa, const TransferSample& sb,
@@ -36,6 +39,16 @@ inline void compositeConstant(Radiance& acc, const TransferSample& s, double len
     acc.g += w * double(s.color.g);
     acc.b += w * double(s.color.b);
     acc.a += (1 - acc.a) * alpha;
+}
+
+// A surface (an iso-surface or the mesh boundary) of colour c and opacity alpha at ray parameter t.
+inline void compositeSurface(Radiance& acc, const Rgb& c, double alpha, double t) {
+    const double w = (1 - acc.a) * alpha;
+    acc.r += w * double(c.r);
+    acc.g += w * double(c.g);
+    acc.b += w * double(c.b);
+    acc.a += w;
+    if (alpha > 0 && t < acc.depth) acc.depth = t;
 }
 
 } // namespace tsfsl::render

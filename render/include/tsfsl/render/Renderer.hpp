@@ -3,7 +3,9 @@
 // with early ray termination, in parallel over image tiles (oneTBB).
 #pragma once
 
+#include "tsfsl/render/BrickPlan.hpp"
 #include "tsfsl/render/Camera.hpp"
+#include "tsfsl/render/Effects.hpp"
 #include "tsfsl/render/EmissionAbsorption.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 #include "tsfsl/render/Scene.hpp"
@@ -42,6 +44,15 @@ struct RenderOptions {
     double theta = 0;                           // Adaptive: segment length threshold (world units)
     int mvSamples = 1;                          // MeanValue: samples per segment, >= 1
     Rgb background{0, 0, 0};
+    // Color mode: what the scene shows beyond plain DVR (Effects.hpp, docs/scene.md); each
+    // effect costs only where it is set.
+    render::Effects effects;
+    // Also return RenderResult::depth: per pixel the ray parameter (world length from the ray's
+    // origin) of the first surface drawn (an iso-surface or the boundary).
+    bool depth = false;
+    // The brick classes and grids planBricks made for this scene and these options (kept
+    // across frames); without one the frame classifies empty bricks itself, and resamples none.
+    const BrickPlan* plan = nullptr;
     double terminationOpacity = 0.99; // early ray termination
     int tileSize = 16;
     // Called after each finished tile with (tiles done, tiles total), from worker threads but
@@ -56,17 +67,24 @@ struct RenderStats {
     std::uint64_t steps = 0;       // cells visited, all rays
     std::uint64_t segments = 0;    // segments sampled (inside a brick's box)
     std::uint64_t meanValueSamples = 0;
-    double seconds = 0; // wall time of the frame
+    std::uint64_t emptyBricks = 0;      // bricks classified empty for the frame (not walked)
+    std::uint64_t structuredBricks = 0; // bricks ray marched on their resampled grid
+    double classifySeconds = 0;         // brick classification's share of `seconds`
+    double seconds = 0;                 // wall time of the frame
 };
 
 struct RenderResult {
     FloatImage image; // Color: 3 channels; Thickness and Cells: 1
+    // With RenderOptions::depth: per pixel (rows from the top) the ray parameter of the first
+    // surface drawn, +inf where none; double, so that surface positions can be checked exactly.
+    std::vector<double> depth;
     RenderStats stats;
 };
 
 // Throws std::invalid_argument when the options do not fit the file: a field index out of
 // range, Cell sampling of a point-centred field or the other samplings of a cell-centred one,
-// Color mode without a transfer function, mvSamples < 1, theta < 0.
+// Color mode without a transfer function, mvSamples < 1, theta < 0, effects that do not fit
+// (checkEffects).
 [[nodiscard]] RenderResult renderFrame(const Scene& scene, const Camera& camera,
                                        const RenderOptions& options);
 
@@ -102,6 +120,10 @@ using MakeTileTracer =
 
 // renderFrame's option checks against a scene's fields (std::invalid_argument, as renderFrame).
 void checkRenderOptions(std::span<const format::FieldInfo> fields, const RenderOptions& options);
+// Its checks of options.effects: iso values for the iso model only (finite, at least one, a
+// point-centred field), opacities in (0, 1], DOI brushes on existing fields with lo <= hi,
+// non-zero clip normals, finite non-negative lighting; effects need color mode.
+void checkEffects(std::span<const format::FieldInfo> fields, const RenderOptions& options);
 
 } // namespace detail
 

@@ -57,6 +57,10 @@ public:
     // that is empty (fieldMin >= fieldMax: give "window").
     static TransferFunction fromJsonFile(const std::filesystem::path& file, double fieldMin,
                                          double fieldMax, double defaultDensity);
+    // The same JSON form from text (a scene file's "transfer_function"): the same checks and
+    // messages, prefixed by `source` where fromJsonFile's are prefixed by the file name.
+    static TransferFunction fromJsonText(std::string_view text, const std::string& source,
+                                         double fieldMin, double fieldMax, double defaultDensity);
 
     // No allocation, no branch beyond the clamp: s below lo (or NaN) takes the value at lo, s
     // above hi the value at hi.

@@ -155,51 +155,112 @@ TEST(RenderEffects, IsoSurfaceOfALinearFieldIsItsPlane) {
     }
 }
 
-// The silhouette of a box: opacity (1 - |n.d|)^e at the entry face and again at the exit face,
-// composited; with lambda 0 the volume is transparent and every brick is empty (boundary from the
-// BVH), and with the walk kept (no skipping) the walk's crossings give the same picture.
-TEST(RenderEffects, SilhouetteOfABoxIsTheFormulaAtItsFaces) {
+// The boundary techniques on a box, each its formula at the entry and exit faces, whose normals
+// are the axes: silhouette opacity (1 - |n.d|)^e at both, composited; surface the headlight's
+// Blinn-Phong colour at the entry with the surface opacity; shaded backface that colour, opaque,
+// at the exit. With lambda 0 the volume is transparent and every brick empty (the boundary from
+// the BVH); with the walk kept (no skipping) the walk's crossings give the same picture.
+TEST(RenderEffects, BoundaryTechniquesOfABoxAreTheirFormulas) {
     const format::TsfslFile file = build(fieldBox(0.15, true), 30);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1, 5);
-    for (const bool skip : {true, false}) {
-        RenderOptions o;
-        o.field = fieldIndex(file, "c");
-        o.sampling = Sampling::Cell;
-        o.transfer = &tf;
-        o.terminationOpacity = 2;
-        o.effects.boundary = BoundaryStyle::Silhouette;
-        o.effects.silhouetteExponent = 2;
-        o.effects.focus.lambda = 0;
-        o.effects.skipEmptyBricks = skip;
-        for (const Projection p : {Projection::Orthographic, Projection::Perspective}) {
-            const Camera cam = camera(scene, p, 40, 30);
-            const RenderResult r = renderFrame(scene, cam, o);
-            EXPECT_EQ(r.stats.emptyBricks, skip ? file.bricks.size() : 0u);
-            const Rgb c = o.effects.boundaryColor;
-            int checked = 0;
-            double worst = 0;
-            for (int py = 0; py < cam.height; ++py)
-                for (int px = 0; px < cam.width; ++px) {
-                    const Ray ray = cam.primaryRay(px, py);
-                    const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
-                    const float* got = &r.image.pixels[3 * (std::size_t(py) * cam.width + px)];
-                    if (!(b.t0 < b.t1)) {
-                        EXPECT_EQ(got[0], 0.0f) << px << "," << py;
-                        continue;
+    for (const BoundaryStyle style :
+         {BoundaryStyle::Silhouette, BoundaryStyle::Surface, BoundaryStyle::ShadedBackface})
+        for (const bool skip : {true, false}) {
+            RenderOptions o;
+            o.field = fieldIndex(file, "c");
+            o.sampling = Sampling::Cell;
+            o.transfer = &tf;
+            o.terminationOpacity = 2;
+            o.effects.boundary = style;
+            o.effects.silhouetteExponent = 2;
+            o.effects.focus.lambda = 0;
+            o.effects.skipEmptyBricks = skip;
+            const Effects& e = o.effects;
+            // the headlight's colour of a face seen at |cos| = c
+            auto shaded = [&](float channel, double c) {
+                return std::min(1.0, channel * (e.light.ambient + e.light.diffuse * c) +
+                                         e.light.specular * std::pow(c, e.light.shininess));
+            };
+            for (const Projection p : {Projection::Orthographic, Projection::Perspective}) {
+                const Camera cam = camera(scene, p, 40, 30);
+                const RenderResult r = renderFrame(scene, cam, o);
+                EXPECT_EQ(r.stats.emptyBricks, skip ? file.bricks.size() : 0u);
+                const Rgb c = e.boundaryColor;
+                int checked = 0;
+                double worst = 0;
+                for (int py = 0; py < cam.height; ++py)
+                    for (int px = 0; px < cam.width; ++px) {
+                        const Ray ray = cam.primaryRay(px, py);
+                        const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
+                        const float* got = &r.image.pixels[3 * (std::size_t(py) * cam.width + px)];
+                        if (!(b.t0 < b.t1)) {
+                            EXPECT_EQ(got[0], 0.0f) << px << "," << py;
+                            continue;
+                        }
+                        if (b.margin < 1e-6) continue; // through an edge of the box
+                        const double cIn = std::fabs(ray.direction[b.in]);
+                        const double cOut = std::fabs(ray.direction[b.out]);
+                        double want = 0;
+                        switch (style) {
+                        case BoundaryStyle::Silhouette: {
+                            const double aIn = std::pow(1 - cIn, 2), aOut = std::pow(1 - cOut, 2);
+                            want = c.r * (aIn + (1 - aIn) * aOut);
+                            break;
+                        }
+                        case BoundaryStyle::Surface:
+                            want = e.surfaceOpacity * shaded(c.r, cIn);
+                            break;
+                        default:
+                            want = shaded(c.r, cOut);
+                            break;
+                        }
+                        worst =
+                            std::max({worst, std::fabs(got[0] - want), std::fabs(got[2] - want)});
+                        ++checked;
                     }
-                    if (b.margin < 1e-6) continue; // through an edge of the box
-                    const double aIn = std::pow(1 - std::fabs(ray.direction[b.in]), 2);
-                    const double aOut = std::pow(1 - std::fabs(ray.direction[b.out]), 2);
-                    const double cover = aIn + (1 - aIn) * aOut;
-                    worst = std::max(
-                        {worst, std::fabs(got[0] - c.r * cover), std::fabs(got[2] - c.b * cover)});
-                    ++checked;
-                }
-            EXPECT_GT(checked, 1000);
-            EXPECT_LT(worst, 2e-6) << "skip " << skip;
+                EXPECT_GT(checked, 1000);
+                EXPECT_LT(worst, 2e-6) << boundaryStyleName(style) << " skip " << skip;
+            }
         }
-    }
+}
+
+// smooth-iso on a constant field (cell sampling): lambda = 1 - 2|s_win - 1/2| is constant, so the
+// pixel is the closed form 1 - exp(-density lambda L) of the colour lambda tf + (1 - lambda) c_l.
+TEST(RenderEffects, SmoothIsoOfAConstantFieldIsItsClosedForm) {
+    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const Scene scene(file);
+    const double density = 1.3;
+    // "one" = 1 at 0.3 of the window [0.7, 1.7]: lambda = 1 - 2 * 0.2 = 0.6
+    const TransferFunction tf({{0, {0, 0, 1}}, {1, {1, 0, 0}}}, {{0, 1}, {1, 1}}, 0.7, 1.7,
+                              density);
+    RenderOptions o;
+    o.field = fieldIndex(file, "one");
+    o.sampling = Sampling::Cell;
+    o.transfer = &tf;
+    o.terminationOpacity = 2;
+    o.effects.model = OpticalModel::SmoothIso;
+    const double lambda = 0.6;
+    const TransferSample ts = tf(1.0);
+    const Rgb cl = o.effects.focus.contextLuminance;
+    const Camera cam = camera(scene, Projection::Perspective, 30, 20);
+    const RenderResult r = renderFrame(scene, cam, o);
+    int checked = 0;
+    double worst = 0;
+    for (int py = 0; py < cam.height; ++py)
+        for (int px = 0; px < cam.width; ++px) {
+            const Ray ray = cam.primaryRay(px, py);
+            const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
+            if (!(b.t0 < b.t1) || b.margin < 1e-6) continue;
+            const double a = 1 - std::exp(-density * lambda * (b.t1 - b.t0));
+            const float* got = &r.image.pixels[3 * (std::size_t(py) * cam.width + px)];
+            worst = std::max({worst,
+                              std::fabs(got[0] - a * (lambda * ts.color.r + (1 - lambda) * cl.r)),
+                              std::fabs(got[2] - a * (lambda * ts.color.b + (1 - lambda) * cl.b))});
+            ++checked;
+        }
+    EXPECT_GT(checked, 1000);
+    EXPECT_LT(worst, 2e-6);
 }
 
 // Under a light that is all ambient, shaded cell faces are one sample per cell: cell sampling.

@@ -281,7 +281,11 @@ public:
             if (j.size() != 1)
                 fail(path, "an \"and\" or \"or\" expression must be the object's only key (a "
                            "brush's keys field, range, smooth go in an operand)");
-            const auto& [key, operands] = *j.items().begin();
+            // (the iterator itself: a structured binding of *items().begin() would outlive the
+            // proxy it reads from)
+            const auto only = j.begin();
+            const std::string key = only.key();
+            const json& operands = only.value();
             const std::string p = member(path, key);
             if (!operands.is_array() || operands.empty())
                 expected(operands, p, "a non-empty array of DOI expressions");

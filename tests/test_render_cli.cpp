@@ -481,6 +481,25 @@ TEST_F(RenderCli, CommandLineOverridesTheScene) {
     EXPECT_EQ(j["scene"], scene.string());
 }
 
+// A render never writes over what it reads: -o s.png beside --scene s.json would write s.json,
+// and -o x.png beside --transfer x.json x.json; both are refused before anything is read, and
+// the inputs keep their bytes.
+TEST_F(RenderCli, OutputsNeverReplaceTheInputs) {
+    const fs::path scene = writeScene(out("s.json"), {{"width", 40}, {"height", 30}});
+    const std::string before = slurp(scene);
+    RunResult r = render(boxArg + " -o " + quoted(out("s.png")) + " --scene " + quoted(scene));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("the --scene file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(scene), before);
+    EXPECT_FALSE(fs::exists(out("s.png")));
+    const fs::path tf = out("x.json");
+    { std::ofstream(tf) << R"({"colormap": "inferno"})"; }
+    r = render(boxArg + " -o " + quoted(out("x.png")) + " --transfer " + quoted(tf));
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("the --transfer file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(tf), R"({"colormap": "inferno"})");
+}
+
 // OUT.json's camera, copied into a scene, replays the render ray for ray (docs/scene.md).
 TEST_F(RenderCli, SceneCameraFromOutJsonReplaysTheRender) {
     for (const char* projection : {"perspective", "orthographic"}) {

@@ -3,6 +3,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <fcntl.h>
 #include <optional>
 #include <poll.h>
@@ -110,7 +112,16 @@ struct Child {
     std::size_t next = 0; // the cell it works on
     std::size_t end = 0;
     std::vector<char> buf; // what it has sent and is not parsed yet
+    std::chrono::steady_clock::time_point heard; // when it last sent anything (or started)
+    int stalls = 0;                              // times its current cell was given up on
 };
+
+// A child that sends nothing for this long is killed and its cell run again in a new one: under
+// ASan a child forked while another thread of the process (one of oneTBB's, or the sanitizer's
+// own) held an allocator lock waits for that lock forever (one TetGen cell of a CFD mesh takes
+// milliseconds). A cell given up on twice counts as refused.
+constexpr std::chrono::seconds kChildStall{30};
+constexpr int kMaxStalls = 2;
 
 // Starts a child for cells [child.next, child.end). Called from one thread only, with no other
 // thread of ours allocating: a child forked while another thread holds an allocator lock (ASan's)
@@ -144,6 +155,7 @@ void startChild(std::span<const CellInput> cells, std::span<const Vec3> points, 
     child.pid = pid;
     child.fd = fds[0];
     child.buf.clear();
+    child.heard = std::chrono::steady_clock::now();
 }
 
 // Takes the complete reports at the front of child.buf: each done cell's result into `results`,
@@ -212,20 +224,36 @@ void runChildren(std::span<const CellInput> cells, std::span<const Vec3> points,
         for (const Child& c : children)
             if (c.fd >= 0) fds.push_back({c.fd, POLLIN, 0});
         if (fds.empty()) break;
-        if (::poll(fds.data(), nfds_t(fds.size()), -1) < 0) {
+        if (::poll(fds.data(), nfds_t(fds.size()), 1000) < 0) {
             if (errno == EINTR) continue;
             throw std::runtime_error("TetGen: poll failed");
         }
+        const auto now = std::chrono::steady_clock::now();
         for (Child& c : children) {
             if (c.fd < 0) continue;
             const auto f =
                 std::find_if(fds.begin(), fds.end(), [&](const pollfd& p) { return p.fd == c.fd; });
-            if (f == fds.end() || f->revents == 0) continue;
+            if (f == fds.end()) continue;
+            if (f->revents == 0) {
+                if (now - c.heard < kChildStall) continue;
+                // stalled (see kChildStall): a new child for the same cell, or past it
+                ::kill(c.pid, SIGKILL);
+                ::close(c.fd);
+                c.fd = -1;
+                while (::waitpid(c.pid, nullptr, 0) < 0 && errno == EINTR) {
+                }
+                if (++c.stalls >= kMaxStalls) ++c.next, c.stalls = 0;
+                if (c.next < c.end) startChild(cells, points, c);
+                continue;
+            }
             const ssize_t r = ::read(c.fd, chunk, sizeof chunk);
             if (r < 0 && errno == EINTR) continue;
             if (r > 0) {
+                c.heard = now;
+                const std::size_t before = c.next;
                 c.buf.insert(c.buf.end(), chunk, chunk + r);
                 parseReports(c, inputPoints, results);
+                if (c.next != before) c.stalls = 0;
                 continue;
             }
             // the child is done, refused a cell or crashed: a crash leaves its cell unreported

@@ -99,6 +99,21 @@ BoxHit boxHit(const Ray& r, const Vec3& lo, const Vec3& hi) {
     return h;
 }
 
+// f(ray, box hit, the pixel's RGB) for each pixel whose ray crosses the box [0,2]x[0,1]x[0,1.5]
+// of fieldBox away from its edges; returns how many there were.
+template <class F> int forEachBoxPixel(const Camera& cam, const FloatImage& img, F&& f) {
+    int n = 0;
+    for (int py = 0; py < cam.height; ++py)
+        for (int px = 0; px < cam.width; ++px) {
+            const Ray ray = cam.primaryRay(px, py);
+            const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
+            if (!(b.t0 < b.t1) || b.margin < 1e-6) continue;
+            f(ray, b, &img.pixels[3 * (std::size_t(py) * cam.width + px)]);
+            ++n;
+        }
+    return n;
+}
+
 TransferFunction grayRamp(double lo, double hi, double density) {
     return TransferFunction({{0, {0.2f, 0.4f, 0.9f}}, {1, {1, 0.8f, 0.1f}}}, {{0, 0.1}, {1, 1}}, lo,
                             hi, density);
@@ -245,20 +260,14 @@ TEST(RenderEffects, SmoothIsoOfAConstantFieldIsItsClosedForm) {
     const Rgb cl = o.effects.focus.contextLuminance;
     const Camera cam = camera(scene, Projection::Perspective, 30, 20);
     const RenderResult r = renderFrame(scene, cam, o);
-    int checked = 0;
     double worst = 0;
-    for (int py = 0; py < cam.height; ++py)
-        for (int px = 0; px < cam.width; ++px) {
-            const Ray ray = cam.primaryRay(px, py);
-            const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
-            if (!(b.t0 < b.t1) || b.margin < 1e-6) continue;
+    const int checked =
+        forEachBoxPixel(cam, r.image, [&](const Ray&, const BoxHit& b, const float* got) {
             const double a = 1 - std::exp(-density * lambda * (b.t1 - b.t0));
-            const float* got = &r.image.pixels[3 * (std::size_t(py) * cam.width + px)];
             worst = std::max({worst,
                               std::fabs(got[0] - a * (lambda * ts.color.r + (1 - lambda) * cl.r)),
                               std::fabs(got[2] - a * (lambda * ts.color.b + (1 - lambda) * cl.b))});
-            ++checked;
-        }
+        });
     EXPECT_GT(checked, 1000);
     EXPECT_LT(worst, 2e-6);
 }
@@ -373,17 +382,11 @@ TEST(RenderEffects, ClipPlaneHalvesTheOpticalDepth) {
     o.effects.clip.push_back({{0, 0, 0.6}, {0, 0, 1}});               // keeps z >= 0.6 of [0, 1.5]
     const Camera cam = camera(scene, Projection::Orthographic, 0, 0); // along -z
     const RenderResult r = renderFrame(scene, cam, o);
-    int covered = 0;
     double worst = 0;
-    for (int py = 0; py < cam.height; ++py)
-        for (int px = 0; px < cam.width; ++px) {
-            const Ray ray = cam.primaryRay(px, py);
-            const BoxHit b = boxHit(ray, {0, 0, 0}, {2, 1, 1.5});
-            const double a = r.image.pixels[3 * (std::size_t(py) * cam.width + px)];
-            if (!(b.t0 < b.t1) || b.margin < 1e-6) continue;
-            worst = std::max(worst, std::fabs(a - (1 - std::exp(-density * 0.9))));
-            ++covered;
-        }
+    const int covered =
+        forEachBoxPixel(cam, r.image, [&](const Ray&, const BoxHit&, const float* got) {
+            worst = std::max(worst, std::fabs(got[0] - (1 - std::exp(-density * 0.9))));
+        });
     EXPECT_GT(covered, 800);
     EXPECT_LT(worst, 2e-6);
 }

@@ -9,6 +9,7 @@
 
 #include "tsfsl/render/Renderer.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -18,30 +19,14 @@ namespace tsfsl::render::detail {
 [[nodiscard]] std::vector<std::uint8_t> emptyBricks(const Scene& scene,
                                                     const RenderOptions& options);
 
-// The largest DOI `e` takes where each brush's field lies in `range(field)` ([min, max]).
+// The largest DOI `e` takes where each brush's field lies in `range(field)` ([min, max]): a
+// brush's largest value there is at the point of the range nearest its interval.
 template <class Range> double doiUpperBound(const DegreeOfInterest& e, Range&& range) {
-    switch (e.op) {
-    case DegreeOfInterest::Op::Brush: {
-        const Brush& b = e.brush;
+    return foldDoi(e, [&](const Brush& b) {
         const auto [lo, hi] = range(b.field);
-        if (hi >= b.lo && lo <= b.hi) return 1;
-        const double d = hi < b.lo ? b.lo - hi : lo - b.hi;
-        return b.smooth > 0 && d < b.smooth ? 1 - d / b.smooth : 0;
-    }
-    case DegreeOfInterest::Op::And: {
-        double m = 1;
-        for (const DegreeOfInterest& o : e.operands)
-            m = std::min(m, doiUpperBound(o, range));
-        return m;
-    }
-    case DegreeOfInterest::Op::Or: {
-        double m = 0;
-        for (const DegreeOfInterest& o : e.operands)
-            m = std::max(m, doiUpperBound(o, range));
-        return m;
-    }
-    }
-    return 1;
+        if (!(lo <= hi)) return 1.0; // (no range: nothing to bound)
+        return brushValue(b, std::clamp(b.lo, lo, hi));
+    });
 }
 
 } // namespace tsfsl::render::detail

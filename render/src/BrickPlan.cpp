@@ -9,7 +9,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <tbb/parallel_for.h>
 
@@ -19,30 +19,25 @@ namespace {
 
 constexpr int kBins = 16;
 
-// What resampling needs of the scene's DOI: the expression on renumbered fields (planDoi).
-struct DoiPlan {
-    bool active = false;
-    DegreeOfInterest expr;
-    std::vector<std::size_t> fields;
-};
-
 // Brick `bi` resampled on n^3 points: rays along +x, one per (y, z) row, through this brick only.
-StructuredGrid resample(const Scene& scene, std::size_t bi, std::size_t field, const DoiPlan& doi,
-                        int n) {
+// `doi`: the scene's, or none.
+StructuredGrid resample(const Scene& scene, std::size_t bi, std::size_t field,
+                        const detail::PlannedDoi* doi, int n) {
     const PreparedBrick& pb = scene.brick(bi);
     const format::TsfslFile& file = scene.file();
     StructuredGrid g;
     g.n = n, g.lo = pb.lo, g.hi = pb.hi;
     const std::size_t total = std::size_t(n) * n * n;
     g.values.assign(total, std::numeric_limits<float>::quiet_NaN());
-    if (doi.active) g.doi.assign(total, 0.0f);
+    if (doi) g.doi.assign(total, 0.0f);
     const bool cellField = file.fields[field].centring == format::Centring::Cell;
     std::vector<bool> doiCell;
-    for (std::size_t f : doi.fields)
-        doiCell.push_back(file.fields[f].centring == format::Centring::Cell);
+    if (doi)
+        for (std::size_t f : doi->fields)
+            doiCell.push_back(file.fields[f].centring == format::Centring::Cell);
     const Vec3 size = pb.hi - pb.lo;
     const std::uint32_t order[1] = {std::uint32_t(bi)};
-    std::vector<double> doiValues(doi.fields.size());
+    std::vector<double> doiValues(doiCell.size());
     for (int k = 0; k < n; ++k)
         for (int j = 0; j < n; ++j) {
             Ray ray;
@@ -64,9 +59,9 @@ StructuredGrid resample(const Scene& scene, std::size_t bi, std::size_t field, c
                     const double w = span > 0 ? (t - s.entry.t) / span : 0;
                     const std::size_t at = g.at(i, j, k);
                     g.values[at] = float(fe + (fx - fe) * w);
-                    if (!doi.active) continue;
-                    for (std::size_t q = 0; q < doi.fields.size(); ++q) {
-                        const auto& df = pb.brick->fields[doi.fields[q]];
+                    if (!doi) continue;
+                    for (std::size_t q = 0; q < doiCell.size(); ++q) {
+                        const auto& df = pb.brick->fields[doi->fields[q]];
                         if (doiCell[q]) {
                             doiValues[q] = df[s.cellIndex];
                         } else {
@@ -75,7 +70,7 @@ StructuredGrid resample(const Scene& scene, std::size_t bi, std::size_t field, c
                         }
                     }
                     g.doi[at] =
-                        float(evaluateDoi(doi.expr, [&](std::size_t q) { return doiValues[q]; }));
+                        float(evaluateDoi(doi->expr, [&](std::size_t q) { return doiValues[q]; }));
                 }
                 return true;
             };
@@ -141,11 +136,9 @@ BrickPlan planBricks(const Scene& scene, const RenderOptions& options, const Bri
         if (empty[i]) plan.classes[i] = BrickClass::Empty;
 
     if (options.mode == RenderMode::Color && std::isfinite(po.unstructuredBytes)) {
-        DoiPlan doi;
-        if (options.effects.hasDoi) {
-            doi.active = true;
-            detail::planDoi(options.effects.doi, doi.expr, doi.fields);
-        }
+        std::optional<detail::PlannedDoi> planned;
+        if (options.effects.hasDoi) planned = detail::planDoi(options.effects.doi);
+        const detail::PlannedDoi* doi = planned ? &*planned : nullptr;
         tbb::parallel_for(std::size_t(0), nb, [&](std::size_t i) {
             if (plan.classes[i] == BrickClass::Empty) return;
             plan.importance[i] = importance(

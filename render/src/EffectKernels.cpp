@@ -52,10 +52,10 @@ public:
           stats_(stats), cell_(f.cells->local()) {
         const format::FieldInfo& info = f.scene->file().fields[o_.field];
         cellField_ = info.centring == format::Centring::Cell;
-        for (std::size_t fi : f.doiFields)
+        for (std::size_t fi : f.doi.fields)
             doiCellField_.push_back(f.scene->file().fields[fi].centring == format::Centring::Cell);
-        doiEntry_.resize(f.doiFields.size());
-        doiExit_.resize(f.doiFields.size());
+        doiEntry_.resize(f.doi.fields.size());
+        doiExit_.resize(f.doi.fields.size());
         segment_ = [this](const Segment& s) { return segment(s); };
         boundary_ = [this](const BoundaryCrossing& c) { return boundary(c); };
         structured_ = [this](std::uint32_t brick, double tb0, double tb1) {
@@ -103,7 +103,7 @@ private:
     [[nodiscard]] double lambdaAt(double t) const {
         if (e_.focus.lambda >= 0) return e_.focus.lambda;
         if constexpr (!Doi) return 1;
-        return evaluateDoi(f_.doi, [&](std::size_t k) {
+        return evaluateDoi(f_.doi.expr, [&](std::size_t k) {
             if (doiCellField_[k]) return doiEntry_[k];
             return span_ > 0 ? doiEntry_[k] + (doiExit_[k] - doiEntry_[k]) * ((t - tEntry_) / span_)
                              : doiEntry_[k];
@@ -136,8 +136,8 @@ private:
         tEntry_ = s.entry.t;
         span_ = s.exit.t - s.entry.t;
         if constexpr (Doi)
-            for (std::size_t k = 0; k < f_.doiFields.size(); ++k) {
-                const std::vector<float>& df = pb.brick->fields[f_.doiFields[k]];
+            for (std::size_t k = 0; k < f_.doi.fields.size(); ++k) {
+                const std::vector<float>& df = pb.brick->fields[f_.doi.fields[k]];
                 if (doiCellField_[k])
                     doiEntry_[k] = df[s.cellIndex];
                 else
@@ -482,7 +482,9 @@ bool needsGradients(const Scene& scene, const RenderOptions& o) {
             (e.shading && (e.model == OpticalModel::Dvr || e.model == OpticalModel::SmoothIso)));
 }
 
-void planDoi(const DegreeOfInterest& in, DegreeOfInterest& out, std::vector<std::size_t>& fields) {
+namespace {
+
+void renumber(const DegreeOfInterest& in, DegreeOfInterest& out, std::vector<std::size_t>& fields) {
     out.op = in.op;
     out.brush = in.brush;
     out.operands.clear();
@@ -494,7 +496,15 @@ void planDoi(const DegreeOfInterest& in, DegreeOfInterest& out, std::vector<std:
     }
     out.operands.resize(in.operands.size());
     for (std::size_t i = 0; i < in.operands.size(); ++i)
-        planDoi(in.operands[i], out.operands[i], fields);
+        renumber(in.operands[i], out.operands[i], fields);
+}
+
+} // namespace
+
+PlannedDoi planDoi(const DegreeOfInterest& doi) {
+    PlannedDoi p;
+    renumber(doi, p.expr, p.fields);
+    return p;
 }
 
 } // namespace tsfsl::render::detail

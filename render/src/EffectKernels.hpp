@@ -14,6 +14,14 @@
 
 namespace tsfsl::render::detail {
 
+// A DOI with its brushes' fields renumbered 0..n-1 into `fields` (file field indices), so that a
+// segment gathers each field once.
+struct PlannedDoi {
+    DegreeOfInterest expr;
+    std::vector<std::size_t> fields;
+};
+[[nodiscard]] PlannedDoi planDoi(const DegreeOfInterest& doi);
+
 // What every tile's kernel of one frame shares.
 struct EffectsFrame {
     const Scene* scene = nullptr;
@@ -26,9 +34,7 @@ struct EffectsFrame {
     // Shading and iso-surfaces of a point field: per brick, the gradient of each cell (3 floats
     // per local cell, cellGradients), computed once per frame rather than once per segment.
     std::vector<std::vector<float>> gradients;
-    // The DOI with its brushes' fields renumbered 0..n-1 into `doiFields` (file field indices).
-    DegreeOfInterest doi;
-    std::vector<std::size_t> doiFields;
+    PlannedDoi doi; // (with effects.hasDoi)
 };
 
 // renderTiles' tracer for the frame's effects.
@@ -39,8 +45,5 @@ struct EffectsFrame {
 [[nodiscard]] std::vector<std::vector<float>> cellGradients(const Scene& scene, std::size_t field);
 // The frame needs them: shading or iso-surfaces of a point-centred field.
 [[nodiscard]] bool needsGradients(const Scene& scene, const RenderOptions& options);
-
-// The DOI's fields renumbered for EffectsFrame.
-void planDoi(const DegreeOfInterest& in, DegreeOfInterest& out, std::vector<std::size_t>& fields);
 
 } // namespace tsfsl::render::detail

@@ -311,8 +311,7 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
         frame.plan = options.plan;
         if (detail::needsGradients(scene, options))
             frame.gradients = detail::cellGradients(scene, options.field);
-        if (options.effects.hasDoi)
-            detail::planDoi(options.effects.doi, frame.doi, frame.doiFields);
+        if (options.effects.hasDoi) frame.doi = detail::planDoi(options.effects.doi);
         result = detail::renderTiles(camera, options, detail::effectsTracer(frame), start);
     } else {
         result = detail::renderTiles(

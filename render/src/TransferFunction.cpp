@@ -274,7 +274,8 @@ TransferSample TransferFunction::operator()(double s) const {
 }
 
 TransferFunction TransferFunction::fromJsonFile(const std::filesystem::path& file, double fieldMin,
-                                                double fieldMax, double defaultDensity) {
+                                                double fieldMax, double defaultDensity,
+                                                bool* densityGiven) {
     const std::string name = file.string();
     auto fail = [&](const std::string& what) {
         return std::runtime_error(fmt::format("{}: {}", name, what));
@@ -284,12 +285,12 @@ TransferFunction TransferFunction::fromJsonFile(const std::filesystem::path& fil
     if (!in) throw fail(fmt::format("cannot open: {}", std::strerror(errno)));
     const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     if (in.bad()) throw fail("cannot read the file");
-    return fromJsonText(text, name, fieldMin, fieldMax, defaultDensity);
+    return fromJsonText(text, name, fieldMin, fieldMax, defaultDensity, densityGiven);
 }
 
 TransferFunction TransferFunction::fromJsonText(std::string_view text, const std::string& source,
                                                 double fieldMin, double fieldMax,
-                                                double defaultDensity) {
+                                                double defaultDensity, bool* densityGiven) {
     using nlohmann::json;
     auto fail = [&](const std::string& what) {
         return std::runtime_error(fmt::format("{}: {}", source, what));
@@ -358,6 +359,7 @@ TransferFunction TransferFunction::fromJsonText(std::string_view text, const std
     std::vector<OpacityPoint> opacity = kRamp;
     double lo = fieldMin, hi = fieldMax, density = defaultDensity;
     bool haveWindow = false;
+    if (densityGiven) *densityGiven = false;
     for (const auto& [key, value] : root.items()) {
         if (key == "colormap") {
             if (value.is_string()) {
@@ -387,6 +389,7 @@ TransferFunction TransferFunction::fromJsonText(std::string_view text, const std
             if (!value.is_number()) throw keyError(key, "must be a number");
             density = value.get<double>();
             check(key, [&] { checkDensity(density); });
+            if (densityGiven) *densityGiven = true;
         } else {
             throw fail(
                 fmt::format("unknown key \"{}\" (known: colormap, opacity, window, density)", key));

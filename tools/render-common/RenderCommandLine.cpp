@@ -330,7 +330,7 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         }
         const bool cellField = fields[fi].centring == format::Centring::Cell;
         Sampling s;
-        int mvSamples = this->args_.mvSamples;
+        int mvSamples = args_.mvSamples;
         if (samplingText == "auto" && (!cellField || args_.opticalModel == "iso")) {
             // (iso-surfaces lie inside cells: a cell field's point copy, NAME_point, below)
             s = args_.pointSampling == "linear" ? Sampling::Linear : Sampling::MeanValue;
@@ -405,35 +405,33 @@ RenderSetup RenderCommandLine::setUp(const format::TsfslFile& file, const Vec3& 
         }
         options.theta = theta;
         // The transfer function: --transfer, else the scene's (with --window and --colormap
-        // over it), else the colour map over the window. Without a density the readable
-        // default (ReadableDefaults.hpp), which needs the curve first.
-        auto build = [&](double d) {
+        // over it), else the colour map over the window; read once. Without a density (given
+        // by --density or the JSON) the readable default (ReadableDefaults.hpp), which needs the
+        // curve first: the function is then made again from its curves.
+        const double d = densityOpt->count() ? density : 1;
+        bool jsonDensity = false;
+        TransferFunction tf = [&] {
             if (!transferPath.empty())
-                return TransferFunction::fromJsonFile(transferPath, defaultLo, defaultHi, d);
+                return TransferFunction::fromJsonFile(transferPath, defaultLo, defaultHi, d,
+                                                      &jsonDensity);
             const double wlo = window.empty() ? defaultLo : window[0];
             const double whi = window.empty() ? defaultHi : window[1];
-            if (args_.sceneTransferJson.empty())
-                return TransferFunction::fromColormap(colormap, wlo, whi, d);
+            if (!given(transfer_)) return TransferFunction::fromColormap(colormap, wlo, whi, d);
             const TransferFunction t = TransferFunction::fromJsonText(
-                args_.sceneTransferJson, args_.scene->path + ": transfer_function", defaultLo,
-                defaultHi, d);
+                *args_.scene->transferFunctionJson, args_.scene->path + ": transfer_function",
+                defaultLo, defaultHi, d, &jsonDensity);
             std::vector<ColorPoint> colors =
                 colormap_->count() ? TransferFunction::fromColormap(colormap, 0, 1, 0).colors()
                                    : t.colors();
             return TransferFunction(std::move(colors), t.opacity(),
                                     window.empty() ? t.lo() : window[0],
                                     window.empty() ? t.hi() : window[1], t.density());
-        };
-        if (densityOpt->count()) {
-            transfer = std::make_unique<TransferFunction>(build(density));
-        } else {
-            TransferFunction probe = build(1);
-            if (build(2).density() == probe.density()) // the JSON gives its density
-                transfer = std::make_unique<TransferFunction>(std::move(probe));
-            else
-                transfer = std::make_unique<TransferFunction>(build(readableDensity(
-                    probe, file, fi, camera.direction, 4 / std::max(diagonal, 1e-300))));
-        }
+        }();
+        if (!densityOpt->count() && !jsonDensity)
+            tf = TransferFunction(
+                tf.colors(), tf.opacity(), tf.lo(), tf.hi(),
+                readableDensity(tf, file, fi, camera.direction, 4 / std::max(diagonal, 1e-300)));
+        transfer = std::make_unique<TransferFunction>(std::move(tf));
         if (hi >= lo && (hi < transfer->lo() || lo > transfer->hi()))
             warnings.push_back(fmt::format(
                 "the window [{}, {}] does not overlap the range [{}, {}] of field '{}': the "

@@ -46,7 +46,6 @@ struct RenderArgs {
     std::vector<double> isoValues;
     bool shading = false;
     std::optional<SceneFile> scene; // read by RenderCommandLine::check
-    std::string sceneTransferJson;  // the scene's transfer_function (when --transfer is not given)
     double theta = 0, density = 0;
     int mvSamples = 1, frames = 1;
     std::vector<double> window, view, eye, target, up, background;

@@ -96,8 +96,10 @@ void RenderCommandLine::mergeScene() const {
         if (sc.sampling) take(sampling_, "sampling", a.sampling, *sc.sampling);
         if (sc.mvSamples) take(mvSamples_, "mv_samples", a.mvSamples, *sc.mvSamples);
         if (sc.theta) take(theta_, "theta", a.theta, *sc.theta);
-        if (sc.transferFunctionJson && !transfer_->count())
-            take(transfer_, "transfer_function", a.sceneTransferJson, *sc.transferFunctionJson);
+        if (sc.transferFunctionJson && !transfer_->count()) { // (used by setUp: given(transfer_))
+            fromScene_.insert(transfer_);
+            sceneKeys_.emplace_back(transfer_, "transfer_function");
+        }
         if (sc.opticalModel) take(opticalModel_, "optical_model", a.opticalModel, *sc.opticalModel);
         if (!sc.isoValues.empty()) take(isoValues_, "iso_values", a.isoValues, sc.isoValues);
         if (sc.boundary) take(boundary_, "boundary", a.boundary, *sc.boundary);

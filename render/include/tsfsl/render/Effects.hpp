@@ -93,31 +93,40 @@ struct Effects {
     }
 };
 
-// The DOI of `e` for field values `value(fieldIndex)`; in [0, 1].
-template <class FieldValue> double evaluateDoi(const DegreeOfInterest& e, FieldValue&& value) {
+// A brush's DOI at field value v: 1 inside [lo, hi], the linear ramp within `smooth` of it, 0
+// beyond (and for NaN).
+inline double brushValue(const Brush& b, double v) {
+    if (v >= b.lo && v <= b.hi) return 1;
+    if (!(b.smooth > 0)) return 0;
+    const double d = v < b.lo ? b.lo - v : v - b.hi;
+    return d >= b.smooth ? 0 : 1 - d / b.smooth;
+}
+
+// The fuzzy combination of `e` (SimVis): AND the minimum, OR the maximum of the operands, a
+// brush `leaf(brush)`. The DOI at a point and its bound over a brick are this with two leaves.
+template <class Leaf> double foldDoi(const DegreeOfInterest& e, Leaf&& leaf) {
     switch (e.op) {
-    case DegreeOfInterest::Op::Brush: {
-        const Brush& b = e.brush;
-        const double v = value(b.field);
-        if (v >= b.lo && v <= b.hi) return 1;
-        if (!(b.smooth > 0)) return 0;
-        const double d = v < b.lo ? b.lo - v : v - b.hi;
-        return d >= b.smooth ? 0 : 1 - d / b.smooth; // (NaN: 0)
-    }
+    case DegreeOfInterest::Op::Brush:
+        return leaf(e.brush);
     case DegreeOfInterest::Op::And: {
         double m = 1;
         for (const DegreeOfInterest& o : e.operands)
-            m = std::min(m, evaluateDoi(o, value));
+            m = std::min(m, foldDoi(o, leaf));
         return m;
     }
     case DegreeOfInterest::Op::Or: {
         double m = 0;
         for (const DegreeOfInterest& o : e.operands)
-            m = std::max(m, evaluateDoi(o, value));
+            m = std::max(m, foldDoi(o, leaf));
         return m;
     }
     }
     return 0;
+}
+
+// The DOI of `e` for field values `value(fieldIndex)`; in [0, 1].
+template <class FieldValue> double evaluateDoi(const DegreeOfInterest& e, FieldValue&& value) {
+    return foldDoi(e, [&](const Brush& b) { return brushValue(b, value(b.field)); });
 }
 
 } // namespace tsfsl::render

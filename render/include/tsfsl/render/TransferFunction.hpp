@@ -54,13 +54,16 @@ public:
     // defaults being viridis, the ramp, [fieldMin, fieldMax] and defaultDensity. Throws
     // std::runtime_error naming the file and what is wrong: the byte offset of a JSON syntax
     // error; the key of an unknown, duplicated, mistyped or out-of-range entry; a default window
-    // that is empty (fieldMin >= fieldMax: give "window").
+    // that is empty (fieldMin >= fieldMax: give "window"). With `densityGiven`, says whether the
+    // file gives "density" (else defaultDensity was taken).
     static TransferFunction fromJsonFile(const std::filesystem::path& file, double fieldMin,
-                                         double fieldMax, double defaultDensity);
+                                         double fieldMax, double defaultDensity,
+                                         bool* densityGiven = nullptr);
     // The same JSON form from text (a scene file's "transfer_function"): the same checks and
     // messages, prefixed by `source` where fromJsonFile's are prefixed by the file name.
     static TransferFunction fromJsonText(std::string_view text, const std::string& source,
-                                         double fieldMin, double fieldMax, double defaultDensity);
+                                         double fieldMin, double fieldMax, double defaultDensity,
+                                         bool* densityGiven = nullptr);
 
     // No allocation, no branch beyond the clamp: s below lo (or NaN) takes the value at lo, s
     // above hi the value at hi.

@@ -753,6 +753,52 @@ TEST(MeanValue, DegenerateInputFailsWithoutNaN) {
     EXPECT_FALSE(meanValueWeights({0.5, 0.5, 0.5}, hex.v, hex.t, shortWeights));
 }
 
+// The prepared surface shares each edge's numbers between its two triangles (read negated by the
+// one that runs it the other way) and each vertex's between its triangles: the weights must be
+// those of the one-call form to the last bit, inside, near and on the surface, at vertices, for
+// surfaces with repeated vertices in a triangle, and where they cannot be formed.
+TEST(MeanValue, PreparedSurfaceGivesTheSameBits) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<double> w, ws;
+    MeanValueSurface surface;
+    std::size_t compared = 0;
+    auto same = [&](const Poly& p, const Vec3& x) {
+        w.assign(p.v.size(), 0.5), ws.assign(p.v.size(), -0.5);
+        const bool ok = meanValueWeights(x, p.v, p.t, w);
+        ASSERT_EQ(surface.weights(x, ws), ok) << p.name;
+        for (std::size_t i = 0; i < w.size(); ++i)
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(w[i]), std::bit_cast<std::uint64_t>(ws[i]))
+                << p.name << " at " << x.x << " " << x.y << " " << x.z << ", weight " << i;
+        ++compared;
+    };
+    std::vector<Poly> polys = polyhedra(3);
+    Poly pinched = hexahedron(rng, 0.2); // a triangle with a repeated corner: no area
+    pinched.name = "hexahedron with a degenerate triangle";
+    pinched.t.push_back({0, 1, 1});
+    pinched.t.push_back({1, 0, 1});
+    polys.push_back(pinched);
+    for (const Poly& p : polys) {
+        surface.assign(p.v, p.t);
+        ASSERT_EQ(surface.vertexCount(), p.v.size());
+        for (const Vec3& x : interiorPoints(p, rng, 20))
+            same(p, x);
+        const double size = norm(boxOf(p.v).hi - boxOf(p.v).lo);
+        for (int level = 0; level <= 12; level += 3) {
+            const Tri& t = p.t[rng() % p.t.size()];
+            const Vec3 on = onTriangle(p, t, u(rng), u(rng));
+            same(p, on);
+            same(p, on + size * std::pow(10.0, -level) * randomDirection(rng));
+            same(p, p.v[t[0]] + (p.v[t[1]] - p.v[t[0]]) * u(rng)); // on an edge
+        }
+        for (const Vec3& v : p.v)
+            same(p, v);
+        same(p, boxOf(p.v).hi * 3.0);                              // outside
+        same(p, {std::numeric_limits<double>::quiet_NaN(), 0, 0}); // no weights
+    }
+    EXPECT_GT(compared, 500u);
+}
+
 // ---- real bricks -----------------------------------------------------------------------------
 
 // The shared generators of the hard-case suite (HardCaseMeshes.hpp).

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <random>
+#include <set>
+#include <vector>
 
 namespace tsfsl::render {
 namespace {
@@ -110,6 +112,85 @@ TEST_P(BoxChords, RandomRaysMatchTheBoxChord) {
 INSTANTIATE_TEST_SUITE_P(Boxes, BoxChords,
                          ::testing::Values(BoxCase{4, 0, 1 << 20}, BoxCase{6, 0, 20},
                                            BoxCase{5, 0.2, 1 << 20}, BoxCase{7, 0.2, 30}));
+
+// The renderer's walk of the kD tree (traceRay without an order, skipping subtrees the ray
+// misses) must hand over the very segments of the walk over a whole front-to-back order, whether
+// that order was made from the view direction or from the eye: random rays, rays along the axes
+// (direction components exactly 0) and rays lying in split planes.
+TEST(RayTraversal, TreeWalkGivesTheSegmentsOfEveryFrontToBackOrder) {
+    HexBoxOptions ho;
+    ho.nx = ho.ny = ho.nz = 7;
+    ho.jitter = 0.2;
+    ho.lo = {-1, 2, 0.5};
+    ho.hi = {3, 4, 1.5};
+    const PolyMesh mesh = makeHexBox(ho);
+    const format::TsfslFile file = build(mesh, 25);
+    ASSERT_GT(file.bricks.size(), 8u);
+    const Scene scene(file);
+    struct Seg {
+        std::uint32_t brick, cell;
+        double t0, t1;
+        bool operator==(const Seg&) const = default;
+    };
+    auto collect = [&](std::vector<Seg>& out) {
+        out.clear();
+        return [&out](const Segment& s) {
+            out.push_back({s.brick, s.cellIndex, s.t0, s.t1});
+            return true;
+        };
+    };
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Seg> tree, byDirection, fromEye;
+    int rays = 0, crossingSeveral = 0;
+    auto check = [&](const Ray& r) {
+        const RayStats a = traceRay(scene, r, collect(tree));
+        const auto o1 =
+            format::bricksFrontToBack(file.nodes, {r.direction.x, r.direction.y, r.direction.z});
+        const auto o2 =
+            format::bricksFrontToBackFromEye(file.nodes, {r.origin.x, r.origin.y, r.origin.z});
+        const RayStats b = traceRay(scene, r, o1, collect(byDirection));
+        (void)traceRay(scene, r, o2, collect(fromEye));
+        ASSERT_TRUE(tree == byDirection) << "ray " << rays << ": " << tree.size() << " segments, "
+                                         << byDirection.size() << " by the direction's order";
+        ASSERT_TRUE(tree == fromEye) << "ray " << rays;
+        EXPECT_EQ(a.steps, b.steps);
+        EXPECT_EQ(a.length, b.length);
+        std::set<std::uint32_t> bricks;
+        for (const Seg& s : tree)
+            bricks.insert(s.brick);
+        crossingSeveral += bricks.size() > 2;
+        ++rays;
+    };
+    const Vec3 centre{1, 3, 1};
+    for (int i = 0; i < 1500; ++i) {
+        Ray r;
+        r.direction = unit({u(rng), u(rng), u(rng)});
+        r.origin = centre + Vec3{2.2 * u(rng), 1.2 * u(rng), 0.6 * u(rng)} - r.direction * 10;
+        check(r);
+    }
+    // Along each axis, through the middle of cells and through the box's split planes (the
+    // planes of the node boxes: every brick face coordinate).
+    std::vector<std::vector<double>> planes(3);
+    for (const format::Brick& b : file.bricks)
+        for (int a = 0; a < 3; ++a)
+            planes[a].push_back(b.lo[a]), planes[a].push_back(b.hi[a]);
+    for (int axis = 0; axis < 3; ++axis)
+        for (int sign : {1, -1})
+            for (int i = 0; i < 60; ++i) {
+                Ray r;
+                Vec3 d;
+                (axis == 0 ? d.x : axis == 1 ? d.y : d.z) = sign;
+                r.direction = d;
+                Vec3 o = centre + Vec3{2.2 * u(rng), 1.2 * u(rng), 0.6 * u(rng)};
+                const int b = (axis + 1) % 3; // one coordinate across the ray on a brick face
+                const auto& p = planes[b];
+                (b == 0 ? o.x : b == 1 ? o.y : o.z) = p[std::size_t(i) % p.size()];
+                r.origin = o - d * 10;
+                check(r);
+            }
+    EXPECT_GT(crossingSeveral, rays / 4);
+}
 
 // A planted fault: the brick walker must fail (lose rays or miss length) when the links lie.
 TEST(RayTraversal, CorruptedLinkIsNoticed) {

@@ -24,7 +24,6 @@
 #include "support/HardCaseMeshes.hpp"
 #include "tsfsl/builder/FaceTriangulation.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
-#include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/formats/TsfslTraversal.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
@@ -719,13 +718,11 @@ void checkRay(const Variant& v, const Variant& oneBrick, std::size_t index, cons
     std::array<bool, kChecks> bad{};
     std::string detail;
 
-    // the visitor version (the brick order as a renderer computes it) for every ray; the plain
-    // version, which is the same walk without a visitor, for every kPlainStride-th: the two
-    // must agree exactly
-    const std::vector<std::uint32_t> order = format::bricksFrontToBack(
-        v.file->nodes, {ray.direction.x, ray.direction.y, ray.direction.z});
+    // the visitor version (the kD-tree walk the renderer runs) for every ray; the plain version,
+    // which is the same walk without a visitor, for every kPlainStride-th: the two must agree
+    // exactly (test_ray_traversal: the tree walk gives the segments of an ordered one)
     segs.clear();
-    const RayStats visited = render::traceRay(*v.scene, ray, order, [&](const Segment& s) {
+    const RayStats visited = render::traceRay(*v.scene, ray, [&](const Segment& s) {
         segs.push_back(s);
         return true;
     });

@@ -236,16 +236,19 @@ private:
     // The face whose header is at `link`, or a fault at `from`.
     [[nodiscard]] std::uint32_t resolve(std::uint32_t from, std::uint32_t link,
                                         const std::string& what) const {
-        auto it = std::lower_bound(faces_.begin(), faces_.end(), link,
-                                   [](const Face& f, std::uint32_t a) { return f.addr < a; });
-        if (it == faces_.end() || it->addr != link)
+        if (link >= n_ || faceAt_[link] == kNone)
             fault(BrickPlace::Words, from,
                   what + " " + num(link) + " does not land on a face header: " + describe(link));
-        return static_cast<std::uint32_t>(it - faces_.begin());
+        return faceAt_[link];
     }
 
     // Pass 2.
     void links() {
+        // The face at each header address (a lookup per link, where a search through faces_
+        // was a third of the validation's time).
+        faceAt_.assign(n_, kNone);
+        for (std::size_t f = 0; f < faces_.size(); ++f)
+            faceAt_[faces_[f].addr] = static_cast<std::uint32_t>(f);
         backFace_.assign(faces_.size(), kNone);
         for (std::size_t f = 0; f < faces_.size(); ++f) {
             const std::uint32_t header = w_[faces_[f].addr];
@@ -364,8 +367,9 @@ private:
     std::vector<Face> faces_;
     std::vector<std::uint32_t> firstFace_, lastFace_; // per cell: face ordinals
     std::vector<std::uint32_t> backFace_;             // per face: the back link's face, or kNone
-    std::vector<std::uint32_t> termFace_;             // per cell: the terminator's face
-    std::vector<std::uint32_t> stamp_;                // per point: marks one face's vertices
+    std::vector<std::uint32_t> faceAt_;   // per word: the face whose header it is, or kNone
+    std::vector<std::uint32_t> termFace_; // per cell: the terminator's face
+    std::vector<std::uint32_t> stamp_;    // per point: marks one face's vertices
     std::uint32_t stampValue_ = 0;
 };
 

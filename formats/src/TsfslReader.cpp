@@ -15,12 +15,16 @@
 #include "tsfsl/formats/Xxh64.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <system_error>
+#include <thread>
 #include <utility>
 
 namespace tsfsl::format {
@@ -118,6 +122,30 @@ struct BrickSections {
     std::vector<const Entry*> fields;
 };
 
+// f(i) for i in [0, n) on the hardware's threads (the standard library only: formats uses no
+// other). f must not throw.
+template <class F> void forEachInParallel(std::size_t n, F&& f) {
+    const std::size_t threads =
+        std::min<std::size_t>(n, std::max(1u, std::thread::hardware_concurrency()));
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t i; (i = next.fetch_add(1)) < n;)
+            f(i);
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(threads);
+    for (std::size_t t = 1; t < threads; ++t) {
+        try {
+            pool.emplace_back(work);
+        } catch (const std::system_error&) {
+            break; // (no more threads to be had: the ones there do the rest)
+        }
+    }
+    work();
+    for (std::thread& t : pool)
+        t.join();
+}
+
 class Reader {
 public:
     Reader(Source& src, std::string name) : src_(src), name_(std::move(name)) {}
@@ -144,8 +172,21 @@ public:
                    (fault->node < file.nodes.size() ? "node " + num(fault->node) + ": " : "") +
                        fault->what);
         }
+        // The bytes are read in order (one file position), then each brick's checksums and
+        // checks run in parallel: they are most of a load. The error reported is the first
+        // brick's, as a serial check would find it.
         for (std::size_t b = 0; b < bricks_.size(); ++b)
             readBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
+        std::vector<std::exception_ptr> faults(bricks_.size());
+        forEachInParallel(bricks_.size(), [&](std::size_t b) {
+            try {
+                checkBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
+            } catch (...) {
+                faults[b] = std::current_exception();
+            }
+        });
+        for (const std::exception_ptr& fault : faults)
+            if (fault) std::rethrow_exception(fault);
         for (const Entry& e : entries_)
             if (!isFileLevel(e.type) && !isBrickLevel(e.type)) (void)payload(e); // checksum only
         return file;
@@ -451,12 +492,18 @@ private:
                        ")");
     }
 
-    // A u32 or f32 array of `n` elements (e.size == 4 n checked), read in place.
+    // A u32 or f32 array of `n` elements (e.size == 4 n checked), read in place, not yet checked
+    // against its checksum (verifyArray).
     template <class T> std::vector<T> array(const Entry& e, std::uint64_t n) {
         static_assert(sizeof(T) == 4);
         fitsMemory(e);
         std::vector<T> v(static_cast<std::size_t>(n));
         src_.read(e.offset, v.data(), static_cast<std::size_t>(e.size));
+        return v;
+    }
+
+    // The array's checksum, then (on a big-endian host) its byte order.
+    template <class T> void verifyArray(const Entry& e, std::vector<T>& v) const {
         verify(e, v.data());
         if constexpr (!detail::kLittleEndianHost) {
             for (T& x : v) {
@@ -466,7 +513,6 @@ private:
                 std::memcpy(&x, &u, 4);
             }
         }
-        return v;
     }
 
     std::string readMetadata() {
@@ -606,6 +652,18 @@ private:
         brick.fields.resize(fields_.size());
         for (std::size_t f = 0; f < fields_.size(); ++f)
             brick.fields[f] = array<float>(*s.fields[f], s.fields[f]->count);
+    }
+
+    // The checksums of a brick's arrays (as stored: before any byte swap), then every check of
+    // validateBrick. Reads nothing: safe to run for several bricks at once.
+    void checkBrickArrays(std::uint32_t index, Brick& brick) const {
+        const BrickSections& s = bricks_[index];
+        verifyArray(*s.positions, brick.positions);
+        verifyArray(*s.words, brick.words);
+        verifyArray(*s.boundary, brick.boundaryFaces);
+        verifyArray(*s.cellIds, brick.cellIds);
+        for (std::size_t f = 0; f < fields_.size(); ++f)
+            verifyArray(*s.fields[f], brick.fields[f]);
         try {
             detail::checkBrick(brick, fields_);
         } catch (const detail::BrickFault& fault) {

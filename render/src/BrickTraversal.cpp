@@ -3,7 +3,6 @@
 #include "BoundaryIndex.hpp"
 #include "BoxInterval.hpp"
 #include "RayFaceIntersection.hpp"
-#include "tsfsl/formats/KdOrder.hpp"
 
 #include <algorithm>
 #include <array>
@@ -379,49 +378,110 @@ bool detail::boundaryCrossings(const PreparedBrick& pb, std::uint32_t brickIndex
     }
 }
 
+namespace {
+
+// One brick of a ray's trace: the walk (or what the brick's class asks for instead) over the
+// ray's interval in its box. False when a visitor asked to stop the ray.
+bool traceBrick(const Scene& scene, const Ray& ray, std::uint32_t i, const SegmentVisitor* visitor,
+                const ViewSpace* view, const TraceExtras& extras, RayStats& stats) {
+    const PreparedBrick& pb = scene.brick(i);
+    const BoundaryVisitor* onBoundary = extras.onBoundary;
+    const std::uint8_t kind = extras.skipVolume.empty() ? 0 : extras.skipVolume[i];
+    const bool structured = kind == 2 && extras.onStructured;
+    const bool skip = kind != 0 && !structured;
+    if (skip && !onBoundary) return true;
+    const auto [tb0, tb1] = detail::boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
+    if (!(tb0 < tb1) || !pb.boundary->scene) return true;
+    const Vec3 local = pb.local(ray.origin);
+    const detail::RayFrame setup(local, ray.direction);
+    if (structured) return (*extras.onStructured)(i, tb0, tb1);
+    if (skip) return detail::boundaryCrossings(pb, i, setup, tb0, tb1, *onBoundary);
+    if (view) {
+        detail::BrickArrays b = pb.boundary->arrays;
+        b.pos = view->positions[i].data();
+        const Vec3 o{dot(view->e0, local), dot(view->e1, local), dot(view->e2, local)};
+        return BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats, b,
+                               detail::RayFrame::alongZ(o), setup)
+            .run();
+    }
+    return BrickWalk<false>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats, pb.boundary->arrays,
+                            setup, setup)
+        .run();
+}
+
+// The kD tree's nodes still to visit, deepest last: a fixed array for every sensible tree, a
+// vector beyond (a tree deeper than 64 levels is valid, only unusual).
+class NodeStack {
+public:
+    void push(std::uint32_t n) {
+        if (size_ < inline_.size())
+            inline_[size_] = n;
+        else
+            more_.push_back(n);
+        ++size_;
+    }
+    [[nodiscard]] bool empty() const { return size_ == 0; }
+    std::uint32_t pop() {
+        --size_;
+        if (size_ < inline_.size()) return inline_[size_];
+        const std::uint32_t n = more_.back();
+        more_.pop_back();
+        return n;
+    }
+
+private:
+    std::array<std::uint32_t, 64> inline_;
+    std::vector<std::uint32_t> more_;
+    std::size_t size_ = 0;
+};
+
+} // namespace
+
 RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint32_t> order,
                   const SegmentVisitor& onSegment, const ViewSpace* view,
                   const TraceExtras& extras) {
     RayStats stats;
     const SegmentVisitor* visitor = onSegment ? &onSegment : nullptr;
-    const BoundaryVisitor* onBoundary = extras.onBoundary;
-    for (const std::uint32_t i : order) {
-        const PreparedBrick& pb = scene.brick(i);
-        const std::uint8_t kind = extras.skipVolume.empty() ? 0 : extras.skipVolume[i];
-        const bool structured = kind == 2 && extras.onStructured;
-        const bool skip = kind != 0 && !structured;
-        if (skip && !onBoundary) continue;
-        const auto [tb0, tb1] = detail::boxInterval(ray, pb.lo, pb.hi, scene.boxTop());
-        if (!(tb0 < tb1) || !pb.boundary->scene) continue;
-        const Vec3 local = pb.local(ray.origin);
-        const detail::RayFrame setup(local, ray.direction);
-        bool go;
-        if (structured) {
-            go = (*extras.onStructured)(i, tb0, tb1);
-        } else if (skip) {
-            go = detail::boundaryCrossings(pb, i, setup, tb0, tb1, *onBoundary);
-        } else if (view) {
-            detail::BrickArrays b = pb.boundary->arrays;
-            b.pos = view->positions[i].data();
-            const Vec3 o{dot(view->e0, local), dot(view->e1, local), dot(view->e2, local)};
-            go = BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats, b,
-                                 detail::RayFrame::alongZ(o), setup)
-                     .run();
-        } else {
-            go = BrickWalk<false>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats,
-                                  pb.boundary->arrays, setup, setup)
-                     .run();
+    for (const std::uint32_t i : order)
+        if (!traceBrick(scene, ray, i, visitor, view, extras, stats)) break;
+    stats.lost = stats.lostEvents > 0;
+    return stats;
+}
+
+RayStats traceRay(const Scene& scene, const Ray& ray, const SegmentVisitor& onSegment,
+                  const ViewSpace* view, const TraceExtras& extras) {
+    RayStats stats;
+    const SegmentVisitor* visitor = onSegment ? &onSegment : nullptr;
+    const std::vector<format::KdNode>& nodes = scene.file().nodes;
+    if (nodes.empty()) return stats;
+    // Front to back along the ray: the near child of a split is the low one when the ray runs
+    // up the split's axis (format::bricksFrontToBack's rule; any order that is front to back
+    // for the ray gives its bricks in the same sequence, the boxes being disjoint). A subtree
+    // whose box the ray misses is skipped whole: its bricks' boxes lie inside it, so the ray
+    // misses each of them too (boxInterval's interval of a box holds that of any box inside it,
+    // rounding included).
+    NodeStack stack;
+    stack.push(0);
+    while (!stack.empty()) {
+        const std::uint32_t n = stack.pop();
+        const format::KdNode& node = nodes[n];
+        if (node.axis == format::KdNode::kLeaf) {
+            if (!traceBrick(scene, ray, node.low, visitor, view, extras, stats)) break;
+            continue;
         }
-        if (!go) break;
+        const auto [t0, t1] =
+            detail::boxInterval(ray, scene.nodeLo(n), scene.nodeHi(n), scene.boxTop());
+        if (!(t0 < t1)) continue;
+        const bool lowFirst = ray.direction[node.axis] > 0;
+        stack.push(lowFirst ? node.high : node.low);
+        stack.push(lowFirst ? node.low : node.high);
     }
     stats.lost = stats.lostEvents > 0;
     return stats;
 }
 
 RayStats traceRay(const Scene& scene, const Ray& ray) {
-    const std::vector<std::uint32_t> order = format::bricksFrontToBack(
-        scene.file().nodes, {ray.direction.x, ray.direction.y, ray.direction.z});
-    return traceRay(scene, ray, order, SegmentVisitor{});
+    return traceRay(scene, ray, SegmentVisitor{});
 }
 
 } // namespace tsfsl::render

@@ -40,12 +40,30 @@ void gatherCellBoundary(const format::BrickWalker& walker, std::span<const doubl
         out.positions[i] = {positions[v], positions[v + 1], positions[v + 2]};
     }
     out.weights.resize(out.vertices.size());
+    out.surfaceReady = false;
+}
+
+CellBoundary& CellBoundaryCache::get(std::uint32_t brick, std::uint32_t cellIndex,
+                                     const format::BrickWalker& walker,
+                                     std::span<const double> positions) {
+    if (slots_.empty()) slots_.resize(std::size_t(1) << kSlotBits);
+    const std::uint32_t hash = (cellIndex * 0x9E3779B1u) ^ (brick * 0x85EBCA77u); // (Fibonacci)
+    Slot& s = slots_[hash >> (32 - kSlotBits)];
+    if (s.brick != brick || s.cell != cellIndex) {
+        gatherCellBoundary(walker, positions, walker.firstFace(cellIndex), s.boundary);
+        s.brick = brick, s.cell = cellIndex;
+    }
+    return s.boundary;
 }
 
 bool sampleMeanValue(CellBoundary& cell, std::span<const float> pointField, const Vec3& x,
                      double& value) {
+    if (!cell.surfaceReady) {
+        cell.surface.assign(cell.positions, cell.triangles);
+        cell.surfaceReady = true;
+    }
     cell.weights.resize(cell.vertices.size());
-    if (!meanValueWeights(x, cell.positions, cell.triangles, cell.weights)) return false;
+    if (!cell.surface.weights(x, cell.weights)) return false;
     double sum = 0;
     for (std::size_t i = 0; i < cell.vertices.size(); ++i)
         sum += cell.weights[i] * static_cast<double>(pointField[cell.vertices[i]]);

@@ -49,7 +49,7 @@ template <OpticalModel Model, bool Doi, bool Shading> class Kernel {
 public:
     Kernel(const EffectsFrame& f, const Ray& ray, Radiance& acc, RenderStats& stats)
         : f_(f), o_(*f.options), e_(o_.effects), tf_(*o_.transfer), ray_(ray), acc_(acc),
-          stats_(stats), cell_(f.cells->local()) {
+          stats_(stats), cells_(f.cells->local()) {
         const format::FieldInfo& info = f.scene->file().fields[o_.field];
         cellField_ = info.centring == format::Centring::Cell;
         for (std::size_t fi : f.doi.fields)
@@ -70,7 +70,7 @@ public:
         extras.skipVolume = f_.skipVolume;
         if (f_.plan) extras.onStructured = &structured_;
         RayStats rs;
-        if (tc0_ < tc1_) rs = traceRay(*f_.scene, ray_, f_.order, segment_, f_.view, extras);
+        if (tc0_ < tc1_) rs = traceRay(*f_.scene, ray_, segment_, f_.view, extras);
         // (a structured brick's marched intervals count as the cells and length it crossed; a
         // ray that met the mesh only in empty bricks entered it all the same)
         const std::uint32_t cells = rs.cells + marched_;
@@ -145,7 +145,7 @@ private:
             }
         const bool tetrahedral = pb.brick->kind == format::GeometryKind::Triangles;
         if (!cellField_ && !tetrahedral && detail::samplesInside(o_, t1 - t0) > 0)
-            gatherCellBoundary(pb.walker, pb.positions, s.cell, cell_);
+            cell_ = &cells_.get(s.brick, s.cellIndex, pb.walker, pb.positions);
         if constexpr (Shading || Model == OpticalModel::Iso ||
                       Model == OpticalModel::ShadedCellFaces) {
             // The shading normal: the field's gradient in the cell where it has one (a point
@@ -163,7 +163,7 @@ private:
             const double tm = 0.5 * (t0 + t1);
             double v = cellField_ ? double(field[s.cellIndex]) : linearAt(field, s, tm);
             if (!cellField_ && !tetrahedral && detail::samplesInside(o_, t1 - t0) > 0) {
-                sampleMeanValue(cell_, field, pb.local(ray_.origin) + ray_.direction * tm, v);
+                sampleMeanValue(*cell_, field, pb.local(ray_.origin) + ray_.direction * tm, v);
                 ++stats_.meanValueSamples;
             }
             const TransferSample ts = volumeSample(v, lambdaAt(tm));
@@ -319,7 +319,7 @@ private:
             const double t = t0 + (t1 - t0) * (double(k) / (inside + 1));
             double v = linearAt(field, s, t);
             if (!tetrahedral) {
-                sampleMeanValue(cell_, field, localOrigin + ray_.direction * t, v);
+                sampleMeanValue(*cell_, field, localOrigin + ray_.direction * t, v);
                 ++stats_.meanValueSamples;
             }
             ts_.push_back(t), vs_.push_back(v);
@@ -402,7 +402,8 @@ private:
     const Ray& ray_;
     Radiance& acc_;
     RenderStats& stats_;
-    CellBoundary& cell_;
+    CellBoundaryCache& cells_;
+    CellBoundary* cell_ = nullptr; // the segment's cell, where it is sampled inside
     bool cellField_ = false;
     std::vector<bool> doiCellField_;
     SegmentVisitor segment_;

@@ -26,10 +26,9 @@ struct PlannedDoi {
 struct EffectsFrame {
     const Scene* scene = nullptr;
     const RenderOptions* options = nullptr;
-    std::span<const std::uint32_t> order; // bricks front to back
     const ViewSpace* view = nullptr;
     std::span<const std::uint8_t> skipVolume; // per brick (classification)
-    tbb::enumerable_thread_specific<CellBoundary>* cells = nullptr;
+    tbb::enumerable_thread_specific<CellBoundaryCache>* cells = nullptr;
     const BrickPlan* plan = nullptr; // its structured bricks' grids
     // Shading and iso-surfaces of a point field: per brick, the gradient of each cell (3 floats
     // per local cell, cellGradients), computed once per frame rather than once per segment.

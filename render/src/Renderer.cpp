@@ -2,7 +2,6 @@
 
 #include "BrickClassification.hpp"
 #include "EffectKernels.hpp"
-#include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/CellSampling.hpp"
 #include "tsfsl/render/EmissionAbsorption.hpp"
@@ -53,7 +52,7 @@ namespace {
 
 // Integrates one segment into `acc` with the requested sampling (paper §4.3.3, Table 2).
 void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, const RenderOptions& o,
-                      CellBoundary& cell, RenderStats& stats, Radiance& acc) {
+                      CellBoundaryCache& cells, RenderStats& stats, Radiance& acc) {
     const PreparedBrick& pb = scene.brick(s.brick);
     const std::vector<float>& field = pb.brick->fields[o.field];
     const TransferFunction& tf = *o.transfer;
@@ -78,7 +77,8 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
     // the segment (§4.3.3: "barycentric interpolation in purely tetrahedral cells"): the samples
     // are taken, the weights not computed.
     const bool tetrahedral = pb.brick->kind == format::GeometryKind::Triangles;
-    if (!tetrahedral) gatherCellBoundary(pb.walker, pb.positions, s.cell, cell);
+    CellBoundary* cell =
+        tetrahedral ? nullptr : &cells.get(s.brick, s.cellIndex, pb.walker, pb.positions);
     const Vec3 localOrigin = pb.local(ray.origin);
     TransferSample prev = tf(v0);
     double tPrev = s.t0;
@@ -86,7 +86,7 @@ void integrateSegment(const Scene& scene, const Ray& ray, const Segment& s, cons
         const double t = s.t0 + len * (double(k) / (samples + 1));
         double v = linearAt(t); // kept where the weights cannot be formed
         if (!tetrahedral) {
-            sampleMeanValue(cell, field, localOrigin + ray.direction * t, v);
+            sampleMeanValue(*cell, field, localOrigin + ray.direction * t, v);
             ++stats.meanValueSamples;
         }
         const TransferSample cur = tf(v);
@@ -267,13 +267,6 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
 RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
     detail::checkRenderOptions(scene.file().fields, options);
     const auto start = std::chrono::steady_clock::now();
-    const auto& nodes = scene.file().nodes;
-    const std::vector<std::uint32_t> order =
-        camera.projection == Projection::Orthographic
-            ? format::bricksFrontToBack(
-                  nodes, {camera.direction.x, camera.direction.y, camera.direction.z})
-            : format::bricksFrontToBackFromEye(nodes, {camera.eye.x, camera.eye.y, camera.eye.z});
-
     // Orthographic: every ray has the camera's direction, so the walk runs in view space.
     std::optional<ViewSpace> view;
     if (camera.projection == Projection::Orthographic)
@@ -298,13 +291,12 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
     TraceExtras extras;
     if (emptyCount + structuredCount > 0) extras.skipVolume = skip;
 
-    tbb::enumerable_thread_specific<CellBoundary> cells;
+    tbb::enumerable_thread_specific<CellBoundaryCache> cells;
     RenderResult result;
     if (options.mode == RenderMode::Color && (!options.effects.plain() || structuredCount > 0)) {
         detail::EffectsFrame frame;
         frame.scene = &scene;
         frame.options = &options;
-        frame.order = order;
         frame.view = viewSpace;
         frame.skipVolume = extras.skipVolume;
         frame.cells = &cells;
@@ -319,14 +311,14 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
             [&](const Ray& ray, Radiance& acc, RenderStats& stats) -> detail::TileTracer {
                 SegmentVisitor visit;
                 if (options.mode == RenderMode::Color)
-                    visit = [&scene, &ray, &options, &cell = cells.local(), &stats,
+                    visit = [&scene, &ray, &options, &cellCache = cells.local(), &stats,
                              &acc](const Segment& s) {
                         ++stats.segments;
-                        integrateSegment(scene, ray, s, options, cell, stats, acc);
+                        integrateSegment(scene, ray, s, options, cellCache, stats, acc);
                         return acc.a < options.terminationOpacity;
                     };
-                return [&scene, &ray, &order, viewSpace, &extras, visit = std::move(visit)] {
-                    const RayStats rs = traceRay(scene, ray, order, visit, viewSpace, extras);
+                return [&scene, &ray, viewSpace, &extras, visit = std::move(visit)] {
+                    const RayStats rs = traceRay(scene, ray, visit, viewSpace, extras);
                     return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
                 };
             },

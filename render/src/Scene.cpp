@@ -198,6 +198,28 @@ Scene::Scene(const format::TsfslFile& file) : file_(&file) {
     lo_ = {lo[0], lo[1], lo[2]}, hi_ = {hi[0], hi[1], hi[2]};
     const auto top = format::treeBoxTop(file);
     boxTop_ = {top[0], top[1], top[2]};
+    // The node boxes, children before parents: the reverse of a depth-first preorder (the tree
+    // was checked by readTsfsl: every node is reached once, from the root).
+    const std::vector<format::KdNode>& nodes = file.nodes;
+    nodeLo_.assign(nodes.size(), {}), nodeHi_.assign(nodes.size(), {});
+    std::vector<std::uint32_t> preorder, stack;
+    if (!nodes.empty()) stack.push_back(0);
+    while (!stack.empty()) {
+        const std::uint32_t n = stack.back();
+        stack.pop_back();
+        preorder.push_back(n);
+        if (nodes[n].axis != format::KdNode::kLeaf)
+            stack.push_back(nodes[n].low), stack.push_back(nodes[n].high);
+    }
+    for (auto it = preorder.rbegin(); it != preorder.rend(); ++it) {
+        const format::KdNode& node = nodes[*it];
+        if (node.axis == format::KdNode::kLeaf) {
+            nodeLo_[*it] = prepared[node.low]->lo, nodeHi_[*it] = prepared[node.low]->hi;
+        } else {
+            nodeLo_[*it] = min(nodeLo_[node.low], nodeLo_[node.high]);
+            nodeHi_[*it] = max(nodeHi_[node.low], nodeHi_[node.high]);
+        }
+    }
     for (auto& p : prepared) {
         const PreparedBrick& b = *p;
         preparedBytes_ += b.positions.size() * sizeof(double) +

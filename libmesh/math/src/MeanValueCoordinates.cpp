@@ -72,108 +72,114 @@ bool onTriangle(const std::array<std::uint32_t, 3>& tri, const Vec3 (&v)[3],
     return true;
 }
 
-} // namespace
+// What one triangle needs of the vertices and edges it is made of: per corner i, v_i = p_i − x,
+// d_i = |v_i| and (through the edges) u_i; per edge k (opposite corner k, from corner k+1 to
+// k+2), θ_k, e_k = u_{k+1} × u_{k+2}, |e_k| and ê_k, oriented as the triangle runs.
+struct TriangleView {
+    const Vec3* v[3];
+    double d[3];
+    Vec3 e[3], nrm[3];
+    double len[3], theta[3];
+    bool onEdge = false;
+};
 
-bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
-                      std::span<const std::array<std::uint32_t, 3>> triangles,
-                      std::span<double> weights) {
-    const std::size_t n = vertices.size();
-    std::fill(weights.begin(), weights.end(), 0.0);
-    if (n == 0 || weights.size() != n || triangles.empty()) return false;
+enum class TriangleResult { Added, Skipped, OnIt };
 
-    // At a vertex (to rounding) the coordinates are that vertex's (Ju et al.); the test also
-    // rejects non-finite input, which would otherwise spread NaN through every weight.
-    double extent = 0, nearest = std::numeric_limits<double>::infinity();
-    std::size_t nearestVertex = 0;
-    for (std::size_t v = 0; v < n; ++v) {
-        const double d = norm(vertices[v] - x);
-        if (!std::isfinite(d)) return false;
-        extent = std::max(extent, d);
-        if (d < nearest) nearest = d, nearestVertex = v;
+// The triangle's raw weights added to `weights` (and their magnitudes to `magnitude`), or OnIt
+// with `weights` set to its barycentric coordinates when x lies on it.
+TriangleResult addTriangle(const std::array<std::uint32_t, 3>& tri, const Vec3& u0,
+                           const TriangleView& t, std::span<double> weights, double& magnitude) {
+    const Vec3 v[3] = {*t.v[0], *t.v[1], *t.v[2]};
+    if (t.onEdge && onTriangle(tri, v, weights)) return TriangleResult::OnIt;
+    const double det = dot(u0, t.e[0]);
+
+    // In the triangle's plane (to rounding): on the triangle, its barycentric coordinates;
+    // outside it, the triangle's weights vanish and it is skipped (as Ju et al. do).
+    bool planar = false;
+    for (int j = 0; j < 3; ++j)
+        planar = planar || t.len[j] == 0 ||
+                 !(std::abs(det) > kPlaneEps * t.len[(j + 1) % 3] * t.len[(j + 2) % 3]);
+    if (planar) return onTriangle(tri, v, weights) ? TriangleResult::OnIt : TriangleResult::Skipped;
+
+    // pair p: edge normals p and p+1; ê_p · ê_{p+1} = sign[p] (1 - q[p])
+    double sign[3], q[3];
+    for (int p = 0; p < 3; ++p) {
+        const Vec3& a = t.nrm[p];
+        const Vec3& b = t.nrm[(p + 1) % 3];
+        sign[p] = dot(a, b) >= 0 ? 1.0 : -1.0;
+        const Vec3 diff = sign[p] > 0 ? a - b : a + b;
+        q[p] = 0.5 * dot(diff, diff);
     }
-    if (nearest <= kVertexEps * extent) {
-        weights[nearestVertex] = 1;
-        return true;
-    }
-
-    double magnitude = 0; // Σ |w| over every triangle's contributions, before they cancel
-    for (const auto& tri : triangles) {
-        Vec3 v[3], u[3];
-        double d[3];
-        for (int i = 0; i < 3; ++i) {
-            v[i] = vertices[tri[i]] - x;
-            d[i] = norm(v[i]);
-            u[i] = v[i] / d[i];
-        }
-        Vec3 e[3];
-        double len[3], theta[3];
-        bool onEdge = false;
-        for (int k = 0; k < 3; ++k) {
-            const Vec3& a = u[(k + 1) % 3];
-            const Vec3& b = u[(k + 2) % 3];
-            const double across = norm(a + b);
-            onEdge = onEdge || across <= kEdgeEps;
-            theta[k] = 2 * std::atan2(norm(a - b), across);
-            e[k] = cross(a, b);
-            len[k] = norm(e[k]);
-        }
-        if (onEdge && onTriangle(tri, v, weights)) return true;
-        const double det = dot(u[0], e[0]);
-
-        // In the triangle's plane (to rounding): on the triangle, its barycentric coordinates;
-        // outside it, the triangle's weights vanish and it is skipped (as Ju et al. do).
-        bool planar = false;
-        for (int j = 0; j < 3; ++j)
-            planar = planar || len[j] == 0 ||
-                     !(std::abs(det) > kPlaneEps * len[(j + 1) % 3] * len[(j + 2) % 3]);
-        if (planar) {
-            if (onTriangle(tri, v, weights)) return true;
-            continue;
-        }
-
-        Vec3 nrm[3];
-        for (int k = 0; k < 3; ++k)
-            nrm[k] = e[k] / len[k];
-        // pair p: edge normals p and p+1; ê_p · ê_{p+1} = sign[p] (1 - q[p])
-        double sign[3], q[3];
-        for (int p = 0; p < 3; ++p) {
-            const Vec3& a = nrm[p];
-            const Vec3& b = nrm[(p + 1) % 3];
-            sign[p] = dot(a, b) >= 0 ? 1.0 : -1.0;
-            const Vec3 diff = sign[p] > 0 ? a - b : a + b;
-            q[p] = 0.5 * dot(diff, diff);
-        }
-        const double h = 0.5 * (theta[0] + theta[1] + theta[2]);
-        double sigma[3];
-        for (int k = 0; k < 3; ++k)
-            sigma[k] = h - theta[k];
-        const int k = static_cast<int>(std::min_element(sigma, sigma + 3) - sigma);
-        const double rest =
-            std::sin(h) * std::sin(sigma[(k + 1) % 3]) * std::sin(sigma[(k + 2) % 3]);
-        // the identity is the more accurate where σ_k < rest (relative errors ~1/sqrt(σ_k rest)
-        // against 1/σ_k)
+    const double* theta = t.theta;
+    const double h = 0.5 * (theta[0] + theta[1] + theta[2]);
+    double sigma[3];
+    for (int k = 0; k < 3; ++k)
+        sigma[k] = h - theta[k];
+    const int k = static_cast<int>(std::min_element(sigma, sigma + 3) - sigma);
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    // the identity is the more accurate where σ_k < rest (relative errors ~1/sqrt(σ_k rest)
+    // against 1/σ_k). rest = sin h sin σ_k+1 sin σ_k+2 is at most the product of min(1, |·|) of
+    // the three (|sin s| <= min(1, |s|), and so for the rounded sines and their rounded product):
+    // where σ_k is not below that bound the sines are not needed, and the result is the same.
+    auto bound = [](double s) { return std::min(1.0, std::abs(s)); };
+    if (sigma[k] < bound(h) * bound(sigma[k1]) * bound(sigma[k2])) {
+        const double rest = std::sin(h) * std::sin(sigma[k1]) * std::sin(sigma[k2]);
         if (rest > 0 && sigma[k] < rest)
             sigma[k] = std::asin(std::min(1.0, det * det / (4 * rest)));
-
-        for (int i = 0; i < 3; ++i) {
-            const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-            const double s1 = sign[i], s2 = sign[i2]; // ê_i·ê_{i+1}, ê_i·ê_{i+2}
-            double base;
-            if (s1 > 0 && s2 > 0)
-                base = 2 * h;
-            else if (s1 < 0 && s2 < 0)
-                base = -2 * sigma[i];
-            else if (s1 > 0)
-                base = 2 * sigma[i2];
-            else
-                base = 2 * sigma[i1];
-            const double num = base - s1 * theta[i1] * q[i] - s2 * theta[i2] * q[i2];
-            const double w = len[i] * num / (d[i] * det);
-            weights[tri[i]] += w;
-            magnitude += std::abs(w);
-        }
     }
 
+    for (int i = 0; i < 3; ++i) {
+        const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+        const double s1 = sign[i], s2 = sign[i2]; // ê_i·ê_{i+1}, ê_i·ê_{i+2}
+        double base;
+        if (s1 > 0 && s2 > 0)
+            base = 2 * h;
+        else if (s1 < 0 && s2 < 0)
+            base = -2 * sigma[i];
+        else if (s1 > 0)
+            base = 2 * sigma[i2];
+        else
+            base = 2 * sigma[i1];
+        const double num = base - s1 * theta[i1] * q[i] - s2 * theta[i2] * q[i2];
+        const double w = t.len[i] * num / (t.d[i] * det);
+        weights[tri[i]] += w;
+        magnitude += std::abs(w);
+    }
+    return TriangleResult::Added;
+}
+
+// The edge (a, b) seen from x, a and b unit directions: θ, e = a × b, |e|, ê, and whether x is
+// on the segment. The same numbers for (b, a), negated where they are vectors: |a − b| = |b − a|
+// and a + b = b + a exactly, and b × a is -(a × b) exactly (no fused multiply-add).
+using EdgeView = MeanValueSurface::EdgeView;
+EdgeView edgeView(const Vec3& a, const Vec3& b) {
+    EdgeView v;
+    const double across = norm(a + b);
+    v.onEdge = across <= kEdgeEps;
+    v.theta = 2 * std::atan2(norm(a - b), across);
+    v.e = cross(a, b);
+    v.len = norm(v.e);
+    v.nrm = v.e / v.len;
+    return v;
+}
+
+// At a vertex (to rounding) the coordinates are that vertex's (Ju et al.); the test also rejects
+// non-finite input, which would otherwise spread NaN through every weight. d[v] = |p_v − x|.
+// False for non-finite input; `at` is the vertex x is at, or n.
+bool nearVertex(std::span<const double> d, std::size_t& at) {
+    double extent = 0, nearest = std::numeric_limits<double>::infinity();
+    std::size_t nearestVertex = 0;
+    for (std::size_t v = 0; v < d.size(); ++v) {
+        if (!std::isfinite(d[v])) return false;
+        extent = std::max(extent, d[v]);
+        if (d[v] < nearest) nearest = d[v], nearestVertex = v;
+    }
+    at = nearest <= kVertexEps * extent ? nearestVertex : d.size();
+    return true;
+}
+
+// The weights normalised, or false (every weight 0) where they cancel.
+bool normalise(std::span<double> weights, double magnitude) {
     double total = 0;
     for (const double w : weights)
         total += w;
@@ -185,6 +191,133 @@ bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
     for (double& w : weights)
         w *= inv;
     return true;
+}
+
+} // namespace
+
+bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
+                      std::span<const std::array<std::uint32_t, 3>> triangles,
+                      std::span<double> weights) {
+    const std::size_t n = vertices.size();
+    std::fill(weights.begin(), weights.end(), 0.0);
+    if (n == 0 || weights.size() != n || triangles.empty()) return false;
+    // (weights as scratch for the distances: they are cleared again below)
+    for (std::size_t v = 0; v < n; ++v)
+        weights[v] = norm(vertices[v] - x);
+    std::size_t at = n;
+    const bool finite = nearVertex(weights, at);
+    std::fill(weights.begin(), weights.end(), 0.0);
+    if (!finite) return false;
+    if (at < n) {
+        weights[at] = 1;
+        return true;
+    }
+
+    double magnitude = 0; // Σ |w| over every triangle's contributions, before they cancel
+    for (const auto& tri : triangles) {
+        Vec3 v[3], u[3];
+        TriangleView t;
+        for (int i = 0; i < 3; ++i) {
+            v[i] = vertices[tri[i]] - x;
+            t.v[i] = &v[i];
+            t.d[i] = norm(v[i]);
+            u[i] = v[i] / t.d[i];
+        }
+        for (int k = 0; k < 3; ++k) {
+            const EdgeView e = edgeView(u[(k + 1) % 3], u[(k + 2) % 3]);
+            t.e[k] = e.e, t.nrm[k] = e.nrm, t.len[k] = e.len, t.theta[k] = e.theta;
+            t.onEdge = t.onEdge || e.onEdge;
+        }
+        switch (addTriangle(tri, u[0], t, weights, magnitude)) {
+        case TriangleResult::OnIt:
+            return true;
+        case TriangleResult::Skipped:
+        case TriangleResult::Added:
+            break;
+        }
+    }
+    return normalise(weights, magnitude);
+}
+
+void MeanValueSurface::assign(std::span<const Vec3> vertices,
+                              std::span<const std::array<std::uint32_t, 3>> triangles) {
+    vertices_.assign(vertices.begin(), vertices.end());
+    triangles_.assign(triangles.begin(), triangles.end());
+    // Each triangle's edge k runs from corner k+1 to corner k+2; an edge is stored the way its
+    // first triangle runs it, and a triangle running it the other way reads it negated.
+    struct HalfEdge {
+        std::uint64_t key;  // (min, max) vertex pair
+        std::uint32_t slot; // 3 * triangle + k
+    };
+    std::vector<HalfEdge> half;
+    half.reserve(3 * triangles.size());
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = triangles[f][(k + 1) % 3], b = triangles[f][(k + 2) % 3];
+            half.push_back({std::uint64_t(std::min(a, b)) << 32 | std::max(a, b),
+                            static_cast<std::uint32_t>(3 * f + k)});
+        }
+    std::sort(half.begin(), half.end(), [](const HalfEdge& p, const HalfEdge& q) {
+        return p.key != q.key ? p.key < q.key : p.slot < q.slot;
+    });
+    edges_.clear();
+    triangleEdges_.assign(3 * triangles.size(), 0);
+    for (std::size_t i = 0; i < half.size(); ++i) {
+        const std::uint32_t f = half[i].slot / 3, k = half[i].slot % 3;
+        const std::uint32_t a = triangles[f][(k + 1) % 3], b = triangles[f][(k + 2) % 3];
+        if (i == 0 || half[i].key != half[i - 1].key) edges_.push_back({a, b});
+        const std::uint32_t edge = static_cast<std::uint32_t>(edges_.size() - 1);
+        const bool reversed = edges_[edge][0] != a || edges_[edge][1] != b;
+        triangleEdges_[half[i].slot] = edge << 1 | (reversed ? 1u : 0u);
+    }
+}
+
+bool MeanValueSurface::weights(const Vec3& x, std::span<double> weights) {
+    const std::size_t n = vertices_.size();
+    std::fill(weights.begin(), weights.end(), 0.0);
+    if (n == 0 || weights.size() != n || triangles_.empty()) return false;
+    v_.resize(n), u_.resize(n), d_.resize(n), edgeViews_.resize(edges_.size());
+    for (std::size_t i = 0; i < n; ++i) {
+        v_[i] = vertices_[i] - x;
+        d_[i] = norm(v_[i]);
+    }
+    std::size_t at = n;
+    if (!nearVertex(d_, at)) return false;
+    if (at < n) {
+        weights[at] = 1;
+        return true;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        u_[i] = v_[i] / d_[i];
+    for (std::size_t k = 0; k < edges_.size(); ++k)
+        edgeViews_[k] = edgeView(u_[edges_[k][0]], u_[edges_[k][1]]);
+
+    double magnitude = 0;
+    for (std::size_t f = 0; f < triangles_.size(); ++f) {
+        const auto& tri = triangles_[f];
+        TriangleView t;
+        for (int i = 0; i < 3; ++i) {
+            t.v[i] = &v_[tri[i]];
+            t.d[i] = d_[tri[i]];
+        }
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t ref = triangleEdges_[3 * f + k];
+            const EdgeView& e = edgeViews_[ref >> 1];
+            const bool reversed = (ref & 1u) != 0;
+            t.e[k] = reversed ? -e.e : e.e;
+            t.nrm[k] = reversed ? -e.nrm : e.nrm;
+            t.len[k] = e.len, t.theta[k] = e.theta;
+            t.onEdge = t.onEdge || e.onEdge;
+        }
+        switch (addTriangle(tri, u_[tri[0]], t, weights, magnitude)) {
+        case TriangleResult::OnIt:
+            return true;
+        case TriangleResult::Skipped:
+        case TriangleResult::Added:
+            break;
+        }
+    }
+    return normalise(weights, magnitude);
 }
 
 } // namespace tsfsl

@@ -79,13 +79,20 @@ struct ViewSpace {
 [[nodiscard]] ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction);
 
 // Traces `ray` through the bricks of `order` (a front-to-back order valid for the ray's
-// direction, e.g. from format::bricksFrontToBack; bricks the ray misses cost a box test).
+// direction, e.g. from format::bricksFrontToBack, or some of its bricks; each costs a box test).
 // With `view` (from makeViewSpace for exactly this ray direction) the walk runs in view space.
 RayStats traceRay(const Scene& scene, const Ray& ray, std::span<const std::uint32_t> order,
                   const SegmentVisitor& onSegment, const ViewSpace* view = nullptr,
                   const TraceExtras& extras = {});
 
-// The same with the brick order computed for the ray and no visitor: thickness and counts only.
+// The same through every brick the ray crosses, front to back: the kD tree walked along the ray,
+// a subtree whose box the ray misses skipped whole (a ray costs a box test per brick it nearly
+// meets, not per brick of the file). The segments are those of the ordered form with any
+// front-to-back order.
+RayStats traceRay(const Scene& scene, const Ray& ray, const SegmentVisitor& onSegment,
+                  const ViewSpace* view = nullptr, const TraceExtras& extras = {});
+
+// The same with no visitor: thickness and counts only.
 RayStats traceRay(const Scene& scene, const Ray& ray);
 
 } // namespace tsfsl::render

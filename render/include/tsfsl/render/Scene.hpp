@@ -52,6 +52,10 @@ public:
     [[nodiscard]] Vec3 hi() const { return hi_; }
     // The upper corner of the union of the brick boxes (the kD tree's root box).
     [[nodiscard]] Vec3 boxTop() const { return boxTop_; }
+    // The box of kD node n: the union of the boxes of the bricks beneath it (traceRay skips a
+    // subtree whose box the ray misses).
+    [[nodiscard]] const Vec3& nodeLo(std::size_t n) const { return nodeLo_[n]; }
+    [[nodiscard]] const Vec3& nodeHi(std::size_t n) const { return nodeHi_[n]; }
     // Bytes held by the prepared data (positions, BVHs), not counting the file itself.
     [[nodiscard]] std::size_t preparedBytes() const { return preparedBytes_; }
 
@@ -59,6 +63,7 @@ private:
     const format::TsfslFile* file_;
     std::vector<PreparedBrick> bricks_;
     Vec3 lo_, hi_, boxTop_;
+    std::vector<Vec3> nodeLo_, nodeHi_;
     std::size_t preparedBytes_ = 0;
 };
 

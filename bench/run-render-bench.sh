@@ -110,7 +110,9 @@ thetas=()
 if [ -n "$theta" ]; then
     thetas=("$theta")
 else
-    h=$("$stats" "$input" --json "${convert_args[@]}" 2> /dev/null | python3 -c "import json,sys
+    # (tsfsl-stats exits 1 for a mesh that fails a check, as polyDualMesh meshes do: its JSON
+    # still counts)
+    h=$({ "$stats" "$input" --json "${convert_args[@]}" 2> /dev/null || true; } | python3 -c "import json,sys
 d=json.load(sys.stdin); print((d['totalVolume'] / d['counts']['cells']) ** (1 / 3))") ||
         { echo "cannot get the mean cell size of $input from tsfsl-stats: give --theta" >&2; exit 2; }
     for f in $theta_fracs; do thetas+=("$(awk -v f="$f" -v h="$h" 'BEGIN {printf "%.6g", f * h}')"); done

@@ -350,6 +350,26 @@ TEST_F(Corruption, BrickArrays) {
                 {"boundary face entry 5", "entry 11, expected 20"});
 }
 
+// The bricks are checked on several threads; of several bad bricks the first is reported, as a
+// serial check would, whichever thread finds its fault first: a checksum fault and a structural
+// one, each way round.
+TEST_F(Corruption, OfSeveralBadBricksTheFirstIsReported) {
+    ASSERT_GE(file_.bricks.size(), 2u);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (std::uint32_t structural : {0u, 1u}) {
+        const std::uint32_t damaged = 1 - structural;
+        FileEditor ed = editor();
+        ed.set<float>(ed.find(SectionType::Positions, structural, kNoIndex).offset + 8, nan);
+        ed.rehash();
+        const std::uint64_t at = ed.wordAt(damaged, 1);
+        ed.set<std::uint32_t>(at, ed.get<std::uint32_t>(at) ^ 0x100u); // (no rehash)
+        if (structural == 0)
+            expectError(ed.bytes(), {"(positions of brick 0)", "not finite"});
+        else
+            expectError(ed.bytes(), {"(words of brick 0)", "checksum mismatch"});
+    }
+}
+
 // ---- the TSFSL array -------------------------------------------------------------------------
 
 TEST_F(Corruption, LinksMustLandOnFaceHeaders) {

@@ -75,10 +75,12 @@ bool onTriangle(const std::array<std::uint32_t, 3>& tri, const Vec3 (&v)[3],
 // What one triangle needs of the vertices and edges it is made of: per corner i, v_i = p_i − x,
 // d_i = |v_i| and (through the edges) u_i; per edge k (opposite corner k, from corner k+1 to
 // k+2), θ_k, e_k = u_{k+1} × u_{k+2}, |e_k| and ê_k, oriented as the triangle runs.
+// (Pointers: the vectors are read in place, a reversed edge's from its negated copies.)
 struct TriangleView {
     const Vec3* v[3];
     double d[3];
-    Vec3 e[3], nrm[3];
+    const Vec3* e[3];
+    const Vec3* nrm[3];
     double len[3], theta[3];
     bool onEdge = false;
 };
@@ -89,9 +91,12 @@ enum class TriangleResult { Added, Skipped, OnIt };
 // with `weights` set to its barycentric coordinates when x lies on it.
 TriangleResult addTriangle(const std::array<std::uint32_t, 3>& tri, const Vec3& u0,
                            const TriangleView& t, std::span<double> weights, double& magnitude) {
-    const Vec3 v[3] = {*t.v[0], *t.v[1], *t.v[2]};
-    if (t.onEdge && onTriangle(tri, v, weights)) return TriangleResult::OnIt;
-    const double det = dot(u0, t.e[0]);
+    auto onIt = [&] {
+        const Vec3 v[3] = {*t.v[0], *t.v[1], *t.v[2]};
+        return onTriangle(tri, v, weights);
+    };
+    if (t.onEdge && onIt()) return TriangleResult::OnIt;
+    const double det = dot(u0, *t.e[0]);
 
     // In the triangle's plane (to rounding): on the triangle, its barycentric coordinates;
     // outside it, the triangle's weights vanish and it is skipped (as Ju et al. do).
@@ -99,13 +104,13 @@ TriangleResult addTriangle(const std::array<std::uint32_t, 3>& tri, const Vec3& 
     for (int j = 0; j < 3; ++j)
         planar = planar || t.len[j] == 0 ||
                  !(std::abs(det) > kPlaneEps * t.len[(j + 1) % 3] * t.len[(j + 2) % 3]);
-    if (planar) return onTriangle(tri, v, weights) ? TriangleResult::OnIt : TriangleResult::Skipped;
+    if (planar) return onIt() ? TriangleResult::OnIt : TriangleResult::Skipped;
 
     // pair p: edge normals p and p+1; ê_p · ê_{p+1} = sign[p] (1 - q[p])
     double sign[3], q[3];
     for (int p = 0; p < 3; ++p) {
-        const Vec3& a = t.nrm[p];
-        const Vec3& b = t.nrm[(p + 1) % 3];
+        const Vec3& a = *t.nrm[p];
+        const Vec3& b = *t.nrm[(p + 1) % 3];
         sign[p] = dot(a, b) >= 0 ? 1.0 : -1.0;
         const Vec3 diff = sign[p] > 0 ? a - b : a + b;
         q[p] = 0.5 * dot(diff, diff);
@@ -160,6 +165,7 @@ EdgeView edgeView(const Vec3& a, const Vec3& b) {
     v.e = cross(a, b);
     v.len = norm(v.e);
     v.nrm = v.e / v.len;
+    v.eNeg = -v.e, v.nrmNeg = -v.nrm;
     return v;
 }
 
@@ -223,18 +229,13 @@ bool meanValueWeights(const Vec3& x, std::span<const Vec3> vertices,
             t.d[i] = norm(v[i]);
             u[i] = v[i] / t.d[i];
         }
+        EdgeView edges[3];
         for (int k = 0; k < 3; ++k) {
-            const EdgeView e = edgeView(u[(k + 1) % 3], u[(k + 2) % 3]);
-            t.e[k] = e.e, t.nrm[k] = e.nrm, t.len[k] = e.len, t.theta[k] = e.theta;
+            const EdgeView& e = edges[k] = edgeView(u[(k + 1) % 3], u[(k + 2) % 3]);
+            t.e[k] = &e.e, t.nrm[k] = &e.nrm, t.len[k] = e.len, t.theta[k] = e.theta;
             t.onEdge = t.onEdge || e.onEdge;
         }
-        switch (addTriangle(tri, u[0], t, weights, magnitude)) {
-        case TriangleResult::OnIt:
-            return true;
-        case TriangleResult::Skipped:
-        case TriangleResult::Added:
-            break;
-        }
+        if (addTriangle(tri, u[0], t, weights, magnitude) == TriangleResult::OnIt) return true;
     }
     return normalise(weights, magnitude);
 }
@@ -304,18 +305,13 @@ bool MeanValueSurface::weights(const Vec3& x, std::span<double> weights) {
             const std::uint32_t ref = triangleEdges_[3 * f + k];
             const EdgeView& e = edgeViews_[ref >> 1];
             const bool reversed = (ref & 1u) != 0;
-            t.e[k] = reversed ? -e.e : e.e;
-            t.nrm[k] = reversed ? -e.nrm : e.nrm;
+            t.e[k] = reversed ? &e.eNeg : &e.e;
+            t.nrm[k] = reversed ? &e.nrmNeg : &e.nrm;
             t.len[k] = e.len, t.theta[k] = e.theta;
             t.onEdge = t.onEdge || e.onEdge;
         }
-        switch (addTriangle(tri, u_[tri[0]], t, weights, magnitude)) {
-        case TriangleResult::OnIt:
+        if (addTriangle(tri, u_[tri[0]], t, weights, magnitude) == TriangleResult::OnIt)
             return true;
-        case TriangleResult::Skipped:
-        case TriangleResult::Added:
-            break;
-        }
     }
     return normalise(weights, magnitude);
 }

@@ -20,8 +20,8 @@ struct CellBoundary {
     std::vector<Vec3> positions;                         // brick-local, per entry of `vertices`
     std::vector<std::array<std::uint32_t, 3>> triangles; // into `vertices`, oriented outward
     std::vector<double> weights;                         // scratch for the interpolation
-    MeanValueSurface
-        surface; // the surface prepared for the samples (sampleMeanValue: on first use)
+    // The surface prepared for the samples (by sampleMeanValue, on first use).
+    MeanValueSurface surface;
     bool surfaceReady = false;
     std::vector<format::FaceSide> faces;                     // scratch: the cell's cycle
     std::vector<std::array<std::uint32_t, 3>> faceTriangles; // scratch: one face's triangles

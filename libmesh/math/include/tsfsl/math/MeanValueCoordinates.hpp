@@ -49,7 +49,7 @@ public:
     // What an evaluation keeps per edge (a, b) of unit directions from x: the angle θ, a × b,
     // its length and direction, and whether x lies on the segment.
     struct EdgeView {
-        Vec3 e, nrm;
+        Vec3 e, nrm, eNeg, nrmNeg; // (and negated: how a triangle running (b, a) reads them)
         double len = 0, theta = 0;
         bool onEdge = false;
     };

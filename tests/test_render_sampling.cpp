@@ -152,6 +152,37 @@ TEST(RenderSampling, MeanValueEqualsLinearOnTetrahedra) {
     EXPECT_LT(worst, 1e-10);
 }
 
+// Frames rendered with one FrameStorage, from several directions and of two scenes (bricks of
+// other sizes), are the frames rendered without it, pixel for pixel.
+TEST(RenderSampling, FrameStorageKeepsTheFrames) {
+    HexBoxOptions ho;
+    ho.nx = ho.ny = ho.nz = 5;
+    ho.jitter = 0.15;
+    const PolyMesh mesh = withFields(makeHexBox(ho));
+    const format::TsfslFile many = build(mesh, 20), one = build(mesh, 1 << 20);
+    ASSERT_GT(many.bricks.size(), 3u);
+    const Scene a(many), b(one);
+    const TransferFunction tf = TransferFunction::fromColormap("viridis", -0.5, 1.5, 3);
+    RenderOptions o;
+    o.field = fieldIndex(many, "q");
+    o.transfer = &tf;
+    o.sampling = Sampling::Linear;
+    FrameStorage storage;
+    int compared = 0;
+    for (const Scene* scene : {&a, &b, &a})
+        for (const double azimuth : {0.0, 37.0, 151.0}) {
+            ViewSpec v;
+            v.width = 48, v.height = 36, v.azimuth = azimuth, v.elevation = 23;
+            const Camera cam = makeCamera(v, scene->lo(), scene->hi());
+            const RenderResult kept = renderFrame(*scene, cam, o, storage);
+            const RenderResult fresh = renderFrame(*scene, cam, o);
+            ASSERT_EQ(kept.image.pixels, fresh.image.pixels) << "azimuth " << azimuth;
+            ASSERT_GT(kept.stats.steps, 0u);
+            ++compared;
+        }
+    EXPECT_EQ(compared, 9);
+}
+
 // Adaptive sampling is linear below theta and mean-value above it: with theta larger than every
 // segment it renders the linear image, with theta 0 the one-sample mean-value image.
 TEST(RenderSampling, AdaptiveBetweenLinearAndMeanValue) {

@@ -342,20 +342,28 @@ private:
 
 ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction) {
     ViewSpace v;
+    makeViewSpace(scene, right, direction, v);
+    return v;
+}
+
+void makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction, ViewSpace& v) {
     v.e0 = right;
     v.e1 = cross(direction, right);
     v.e2 = direction;
     v.positions.resize(scene.brickCount());
+    v.sizes.resize(scene.brickCount(), 0);
     tbb::parallel_for(std::size_t(0), scene.brickCount(), [&](std::size_t i) {
         const std::vector<double>& p = scene.brick(i).positions;
-        v.positions[i] = std::make_unique_for_overwrite<double[]>(p.size());
+        if (!v.positions[i] || v.sizes[i] != p.size()) {
+            v.positions[i] = std::make_unique_for_overwrite<double[]>(p.size());
+            v.sizes[i] = p.size();
+        }
         double* q = v.positions[i].get();
         for (std::size_t k = 0; k + 2 < p.size(); k += 3) {
             const Vec3 x{p[k], p[k + 1], p[k + 2]};
             q[k] = dot(v.e0, x), q[k + 1] = dot(v.e1, x), q[k + 2] = dot(v.e2, x);
         }
     });
-    return v;
 }
 
 bool detail::boundaryCrossings(const PreparedBrick& pb, std::uint32_t brickIndex,

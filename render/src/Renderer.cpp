@@ -12,7 +12,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tbb/blocked_range2d.h>
@@ -265,13 +264,20 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
 }
 
 RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options) {
+    FrameStorage storage;
+    return renderFrame(scene, camera, options, storage);
+}
+
+RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                         FrameStorage& storage) {
     detail::checkRenderOptions(scene.file().fields, options);
     const auto start = std::chrono::steady_clock::now();
     // Orthographic: every ray has the camera's direction, so the walk runs in view space.
-    std::optional<ViewSpace> view;
-    if (camera.projection == Projection::Orthographic)
-        view = makeViewSpace(scene, camera.right, camera.direction);
-    const ViewSpace* viewSpace = view ? &*view : nullptr;
+    const ViewSpace* viewSpace = nullptr;
+    if (camera.projection == Projection::Orthographic) {
+        makeViewSpace(scene, camera.right, camera.direction, storage.view);
+        viewSpace = &storage.view;
+    }
 
     // Brick classification (§3.2): the bricks the scene shows nothing of are not walked.
     const auto tClassify = std::chrono::steady_clock::now();

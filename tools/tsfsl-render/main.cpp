@@ -159,7 +159,8 @@ int main(int argc, char** argv) {
     // ---- render ------------------------------------------------------------------------------
     RenderResult result;
     std::vector<double> frameSeconds;
-    BrickPlan plan; // the scene's resampled bricks (docs/scene.md), made once for every frame
+    BrickPlan plan;       // the scene's resampled bricks (docs/scene.md), made once for every frame
+    FrameStorage storage; // (the frames' view-space copies, in one place)
     try {
         if (setup.brickPlan) {
             if (!scene) throw BadInput("--engine tets: the scene's bricks.* are the TSFSL walk's");
@@ -167,7 +168,7 @@ int main(int argc, char** argv) {
             options.plan = &plan;
         }
         for (int f = 0; f < frames; ++f) {
-            result = scene ? renderFrame(*scene, camera, options)
+            result = scene ? renderFrame(*scene, camera, options, storage)
                            : renderTetFrame(*tets.scene, camera, options);
             frameSeconds.push_back(result.stats.seconds);
             if (tty) std::fputc('\n', stderr);

@@ -77,9 +77,13 @@ struct ViewSpace {
     // Per brick: 3 per vertex, R * (brick-local). Not zeroed before they are written: a large
     // mesh's copy is hundreds of MB a frame, and zeroing it cost as much as the rotation.
     std::vector<std::unique_ptr<double[]>> positions;
+    std::vector<std::size_t> sizes; // per brick: the doubles held (a copy made again is reused)
 };
 // Builds the view space for rays along `direction` (unit), in parallel over bricks.
 [[nodiscard]] ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction);
+// The same into `view`, whose arrays are reused where they fit: frame after frame, the copy then
+// costs the rotation alone, not the first touch of fresh memory (on flange-poly-1500k, 216 MB).
+void makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction, ViewSpace& view);
 
 // Traces `ray` through the bricks of `order` (a front-to-back order valid for the ray's
 // direction, e.g. from format::bricksFrontToBack, or some of its bricks; each costs a box test).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "tsfsl/render/BrickPlan.hpp"
+#include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/Camera.hpp"
 #include "tsfsl/render/Effects.hpp"
 #include "tsfsl/render/EmissionAbsorption.hpp"
@@ -87,6 +88,16 @@ struct RenderResult {
 // (checkEffects).
 [[nodiscard]] RenderResult renderFrame(const Scene& scene, const Camera& camera,
                                        const RenderOptions& options);
+
+// What consecutive frames of one scene can share (a render loop, a camera path): the storage of
+// the view-space copy of the vertices, whose first touch is most of its cost on a large mesh
+// (about 1 s of a 4.6 s frame on flange-poly-1500k). The frames are those renderFrame renders
+// without it. One per loop, not shared between threads.
+struct FrameStorage {
+    ViewSpace view;
+};
+[[nodiscard]] RenderResult renderFrame(const Scene& scene, const Camera& camera,
+                                       const RenderOptions& options, FrameStorage& storage);
 
 // What renderFrame shares with the tetrahedral ray caster (TetRenderer.hpp), so that their images
 // compare pixel for pixel.

@@ -1,9 +1,9 @@
 // The ray caster's traversal on simple domains whose chords are known in closed form (boxes), the
 // camera, and the segment bookkeeping. The numerical stability suite with exact chords of hard
 // cases is test_render_hard_cases.
+#include "support/BrickedFile.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
-#include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/Camera.hpp"
@@ -18,12 +18,7 @@
 namespace tsfsl::render {
 namespace {
 
-format::TsfslFile build(const PolyMesh& mesh, std::int64_t maxBrickCells, int indexBits = 16) {
-    TsfslBuildOptions o;
-    o.maxBrickCells = maxBrickCells;
-    o.indexBits = indexBits;
-    return buildTsfslFile(mesh, o);
-}
+using test::brickedFile;
 
 // Chord of the ray's line through the box [lo, hi] (slab test).
 double boxChord(const Ray& r, const Vec3& lo, const Vec3& hi) {
@@ -65,7 +60,7 @@ TEST_P(BoxChords, RandomRaysMatchTheBoxChord) {
     ho.lo = {-1, 2, 0.5};
     ho.hi = {3, 4, 1.5};
     const PolyMesh mesh = makeHexBox(ho);
-    const format::TsfslFile file = build(mesh, c.maxBrickCells);
+    const format::TsfslFile file = brickedFile(mesh, c.maxBrickCells);
     const Scene scene(file);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -124,7 +119,7 @@ TEST(RayTraversal, TreeWalkGivesTheSegmentsOfEveryFrontToBackOrder) {
     ho.lo = {-1, 2, 0.5};
     ho.hi = {3, 4, 1.5};
     const PolyMesh mesh = makeHexBox(ho);
-    const format::TsfslFile file = build(mesh, 25);
+    const format::TsfslFile file = brickedFile(mesh, 25);
     ASSERT_GT(file.bricks.size(), 8u);
     const Scene scene(file);
     struct Seg {
@@ -197,7 +192,7 @@ TEST(RayTraversal, CorruptedLinkIsNoticed) {
     HexBoxOptions ho;
     ho.nx = ho.ny = ho.nz = 3;
     const PolyMesh mesh = makeHexBox(ho);
-    format::TsfslFile file = build(mesh, 1 << 20);
+    format::TsfslFile file = brickedFile(mesh, 1 << 20);
     // Redirect every interior face's back link to one boundary face: a walk stepping backwards
     // through an interior face lands in the wrong cell.
     format::Brick& b = file.bricks[0];
@@ -244,7 +239,7 @@ TEST(RayTraversal, ViewSpaceWalkLosesNoRayThatTouchesACell) {
     std::uint64_t rays = 0, entered = 0;
     for (const auto& m : meshes) {
         for (const std::int64_t maxCells : {std::int64_t{1} << 20, std::int64_t{40}}) {
-            const format::TsfslFile file = build(m.mesh, maxCells);
+            const format::TsfslFile file = brickedFile(m.mesh, maxCells);
             const Scene scene(file);
             for (const double azimuth : {0.0, 30.0, 45.0, 90.0, 137.0})
                 for (const int width : {20, 31, 40, 47}) {

@@ -3,9 +3,9 @@
 // entry and exit faces, shaded cell faces under an ambient light are cell sampling, a DOI of 0
 // leaves the boundary alone and a DOI of 1 changes nothing, clip planes cut the optical depth,
 // skipped and resampled bricks keep the picture; the default density's mean thickness.
+#include "support/BrickedFile.hpp"
 #include "support/FieldIndex.hpp"
 #include "support/MeshGenerators.hpp"
-#include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/render/BrickPlan.hpp"
 #include "tsfsl/render/CellSampling.hpp"
 #include "tsfsl/render/ReadableDefaults.hpp"
@@ -57,11 +57,7 @@ PolyMesh fieldBox(double jitter, bool split) {
     return mesh;
 }
 
-format::TsfslFile build(const PolyMesh& mesh, std::int64_t maxBrickCells) {
-    TsfslBuildOptions o;
-    o.maxBrickCells = maxBrickCells;
-    return buildTsfslFile(mesh, o);
-}
+using test::brickedFile;
 
 using test::fieldIndex;
 
@@ -125,7 +121,7 @@ TransferFunction grayRamp(double lo, double hi, double density) {
 // box's boundary aside). Polyhedra, several bricks, both projections, two iso values.
 TEST(RenderEffects, IsoSurfaceOfALinearFieldIsItsPlane) {
     for (const double jitter : {0.0, 0.2}) {
-        const format::TsfslFile file = build(fieldBox(jitter, true), 30);
+        const format::TsfslFile file = brickedFile(fieldBox(jitter, true), 30);
         ASSERT_GT(file.bricks.size(), 1u);
         const Scene scene(file);
         const TransferFunction tf = grayRamp(0, 1.2, 1);
@@ -176,7 +172,7 @@ TEST(RenderEffects, IsoSurfaceOfALinearFieldIsItsPlane) {
 // at the exit. With lambda 0 the volume is transparent and every brick empty (the boundary from
 // the BVH); with the walk kept (no skipping) the walk's crossings give the same picture.
 TEST(RenderEffects, BoundaryTechniquesOfABoxAreTheirFormulas) {
-    const format::TsfslFile file = build(fieldBox(0.15, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.15, true), 30);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1, 5);
     for (const BoundaryStyle style :
@@ -243,7 +239,7 @@ TEST(RenderEffects, BoundaryTechniquesOfABoxAreTheirFormulas) {
 // smooth-iso on a constant field (cell sampling): lambda = 1 - 2|s_win - 1/2| is constant, so the
 // pixel is the closed form 1 - exp(-density lambda L) of the colour lambda tf + (1 - lambda) c_l.
 TEST(RenderEffects, SmoothIsoOfAConstantFieldIsItsClosedForm) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 30);
     const Scene scene(file);
     const double density = 1.3;
     // "one" = 1 at 0.3 of the window [0.7, 1.7]: lambda = 1 - 2 * 0.2 = 0.6
@@ -274,7 +270,7 @@ TEST(RenderEffects, SmoothIsoOfAConstantFieldIsItsClosedForm) {
 
 // Under a light that is all ambient, shaded cell faces are one sample per cell: cell sampling.
 TEST(RenderEffects, ShadedCellFacesUnderAmbientLightAreCellSampling) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 40);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 40);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1, 3);
     RenderOptions plain;
@@ -314,7 +310,7 @@ double maxDifference(const FloatImage& a, const FloatImage& b) {
 // DOI 0 everywhere draws only the boundary (the same as a transparent volume), and skips every
 // brick; DOI 1 everywhere is the render without a DOI, with and without a boundary technique.
 TEST(RenderEffects, DoiZeroDrawsTheBoundaryAndDoiOneChangesNothing) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 30);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1.2, 2), clear = grayRamp(0, 1.2, 0);
     const Camera cam = camera(scene, Projection::Perspective, 30, 20);
@@ -349,7 +345,7 @@ TEST(RenderEffects, DoiZeroDrawsTheBoundaryAndDoiOneChangesNothing) {
 
 // Bricks the transfer function hides are skipped, and the picture stays what the walk gives.
 TEST(RenderEffects, SkippedEmptyBricksKeepThePicture) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 25);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 25);
     const Scene scene(file);
     // transparent below f = 0.7: the low corner of the box
     const TransferFunction tf({{0, {1, 1, 1}}, {1, {1, 0.2f, 0.2f}}}, {{0, 0}, {0.5, 0}, {1, 1}},
@@ -370,7 +366,7 @@ TEST(RenderEffects, SkippedEmptyBricksKeepThePicture) {
 
 // A clip plane through the middle of the box, seen along its normal: half the optical depth.
 TEST(RenderEffects, ClipPlaneHalvesTheOpticalDepth) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 30);
     const Scene scene(file);
     const double density = 1.7;
     const TransferFunction tf({{0, {1, 1, 1}}, {1, {1, 1, 1}}}, {{0, 1}, {1, 1}}, 0, 2, density);
@@ -394,7 +390,7 @@ TEST(RenderEffects, ClipPlaneHalvesTheOpticalDepth) {
 // Resampled bricks: a linear field is resampled exactly and trilinear interpolation keeps it, so
 // the grid's ray march is close to the walk; the plan counts what it did.
 TEST(RenderEffects, StructuredBricksApproximateTheWalk) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 30);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1.2, 2);
     RenderOptions o;
@@ -430,7 +426,7 @@ TEST(RenderEffects, StructuredBricksApproximateTheWalk) {
 // where the file holds the field exactly, to float rounding on jittered points.
 TEST(RenderEffects, CellGradientIsExactForALinearField) {
     for (const double jitter : {0.0, 0.2}) {
-        const format::TsfslFile file = build(fieldBox(jitter, true), 1 << 20);
+        const format::TsfslFile file = brickedFile(fieldBox(jitter, true), 1 << 20);
         const Scene scene(file);
         const PreparedBrick& pb = scene.brick(0);
         const auto& f = pb.brick->fields[fieldIndex(file, "f")];
@@ -447,7 +443,7 @@ TEST(RenderEffects, CellGradientIsExactForALinearField) {
 // The default density's thickness: the box's depth seen along an axis, V / projected area
 // obliquely.
 TEST(RenderEffects, MeanThicknessOfABox) {
-    const format::TsfslFile file = build(fieldBox(0.2, true), 30);
+    const format::TsfslFile file = brickedFile(fieldBox(0.2, true), 30);
     EXPECT_NEAR(meanThickness(file, {0, 0, -1}), 1.5, 1e-9);
     EXPECT_NEAR(meanThickness(file, {1, 0, 0}), 2.0, 1e-9);
     const Vec3 d = normalized(Vec3{1, 2, -3});
@@ -458,7 +454,7 @@ TEST(RenderEffects, MeanThicknessOfABox) {
 
 // What the effects cannot do is refused, naming it.
 TEST(RenderEffects, EffectsThatDoNotFitAreRefused) {
-    const format::TsfslFile file = build(fieldBox(0, false), 1 << 20);
+    const format::TsfslFile file = brickedFile(fieldBox(0, false), 1 << 20);
     const Scene scene(file);
     const TransferFunction tf = grayRamp(0, 1, 1);
     const Camera cam = camera(scene, Projection::Orthographic, 0, 0);

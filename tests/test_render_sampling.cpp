@@ -2,10 +2,10 @@
 // with an opacity-only transfer function gives 1 - exp(-sigma * thickness) per pixel; on
 // tetrahedra the mean value samples equal linear interpolation; the option checks refuse what a
 // file cannot give.
+#include "support/BrickedFile.hpp"
 #include "support/FieldIndex.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
-#include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/formats/KdOrder.hpp"
 #include "tsfsl/render/BrickTraversal.hpp"
 #include "tsfsl/render/CellSampling.hpp"
@@ -31,11 +31,7 @@ PolyMesh withFields(PolyMesh mesh) {
     return mesh;
 }
 
-format::TsfslFile build(const PolyMesh& mesh, std::int64_t maxBrickCells) {
-    TsfslBuildOptions o;
-    o.maxBrickCells = maxBrickCells;
-    return buildTsfslFile(mesh, o);
-}
+using test::brickedFile;
 
 using test::fieldIndex;
 
@@ -81,7 +77,7 @@ TEST(RenderSampling, ConstantFieldGivesTheAnalyticOpacity) {
         split.push_back(f);
     const PolyMesh poly = withFields(splitFacesIntoFans(mesh, split));
     for (std::int64_t bricks : {std::int64_t(1) << 20, std::int64_t(25)}) {
-        const format::TsfslFile file = build(poly, bricks);
+        const format::TsfslFile file = brickedFile(poly, bricks);
         const Scene scene(file);
         const double density = 1.3;
         const TransferFunction tf = opacityOnly(density);
@@ -113,7 +109,7 @@ TEST(RenderSampling, ConstantFieldGivesTheAnalyticOpacity) {
 // midpoint sample equals the linear interpolation of the two face values.
 TEST(RenderSampling, MeanValueEqualsLinearOnTetrahedra) {
     const PolyMesh mesh = withFields(tetBox(4));
-    const format::TsfslFile file = build(mesh, 40);
+    const format::TsfslFile file = brickedFile(mesh, 40);
     ASSERT_GT(file.bricks.size(), 1u);
     const Scene scene(file);
     const std::size_t q = fieldIndex(file, "q");
@@ -159,7 +155,7 @@ TEST(RenderSampling, FrameStorageKeepsTheFrames) {
     ho.nx = ho.ny = ho.nz = 5;
     ho.jitter = 0.15;
     const PolyMesh mesh = withFields(makeHexBox(ho));
-    const format::TsfslFile many = build(mesh, 20), one = build(mesh, 1 << 20);
+    const format::TsfslFile many = brickedFile(mesh, 20), one = brickedFile(mesh, 1 << 20);
     ASSERT_GT(many.bricks.size(), 3u);
     const Scene a(many), b(one);
     const TransferFunction tf = TransferFunction::fromColormap("viridis", -0.5, 1.5, 3);
@@ -190,7 +186,7 @@ TEST(RenderSampling, AdaptiveBetweenLinearAndMeanValue) {
     ho.nx = ho.ny = ho.nz = 4;
     ho.jitter = 0.15;
     const PolyMesh mesh = withFields(makeHexBox(ho));
-    const format::TsfslFile file = build(mesh, 1 << 20);
+    const format::TsfslFile file = brickedFile(mesh, 1 << 20);
     const Scene scene(file);
     const TransferFunction tf = TransferFunction::fromColormap("viridis", -0.5, 1.5, 3);
     RenderOptions o;
@@ -213,7 +209,7 @@ TEST(RenderSampling, AdaptiveBetweenLinearAndMeanValue) {
 TEST(RenderSampling, OptionsTheFileCannotSatisfyAreRefused) {
     HexBoxOptions ho;
     const PolyMesh mesh = withFields(makeHexBox(ho));
-    const format::TsfslFile file = build(mesh, 1 << 20);
+    const format::TsfslFile file = brickedFile(mesh, 1 << 20);
     const Scene scene(file);
     const Camera cam = makeCamera(ViewSpec{}, scene.lo(), scene.hi());
     const TransferFunction tf = opacityOnly(1);

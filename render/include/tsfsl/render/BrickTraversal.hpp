@@ -12,7 +12,6 @@
 #include <array>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -74,10 +73,7 @@ struct TraceExtras {
 // orientations are kept). The ray setup keeps using the world-frame BVH.
 struct ViewSpace {
     Vec3 e0, e1, e2;
-    // Per brick: 3 per vertex, R * (brick-local). Not zeroed before they are written: a large
-    // mesh's copy is hundreds of MB a frame, and zeroing it cost as much as the rotation.
-    std::vector<std::unique_ptr<double[]>> positions;
-    std::vector<std::size_t> sizes; // per brick: the doubles held (a copy made again is reused)
+    std::vector<std::vector<double>> positions; // per brick: 3 per vertex, R * (brick-local)
 };
 // Builds the view space for rays along `direction` (unit), in parallel over bricks.
 [[nodiscard]] ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction);

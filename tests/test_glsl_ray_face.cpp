@@ -3,21 +3,23 @@
 // Woop, Benthin and Wald 2013, paper §4.3.2) on the same words, positions and rays, on the GPU.
 // The bricks are the real builder's (buildTsfslFile, validated) from generated meshes: perturbed
 // hexahedra with faces split into triangle fans, polygon faces (short fans, non-planar, some not
-// star-shaped and so explicitly triangulated), faces of 128 vertices (long fans), Kuhn tetrahedra
-// with 1e-5 slivers, polyhedra translated by 1e6, 16- and 32-bit indices, and a copy of a brick
-// with its bounding spheres a little too small; their positions widened to double as render/'s
-// PreparedBrick does. The rays (unit directions, as render/'s) are aimed at the faces' vertices,
-// edge midpoints and centroids (the hard cases of watertightness: edge functions of exactly 0
-// for the axis-aligned ones), at random points of their triangles, past fans' farthest vertices
-// (the bounding sphere's edge), and at random; each from both sides (frontCell true and false),
-// with tMin far below, exactly at, one ulp after and after the hit, and an incoming best hit of
-// infinity, exactly the hit and one ulp after it. The kernel (CrossFaces.comp) writes crossFace's
-// result, every FaceHit field and the RayFrame; each must equal the C++ one to the last bit (the
-// same double operations in the same order: llvmpipe's fp64 +, -, *, / and sqrt round
+// star-shaped and so explicitly triangulated), faces of 64 and 128 vertices (long fans), Kuhn
+// tetrahedra with 1e-5 slivers, polyhedra translated by 1e6, 16- and 32-bit indices, and a copy of
+// a brick with its bounding spheres a little too small; their positions widened to double as
+// render/'s PreparedBrick does. The rays (unit directions, as render/'s) are aimed at the faces'
+// vertices, edge midpoints and centroids (the hard cases of watertightness: edge functions of
+// exactly 0 for the axis-aligned ones), at random points of their triangles, past fans' farthest
+// vertices (the bounding sphere's edge), and at random; each from both sides (frontCell true and
+// false), with tMin far below, exactly at, one ulp after and after the hit, and an incoming best
+// hit of infinity, exactly the hit and one ulp after it. The kernel (CrossFaces.comp) writes
+// crossFace's result, every FaceHit field and the RayFrame; each must equal the C++ one to the last
+// bit (the same double operations in the same order: llvmpipe's fp64 +, -, *, / and sqrt round
 // correctly, as the C++'s do). Mutants of the GLSL (an edge function rounded another way, float
 // arithmetic, the tMin rule, the winding swap, the sphere padding) prove that the comparison sees
 // a slip; a text check that every double is `precise` stands in for the fusing that llvmpipe
-// does not do (EveryDoubleComputedIsPrecise).
+// does not do (EveryDoubleComputedIsPrecise). The GLSL takes every fan in one loop, the C++ a
+// fan of up to 64 vertices in two passes (crossFanWedges): the comparison also holds the two
+// against each other, on short fans, on fans of exactly 64 vertices and on fans of 128.
 //
 // The context is created in main: without one the program fails with exit code 2 and one line
 // (tools/common/ExitCodes.hpp), never skips.
@@ -136,6 +138,7 @@ std::vector<TestBrick> makeBricks() {
         {"polygon-faces-32",
          test::hard::subdivideEdges(test::hard::hexBox(3, 3, 3, 0.2, 13), 0.6, 0.45, 13), 32,
          1 << 20});
+    sources.push_back({"fans-of-64", manyVertexFaces(4, 0.02), 16, 1 << 20});
     sources.push_back({"long-fans", manyVertexFaces(5, 0.02), 16, 1 << 20});
     sources.push_back({"slivers", test::hard::tetGrid(slivers, slivers, slivers), 32, 1 << 20});
     sources.push_back(

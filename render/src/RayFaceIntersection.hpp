@@ -77,11 +77,9 @@ inline bool crossTriangle(const RayFrame& r, const double* pa, const double* pb,
     double u = c.x * b.y - c.y * b.x;
     double v = a.x * c.y - a.y * c.x;
     double x = b.x * a.y - b.y * a.x;
-    if (frontCell) {
-        if (u < 0 || v < 0 || x < 0) return false;
-    } else {
-        if (u > 0 || v > 0 || x > 0) return false;
-    }
+    // One branch, on all three signs at once (|, not ||): which triangle holds the ray is
+    // data, and each branch on it is a chance of a misprediction.
+    if (frontCell ? (u < 0) | (v < 0) | (x < 0) : (u > 0) | (v > 0) | (x > 0)) return false;
     const double det = u + v + x;
     if (det == 0) return false; // edge-on: the ray lies in the triangle's plane
     const double tt = (u * a.z + v * b.z + x * c.z) / det;
@@ -112,6 +110,66 @@ struct BrickArrays {
     }
     [[nodiscard]] const double* vertex(std::uint32_t v) const { return pos + 3 * std::size_t(v); }
 };
+
+// Triangle (c, a, b) of a fan whose radial edge functions ra = edge (c, a) and rb = edge (c, b)
+// hold the ray on its side of both: U = edge (a, b), V = edge (b, c) = -rb, W = edge (c, a) = ra,
+// then as crossTriangle.
+inline bool crossWedge(const Sheared& sc, const Sheared& sa, const Sheared& sb, double ra,
+                       double rb, bool frontCell, double tMin, std::uint32_t face, std::uint32_t c,
+                       std::uint32_t ia, std::uint32_t ib, FaceHit& hit) {
+    const double v = -rb, x = ra;
+    const double u = sb.x * sa.y - sb.y * sa.x;
+    if (frontCell ? u < 0 : u > 0) return false;
+    const double det = u + v + x;
+    if (det == 0) return false;
+    const double tt = (u * sc.z + v * sa.z + x * sb.z) / det;
+    if (!(tt >= tMin && tt < hit.t)) return false;
+    const double inv = 1.0 / det;
+    hit.t = tt;
+    hit.face = face;
+    hit.vertices = {c, ia, ib};
+    hit.weights = {u * inv, v * inv, x * inv};
+    return true;
+}
+
+// The fans whose radial signs fit one 64-bit mask each.
+inline constexpr std::uint32_t kFanMaskBits = 64;
+
+// A fan of n <= kFanMaskBits vertices in two passes: first every vertex's radial edge function
+// and its signs, as bit masks and without a branch (which wedge holds the ray is data: a branch
+// per vertex on it is often mispredicted); then only the wedges whose two radial signs hold the
+// ray, in the order of the one-pass loop below, so that the same numbers decide the same hit.
+template <bool ViewAligned>
+inline bool crossFanWedges(const BrickArrays& b, const RayFrame& r, const format::FaceRecord& rec,
+                           const Sheared& sc, std::uint32_t face, bool frontCell, double tMin,
+                           FaceHit& hit) {
+    const std::uint32_t n = rec.nPolygon;
+    double radial[kFanMaskBits];
+    std::uint64_t nonNegative = 0, nonPositive = 0;
+    for (std::uint32_t k = 0; k < n; ++k) {
+        const Sheared s = shear<ViewAligned>(r, b.vertex(b.index(rec, 1 + k)));
+        const double rk = s.x * sc.y - s.y * sc.x;
+        radial[k] = rk;
+        nonNegative |= std::uint64_t(rk >= 0) << k;
+        nonPositive |= std::uint64_t(rk <= 0) << k;
+    }
+    // Wedge k is (c, v_k, v_k+1): it needs ra = radial[k] and rb = radial[k+1 mod n] on the
+    // ray's side: ra >= 0 and rb <= 0 for the front cell, the other way round for the back.
+    auto next = [n](std::uint64_t m) { return (m >> 1) | ((m & 1) << (n - 1)); };
+    std::uint64_t wedges =
+        frontCell ? nonNegative & next(nonPositive) : nonPositive & next(nonNegative);
+    bool found = false;
+    while (wedges) {
+        const auto k = std::uint32_t(std::countr_zero(wedges));
+        wedges &= wedges - 1;
+        const std::uint32_t k1 = k + 1 == n ? 0 : k + 1;
+        const std::uint32_t ia = b.index(rec, 1 + k), ib = b.index(rec, 1 + k1);
+        found |=
+            crossWedge(sc, shear<ViewAligned>(r, b.vertex(ia)), shear<ViewAligned>(r, b.vertex(ib)),
+                       radial[k], radial[k1], frontCell, tMin, face, b.index(rec, 0), ia, ib, hit);
+    }
+    return found;
+}
 
 // The ray's first crossing of `face` at t in [tMin, hit.t), oriented as for crossTriangle; on a
 // hit overwrites `hit` and returns true. Fans and triangulated faces are first rejected by their
@@ -172,6 +230,8 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
     // so the fan stays watertight with itself, with the other cell's view of the same face and
     // with the neighbouring faces.
     const Sheared sc = shear<ViewAligned>(r, b.vertex(c));
+    if (n <= kFanMaskBits)
+        return crossFanWedges<ViewAligned>(b, r, rec, sc, face, frontCell, tMin, hit);
     const std::uint32_t v0 = b.index(rec, 1);
     Sheared s0 = shear<ViewAligned>(r, b.vertex(v0)), sa = s0;
     double radial0 = sa.x * sc.y - sa.y * sc.x, ra = radial0; // edge function of (c, v0)
@@ -183,24 +243,8 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
         const double rb = wrap ? radial0 : sb.x * sc.y - sb.y * sc.x;
         // triangle (c, a, b): U = edge (a, b), V = edge (b, c) = -rb, W = edge (c, a) = ra.
         // The two radial signs first: only the wedge holding the ray needs the ring edge.
-        const double v = -rb, x = ra;
-        if (frontCell ? (v >= 0 && x >= 0) : (v <= 0 && x <= 0)) {
-            const double u = sb.x * sa.y - sb.y * sa.x;
-            if (frontCell ? u >= 0 : u <= 0) {
-                const double det = u + v + x;
-                if (det != 0) {
-                    const double tt = (u * sc.z + v * sa.z + x * sb.z) / det;
-                    if (tt >= tMin && tt < hit.t) {
-                        const double inv = 1.0 / det;
-                        hit.t = tt;
-                        hit.face = face;
-                        hit.vertices = {c, ia, ib};
-                        hit.weights = {u * inv, v * inv, x * inv};
-                        found = true;
-                    }
-                }
-            }
-        }
+        if (frontCell ? (rb <= 0 && ra >= 0) : (rb >= 0 && ra <= 0))
+            found |= crossWedge(sc, sa, sb, ra, rb, frontCell, tMin, face, c, ia, ib, hit);
         sa = sb, ra = rb, ia = ib;
     }
     return found;

@@ -1,7 +1,9 @@
 // The ray-face intersection of render/src/RayFaceIntersection.hpp (paper §4.3.2), copied line by
 // line to GLSL in double precision: the GPU ray caster crosses the same faces at the same t as
 // render/ does on the CPU. tests/test_glsl_ray_face.cpp runs crossFace (and RayFrame) here and
-// in C++ on the same words, positions and rays and compares every result to the last bit.
+// in C++ on the same words, positions and rays and compares every result to the last bit. (The
+// C++ takes a fan of up to 64 vertices in two passes, its radial signs first as bit masks, which
+// spares the CPU's branch predictor; the numbers and the order of the wedges are this loop's.)
 //
 // Triangles are tested with the watertight algorithm of Woop, Benthin and Wald, "Watertight
 // ray/triangle intersection" (JCGT 2013): the vertices are sheared into a frame where the ray is

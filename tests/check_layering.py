@@ -6,7 +6,8 @@ root CMakeLists.txt lists them (the one table; CMake checks the same table again
 links). Fails, naming file and line, when
   * a library includes a header of ours it may not use (<tsfsl/OTHER/...> with OTHER not allowed),
     or test support ("support/...");
-  * formats (which depends on nothing) includes anything but the standard library and itself;
+  * formats or math (which depend on nothing) include anything but the standard library and
+    themselves, save the platform headers of PLATFORM_HEADERS;
   * a library's public headers are not all under FOLDER/include/tsfsl/NAME/ (one naming scheme:
     folder, target tsfsl::NAME and include path <tsfsl/NAME/...>);
   * any source of the project (tools, tests and bench included) includes <tsfsl/X/...> for an X
@@ -18,6 +19,9 @@ import sys
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = {".hpp", ".cpp", ".h", ".inl"}
+# The operating system's headers a library of no dependencies may name, each with its use: math's
+# huge-page advice for big arrays (HugePages.hpp, guarded by __has_include). formats has none.
+PLATFORM_HEADERS = {"math": {"sys/mman.h"}}
 
 
 def sources(folder):
@@ -54,7 +58,8 @@ def main():
                                     f"(it may use: {', '.join(sorted(allowed)) or 'nothing of ours'})")
                 if header.startswith("support/"):
                     problems.append(f"{where}: a library includes test support {header}")
-                if not allowed and kind == "<" and not re.fullmatch(r"[a-z_]+", header):
+                if (not allowed and kind == "<" and not re.fullmatch(r"[a-z_]+", header)
+                        and header not in PLATFORM_HEADERS.get(name, set())):
                     problems.append(f"{where}: tsfsl::{name} depends on nothing, yet includes <{header}>")
 
     # every source of the project: the libraries' folders (from the table) and their users

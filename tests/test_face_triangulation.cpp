@@ -8,7 +8,7 @@
 #include "support/TestSupport.hpp"
 #include "tsfsl/builder/FaceTriangulation.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

@@ -30,7 +30,7 @@
 
 #include "FluentScanner.hpp"
 #include "tsfsl/converters/FluentReader.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <algorithm>

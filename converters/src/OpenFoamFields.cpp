@@ -6,7 +6,7 @@
 #include "FoamTokenizer.hpp"
 #include "tsfsl/converters/FoamDimensions.hpp"
 #include "tsfsl/converters/ImportError.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <optional>

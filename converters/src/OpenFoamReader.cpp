@@ -14,7 +14,7 @@
 #include "NumberText.hpp"
 #include "OpenFoamFields.hpp"
 #include "tsfsl/converters/ImportError.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <charconv>

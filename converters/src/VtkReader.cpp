@@ -18,7 +18,7 @@
 #include "VtkMessages.hpp"
 #include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

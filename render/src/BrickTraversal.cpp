@@ -3,6 +3,7 @@
 #include "BoundaryIndex.hpp"
 #include "BoxInterval.hpp"
 #include "RayFaceIntersection.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>
@@ -350,11 +351,19 @@ void makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction,
     v.e0 = right;
     v.e1 = cross(direction, right);
     v.e2 = direction;
-    v.positions.resize(scene.brickCount());
+    v.starts.resize(scene.brickCount());
+    std::size_t total = 0;
+    for (std::size_t i = 0; i < scene.brickCount(); ++i)
+        v.starts[i] = total, total += scene.brick(i).positions.size();
+    if (v.capacity < total) { // (a copy made again keeps its memory)
+        v.positions.reset();
+        v.positions = std::make_unique_for_overwrite<double[]>(total);
+        v.capacity = total;
+        adviseHugePages(v.positions.get(), total * sizeof(double));
+    }
     tbb::parallel_for(std::size_t(0), scene.brickCount(), [&](std::size_t i) {
         const std::vector<double>& p = scene.brick(i).positions;
-        std::vector<double>& q = v.positions[i];
-        q.resize(p.size()); // (a copy made again keeps its memory)
+        double* q = v.positions.get() + v.starts[i];
         for (std::size_t k = 0; k + 2 < p.size(); k += 3) {
             const Vec3 x{p[k], p[k + 1], p[k + 2]};
             q[k] = dot(v.e0, x), q[k + 1] = dot(v.e1, x), q[k + 2] = dot(v.e2, x);
@@ -402,7 +411,7 @@ bool traceBrick(const Scene& scene, const Ray& ray, std::uint32_t i, const Segme
     if (skip) return detail::boundaryCrossings(pb, i, setup, tb0, tb1, *onBoundary);
     if (view) {
         detail::BrickArrays b = pb.boundary->arrays;
-        b.pos = view->positions[i].data();
+        b.pos = view->brickPositions(i);
         const Vec3 o{dot(view->e0, local), dot(view->e1, local), dot(view->e2, local)};
         return BrickWalk<true>(pb, i, ray, tb0, tb1, visitor, onBoundary, stats, b,
                                detail::RayFrame::alongZ(o), setup)

@@ -3,7 +3,7 @@
 #include "BrickSubmesh.hpp"
 #include "FaceRecordShape.hpp"
 #include "tsfsl/formats/FaceRecord.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

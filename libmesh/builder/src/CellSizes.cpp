@@ -1,7 +1,7 @@
 #include "tsfsl/builder/CellSizes.hpp"
 
 #include "FaceRecordShape.hpp"
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <stdexcept>
 #include <string>

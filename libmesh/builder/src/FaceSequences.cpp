@@ -1,7 +1,7 @@
 // Two-phase face sequence generation (see FaceSequences.hpp, paper §3.2.2).
 #include "tsfsl/builder/FaceSequences.hpp"
 
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <cstdint>

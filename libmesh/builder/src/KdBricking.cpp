@@ -1,7 +1,7 @@
 // kD-tree bricking: the split rule and its reasons are in KdBricking.hpp.
 #include "tsfsl/builder/KdBricking.hpp"
 
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

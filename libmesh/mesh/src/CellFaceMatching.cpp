@@ -16,7 +16,7 @@
 //     boundary faces patch by patch.
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,6 @@
 #include "tsfsl/mesh/Geometry.hpp"
 
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>

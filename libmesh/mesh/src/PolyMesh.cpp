@@ -1,6 +1,6 @@
 #include "tsfsl/mesh/PolyMesh.hpp"
 
-#include "tsfsl/mesh/HugePages.hpp"
+#include "tsfsl/math/HugePages.hpp"
 
 namespace tsfsl {
 

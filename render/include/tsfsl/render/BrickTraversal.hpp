@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -71,9 +72,18 @@ struct TraceExtras {
 // view space"); each ray's walk is then the same watertight test with the shear left out. The
 // rotation's rows are e0 = right, e1 = direction x right, e2 = direction (a proper rotation, so
 // orientations are kept). The ray setup keeps using the world-frame BVH.
+// The bricks' copies lie in one array, in huge pages where the system has them: on a large mesh
+// the copy is hundreds of MB, whose first touch in 4 KiB pages is a page fault each.
+// It is left uninitialised until the bricks' threads write it, each its own brick's part: a page
+// is first touched by the thread that fills it.
 struct ViewSpace {
     Vec3 e0, e1, e2;
-    std::vector<std::vector<double>> positions; // per brick: 3 per vertex, R * (brick-local)
+    std::unique_ptr<double[]> positions; // every brick's vertices: 3 per vertex, R * (brick-local)
+    std::size_t capacity = 0;            // positions' length
+    std::vector<std::size_t> starts;     // brick i's first position: positions[starts[i]]
+    [[nodiscard]] const double* brickPositions(std::size_t i) const {
+        return positions.get() + starts[i];
+    }
 };
 // Builds the view space for rays along `direction` (unit), in parallel over bricks.
 [[nodiscard]] ViewSpace makeViewSpace(const Scene& scene, const Vec3& right, const Vec3& direction);

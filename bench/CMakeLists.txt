@@ -18,6 +18,14 @@ target_link_libraries(vtk-volume-render PRIVATE ${render_peer_modules} CLI11::CL
                                                 nlohmann_json::nlohmann_json tsfsl_warnings)
 vtk_module_autoinit(TARGETS vtk-volume-render MODULES ${render_peer_modules})
 
+# The brick walk against the cost of reading its data (the bound of docs/benchmarks.md).
+add_executable(tsfsl-bench-walk walk_bound.cpp)
+target_link_libraries(tsfsl-bench-walk PRIVATE tsfsl::render CLI11::CLI11 fmt::fmt
+                                               nlohmann_json::nlohmann_json tsfsl_warnings)
+# (crossFace's own sphere test and the walk's arrays: render's private headers)
+target_include_directories(tsfsl-bench-walk PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
+target_compile_options(tsfsl-bench-walk PRIVATE -ffp-contract=off)
+
 add_executable(image-diff image-diff.cpp)
 target_link_libraries(image-diff PRIVATE tsfsl::render CLI11::CLI11 fmt::fmt
                                          nlohmann_json::nlohmann_json tsfsl_warnings)

@@ -111,6 +111,30 @@ struct BrickArrays {
     [[nodiscard]] const double* vertex(std::uint32_t v) const { return pos + 3 * std::size_t(v); }
 };
 
+// Whether the ray's part at t in [tMin, tMax] meets the bounding sphere about the centroid of a
+// fan or triangulated face (§4.3.2), padded for the float32 storage of r2: the squared distance
+// of the centre from the ray's line against the squared radius, then the interval along the ray.
+template <bool ViewAligned>
+inline bool meetsBoundingSphere(const BrickArrays& b, const RayFrame& r,
+                                const format::FaceRecord& rec, double tMin, double tMax) {
+    const auto r2f = std::bit_cast<float>(b.words[rec.r2Word]);
+    const double* pc = b.vertex(b.index(rec, 0));
+    const double q[3] = {pc[0] - r.o[0], pc[1] - r.o[1], pc[2] - r.o[2]};
+    double dist2, along;
+    if constexpr (ViewAligned) { // the paper's screen-space test: a 2D distance
+        dist2 = q[0] * q[0] + q[1] * q[1];
+        along = q[2];
+    } else {
+        const double x = q[1] * r.d[2] - q[2] * r.d[1], y = q[2] * r.d[0] - q[0] * r.d[2],
+                     z = q[0] * r.d[1] - q[1] * r.d[0];
+        dist2 = x * x + y * y + z * z;
+        along = q[0] * r.d[0] + q[1] * r.d[1] + q[2] * r.d[2];
+    }
+    const double radius = std::sqrt(std::max(0.0, double(r2f))) * (1 + 1e-6) + b.sphereSlack;
+    if (dist2 > radius * radius) return false;
+    return !(along + radius < tMin || along - radius > tMax);
+}
+
 // Triangle (c, a, b) of a fan whose radial edge functions ra = edge (c, a) and rb = edge (c, b)
 // hold the ray on its side of both: U = edge (a, b), V = edge (b, c) = -rb, W = edge (c, a) = ra,
 // then as crossTriangle.
@@ -173,7 +197,7 @@ inline bool crossFanWedges(const BrickArrays& b, const RayFrame& r, const format
 
 // The ray's first crossing of `face` at t in [tMin, hit.t), oriented as for crossTriangle; on a
 // hit overwrites `hit` and returns true. Fans and triangulated faces are first rejected by their
-// bounding sphere (§4.3.2), padded for the float32 storage of r2.
+// bounding sphere.
 template <bool ViewAligned = false>
 inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t face, bool frontCell,
                       double tMin, FaceHit& hit) {
@@ -197,26 +221,8 @@ inline bool crossFace(const BrickArrays& b, const RayFrame& r, std::uint32_t fac
         return found;
     }
     const std::uint32_t n = rec.nPolygon;
-    // Bounding sphere about the centroid: squared distance of the centre from the ray's line.
+    if (!meetsBoundingSphere<ViewAligned>(b, r, rec, tMin, hit.t)) return false;
     const std::uint32_t c = b.index(rec, 0);
-    {
-        const auto r2f = std::bit_cast<float>(b.words[rec.r2Word]);
-        const double* pc = b.vertex(c);
-        const double q[3] = {pc[0] - r.o[0], pc[1] - r.o[1], pc[2] - r.o[2]};
-        double dist2, along;
-        if constexpr (ViewAligned) { // the paper's screen-space test: a 2D distance
-            dist2 = q[0] * q[0] + q[1] * q[1];
-            along = q[2];
-        } else {
-            const double x = q[1] * r.d[2] - q[2] * r.d[1], y = q[2] * r.d[0] - q[0] * r.d[2],
-                         z = q[0] * r.d[1] - q[1] * r.d[0];
-            dist2 = x * x + y * y + z * z;
-            along = q[0] * r.d[0] + q[1] * r.d[1] + q[2] * r.d[2];
-        }
-        const double radius = std::sqrt(std::max(0.0, double(r2f))) * (1 + 1e-6) + b.sphereSlack;
-        if (dist2 > radius * radius) return false;
-        if (along + radius < tMin || along - radius > hit.t) return false;
-    }
     if (rec.shape == format::kShapeTriangulated) {
         const std::uint32_t t0 = 1 + n;
         for (std::uint32_t k = 0; k < rec.nTriangles; ++k)

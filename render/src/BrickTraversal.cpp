@@ -155,12 +155,22 @@ private:
     Walked walkSubmesh(FaceHit entry, double& tFrom) {
         FaceSide cell{entry.face, true}; // a boundary face's own cell is the one in front
         if (!reportBoundary(entry, true)) return Walked::Stopped;
+        // Whether `entry` is a crossing this walk computed, in its own frame (not the setup's)
+        bool enteredHere = false;
         for (std::uint64_t steps = 1;; ++steps) {
             ++stats_.steps;
             CellExit exit;
             // (steps: a cycle of zero-length steps gives the ray up here)
-            if (steps > maxSteps_ ||
-                !(findExit(cell, entry.t, exit) || findExitInSetupFrame(cell, entry.t, exit))) {
+            if (steps > maxSteps_) {
+                ++stats_.lostEvents;
+                tFrom = entry.t + tol_;
+                return Walked::LeftSubmesh;
+            }
+            if (findExit(cell, entry.t, enteredHere, exit)) {
+                enteredHere = true;
+            } else if (findExitInSetupFrame(cell, entry.t, exit)) {
+                enteredHere = false;
+            } else {
                 ++stats_.lostEvents;
                 tFrom = entry.t + tol_;
                 return Walked::LeftSubmesh;
@@ -183,10 +193,19 @@ private:
 
     // Fig. 6's inner loop: the nearest crossing at or beyond the entry among all the cell's faces.
     // False for a lost ray: no way out of the cell at all, or a cycle that does not close.
-    bool findExit(FaceSide cell, double tEntry, CellExit& exit) const {
+    // The cycle starts at the entry face. When that is a triangle whose crossing this walk
+    // computed (enteredHere), it is not tested again: from this side the same numbers have the
+    // other signs, and crossTriangle rejects them (three edge functions >= 0 with a non-zero sum
+    // are not all <= 0), so the test could only say no.
+    bool findExit(FaceSide cell, double tEntry, bool enteredHere, CellExit& exit) const {
         exit.hit.t = std::numeric_limits<double>::infinity();
         bool found = false;
         CellCycle cycle(b_, cell, maxCellFaces_);
+        if (enteredHere && format::shapeOf(b_.words[cell.face]) == 3) {
+            if (cycle.cellInFront() && format::isLast(b_.words[cell.face]))
+                exit.cellIndex = format::sequenceCell(b_.words, cell.face, b_.bits16);
+            cycle.advance();
+        }
         for (; !cycle.done(); cycle.advance()) {
             const std::uint32_t face = cycle.face();
             const bool inFront = cycle.cellInFront();

@@ -240,11 +240,18 @@ bool exitAtEntryPoint(BrickWalk w, FaceSide cell, double tEntry, inout CellExit 
 
 // Fig. 6's inner loop: the nearest crossing at or beyond the entry among all the cell's faces.
 // False for a lost ray: no way out of the cell at all, or a cycle that does not close. (The
-// world-frame walk has no other frame to ask: findExitInSetupFrame is false there, and left out.)
-bool findExit(BrickWalk w, FaceSide cell, double tEntry, inout CellExit exit) {
+// world-frame walk has no other frame to ask: findExitInSetupFrame is false there, and left out;
+// so every entry after the first step is a crossing this walk computed, enteredHere.) An entry
+// face that is a triangle crossed here is not tested again: it could only say no.
+bool findExit(BrickWalk w, FaceSide cell, double tEntry, bool enteredHere, inout CellExit exit) {
     exit.hit.t = walkInfinity();
     bool found = false;
     CellCycle cycle = cellCycle(cell, w.maxCellFaces);
+    if (enteredHere && shapeOf(tsfslWords[w.b.base + cell.face]) == 3u) {
+        if (cycle.inFront && isLast(tsfslWords[w.b.base + cell.face]))
+            exit.cellIndex = sequenceCell(w.b.base, cell.face, w.b.bits16);
+        cycleAdvance(w.b, w.nWords, cycle);
+    }
     for (; !cycleDone(cycle); cycleAdvance(w.b, w.nWords, cycle)) {
         uint face = cycle.face;
         bool inFront = cycle.inFront;
@@ -330,7 +337,7 @@ uint walkStep(BrickWalk w, inout FaceSide cell, inout FaceHit entry, inout uint 
     exit.cellInFront = false;
     exit.cellIndex = 0u;
     // (steps: a cycle of zero-length steps gives the ray up here)
-    if (steps > w.maxSteps || !findExit(w, cell, entry.t, exit)) {
+    if (steps > w.maxSteps || !findExit(w, cell, entry.t, steps > 1u, exit)) {
         ++walkStats.lostEvents;
         precise double beyond = entry.t + w.tol;
         tFrom = beyond;

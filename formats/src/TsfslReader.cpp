@@ -172,12 +172,24 @@ public:
                    (fault->node < file.nodes.size() ? "node " + num(fault->node) + ": " : "") +
                        fault->what);
         }
-        // The bytes are read in order (one file position), then each brick's checksums and
-        // checks run in parallel: they are most of a load. The error reported is the first
-        // brick's, as a serial check would find it.
+        // The arrays' memory is taken in parallel, the bytes are read in order (one file
+        // position), then each brick's checksums and checks run in parallel: they are most of a
+        // load. The error reported is the first brick's, as a serial check would find it.
+        for (std::size_t b = 0; b < bricks_.size(); ++b)
+            forEachArray(static_cast<std::uint32_t>(b), file.bricks[b],
+                         [&](const Entry& e, std::uint64_t, auto&) { fitsMemory(e); });
+        std::vector<std::exception_ptr> faults(bricks_.size());
+        forEachInParallel(bricks_.size(), [&](std::size_t b) {
+            try {
+                allocateBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
+            } catch (...) {
+                faults[b] = std::current_exception();
+            }
+        });
+        for (const std::exception_ptr& fault : faults)
+            if (fault) std::rethrow_exception(fault);
         for (std::size_t b = 0; b < bricks_.size(); ++b)
             readBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
-        std::vector<std::exception_ptr> faults(bricks_.size());
         forEachInParallel(bricks_.size(), [&](std::size_t b) {
             try {
                 checkBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
@@ -492,16 +504,6 @@ private:
                        ")");
     }
 
-    // A u32 or f32 array of `n` elements (e.size == 4 n checked), read in place, not yet checked
-    // against its checksum (verifyArray).
-    template <class T> std::vector<T> array(const Entry& e, std::uint64_t n) {
-        static_assert(sizeof(T) == 4);
-        fitsMemory(e);
-        std::vector<T> v(static_cast<std::size_t>(n));
-        src_.read(e.offset, v.data(), static_cast<std::size_t>(e.size));
-        return v;
-    }
-
     // The array's checksum, then (on a big-endian host) its byte order.
     template <class T> void verifyArray(const Entry& e, std::vector<T>& v) const {
         verify(e, v.data());
@@ -643,15 +645,31 @@ private:
         }
     }
 
-    void readBrickArrays(std::uint32_t index, Brick& brick) {
+    // Each u32 or f32 array of a brick in turn: f(its entry, its element count, its vector).
+    template <class F> void forEachArray(std::uint32_t index, Brick& brick, F&& f) const {
         const BrickSections& s = bricks_[index];
-        brick.positions = array<float>(*s.positions, 3 * s.positions->count);
-        brick.words = array<std::uint32_t>(*s.words, s.words->count);
-        brick.boundaryFaces = array<std::uint32_t>(*s.boundary, s.boundary->count);
-        brick.cellIds = array<std::uint32_t>(*s.cellIds, s.cellIds->count);
         brick.fields.resize(fields_.size());
-        for (std::size_t f = 0; f < fields_.size(); ++f)
-            brick.fields[f] = array<float>(*s.fields[f], s.fields[f]->count);
+        f(*s.positions, 3 * s.positions->count, brick.positions);
+        f(*s.words, s.words->count, brick.words);
+        f(*s.boundary, s.boundary->count, brick.boundaryFaces);
+        f(*s.cellIds, s.cellIds->count, brick.cellIds);
+        for (std::size_t k = 0; k < fields_.size(); ++k)
+            f(*s.fields[k], s.fields[k]->count, brick.fields[k]);
+    }
+    // The arrays' memory, zeroed (e.size == 4 n and fitsMemory checked). Safe to run for
+    // several bricks at once: the first touch of fresh memory (a page fault per 4 KiB page,
+    // which on a virtual machine costs more than reading the bytes) is then spread over the
+    // cores.
+    void allocateBrickArrays(std::uint32_t index, Brick& brick) const {
+        forEachArray(index, brick, [](const Entry&, std::uint64_t n, auto& v) {
+            v.resize(static_cast<std::size_t>(n));
+        });
+    }
+    // The arrays read in place, not yet checked against their checksums (verifyArray).
+    void readBrickArrays(std::uint32_t index, Brick& brick) {
+        forEachArray(index, brick, [&](const Entry& e, std::uint64_t, auto& v) {
+            src_.read(e.offset, v.data(), static_cast<std::size_t>(e.size));
+        });
     }
 
     // The checksums of a brick's arrays (as stored: before any byte swap), then every check of

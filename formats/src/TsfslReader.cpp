@@ -178,33 +178,31 @@ public:
         for (std::size_t b = 0; b < bricks_.size(); ++b)
             forEachArray(static_cast<std::uint32_t>(b), file.bricks[b],
                          [&](const Entry& e, std::uint64_t, auto&) { fitsMemory(e); });
-        std::vector<std::exception_ptr> faults(bricks_.size());
-        forEachInParallel(bricks_.size(), [&](std::size_t b) {
-            try {
-                allocateBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
-            } catch (...) {
-                faults[b] = std::current_exception();
-            }
-        });
-        for (const std::exception_ptr& fault : faults)
-            if (fault) std::rethrow_exception(fault);
+        forEachBrickInParallel([&](std::uint32_t b) { allocateBrickArrays(b, file.bricks[b]); });
         for (std::size_t b = 0; b < bricks_.size(); ++b)
             readBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
-        forEachInParallel(bricks_.size(), [&](std::size_t b) {
-            try {
-                checkBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
-            } catch (...) {
-                faults[b] = std::current_exception();
-            }
-        });
-        for (const std::exception_ptr& fault : faults)
-            if (fault) std::rethrow_exception(fault);
+        forEachBrickInParallel([&](std::uint32_t b) { checkBrickArrays(b, file.bricks[b]); });
         for (const Entry& e : entries_)
             if (!isFileLevel(e.type) && !isBrickLevel(e.type)) (void)payload(e); // checksum only
         return file;
     }
 
 private:
+    // f(brick) for every brick on the hardware's threads. Of the bricks that throw, the first
+    // one's exception is rethrown, as a loop over the bricks in order would throw it.
+    template <class F> void forEachBrickInParallel(F&& f) const {
+        std::vector<std::exception_ptr> faults(bricks_.size());
+        forEachInParallel(bricks_.size(), [&](std::size_t b) {
+            try {
+                f(static_cast<std::uint32_t>(b));
+            } catch (...) {
+                faults[b] = std::current_exception();
+            }
+        });
+        for (const std::exception_ptr& fault : faults)
+            if (fault) std::rethrow_exception(fault);
+    }
+
     [[noreturn]] void fail(std::uint64_t offset, const std::string& what) const {
         throw FormatError(name_ + ": byte " + num(offset), offset, what);
     }

@@ -155,26 +155,19 @@ private:
     Walked walkSubmesh(FaceHit entry, double& tFrom) {
         FaceSide cell{entry.face, true}; // a boundary face's own cell is the one in front
         if (!reportBoundary(entry, true)) return Walked::Stopped;
-        // Whether `entry` is a crossing this walk computed, in its own frame (not the setup's)
-        bool enteredHere = false;
+        bool enteredHere = false; // `entry` is a crossing this walk computed, in its own frame
         for (std::uint64_t steps = 1;; ++steps) {
             ++stats_.steps;
             CellExit exit;
+            bool exitHere = false;
             // (steps: a cycle of zero-length steps gives the ray up here)
-            if (steps > maxSteps_) {
+            if (steps > maxSteps_ || !((exitHere = findExit(cell, entry.t, enteredHere, exit)) ||
+                                       findExitInSetupFrame(cell, entry.t, exit))) {
                 ++stats_.lostEvents;
                 tFrom = entry.t + tol_;
                 return Walked::LeftSubmesh;
             }
-            if (findExit(cell, entry.t, enteredHere, exit)) {
-                enteredHere = true;
-            } else if (findExitInSetupFrame(cell, entry.t, exit)) {
-                enteredHere = false;
-            } else {
-                ++stats_.lostEvents;
-                tFrom = entry.t + tol_;
-                return Walked::LeftSubmesh;
-            }
+            enteredHere = exitHere;
             keepMoving(cell, entry.t, exit);
             exit.hit.t = std::max(exit.hit.t, entry.t);
             if (!emitSegment(cell, exit.cellIndex, entry, exit.hit)) return Walked::Stopped;

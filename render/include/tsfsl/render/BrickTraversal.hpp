@@ -71,11 +71,10 @@ struct TraceExtras {
 // space once per frame (paper §4.3.2: "transforming all vertices of a brick from world space to
 // view space"); each ray's walk is then the same watertight test with the shear left out. The
 // rotation's rows are e0 = right, e1 = direction x right, e2 = direction (a proper rotation, so
-// orientations are kept). The ray setup keeps using the world-frame BVH.
-// The bricks' copies lie in one array, in huge pages where the system has them: on a large mesh
-// the copy is hundreds of MB, whose first touch in 4 KiB pages is a page fault each.
-// It is left uninitialised until the bricks' threads write it, each its own brick's part: a page
-// is first touched by the thread that fills it.
+// orientations are kept). The ray setup keeps using the world-frame BVH. The bricks' copies lie
+// in one array, in huge pages where the system has them (on a large mesh the copy is hundreds of
+// MB, and the first touch of each 4 KiB page is a page fault), left uninitialised until each
+// brick's thread writes its part.
 struct ViewSpace {
     Vec3 e0, e1, e2;
     std::unique_ptr<double[]> positions; // every brick's vertices: 3 per vertex, R * (brick-local)

@@ -90,9 +90,9 @@ struct RenderResult {
                                        const RenderOptions& options);
 
 // What consecutive frames of one scene can share (a render loop, a camera path): the storage of
-// the view-space copy of the vertices, whose first touch is most of its cost on a large mesh
-// (about 1 s of a 4.6 s frame on flange-poly-1500k). The frames are those renderFrame renders
-// without it. One per loop, not shared between threads.
+// the view-space copy of the vertices, whose first touch (a page fault per page) is much of its
+// cost on a large mesh (docs/benchmarks.md, "Render speed"). The frames are those renderFrame
+// renders without it. One per loop, not shared between threads.
 struct FrameStorage {
     ViewSpace view;
 };

@@ -34,6 +34,8 @@ find_package(CGAL REQUIRED)
 # Embree: the BVH over each brick's submesh boundary that the renderer's ray setup queries.
 find_package(embree 3 REQUIRED)
 find_package(PNG REQUIRED)
+# assets: surfaces and their files (CONFIG: CGAL puts a FindOpenMesh module on the module path)
+find_package(OpenMesh REQUIRED CONFIG)
 # GLFW and libepoxy: the viewer's OpenGL 4.3 core context (a window, hidden when headless) and GL
 # loader; its tests run under xvfb-run on Mesa's llvmpipe.
 find_package(glfw3 3.3 REQUIRED)
@@ -44,7 +46,9 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # as peers. (One find_package for all: VTK's config cannot be loaded twice with other modules.)
 set(tsfsl_vtk_modules CommonCore CommonDataModel IOLegacy IOXML)
 if(TSFSL_BUILD_TESTS)
-  list(APPEND tsfsl_vtk_modules FiltersVerdict) # vtkMeshQuality: the VTU writer test's cell volumes
+  # vtkMeshQuality: the VTU writer test's cell volumes; the OBJ, STL and PLY readers: the
+  # surface export test's peers
+  list(APPEND tsfsl_vtk_modules FiltersVerdict IOGeometry IOPLY)
 endif()
 if(TSFSL_BUILD_BENCH)
   list(APPEND tsfsl_vtk_modules IOGeometry FiltersCore FiltersGeneral IOImage RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2)
@@ -64,12 +68,14 @@ set(tsfsl_layers
   "tetra:libmesh/tetra:builder,mesh,math,formats"
   "converters:converters:mesh,math,formats"
   "render:render:formats,math"
-  "viewer:viewer:formats,math")
+  "viewer:viewer:formats,math"
+  "assets:assets:builder,mesh,math")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
 add_subdirectory(render)
 add_subdirectory(viewer)
+add_subdirectory(assets)
 add_subdirectory(tools)
 
 foreach(layer IN LISTS tsfsl_layers)

@@ -94,6 +94,13 @@ target_include_directories(test_vtu_writer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(test_vtu_writer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 vtk_module_autoinit(TARGETS test_vtu_writer MODULES ${vtk_test_modules} VTK::FiltersVerdict)
 
+# assets: boundary surfaces and their files, read back by OpenMesh and by VTK's readers
+tsfsl_add_test(test_surface_export test_surface_export.cpp
+               LIBS tsfsl::assets tsfsl_test_support OpenMeshCore ${vtk_test_modules}
+                    VTK::IOGeometry VTK::IOPLY)
+vtk_module_autoinit(TARGETS test_surface_export MODULES ${vtk_test_modules} VTK::IOGeometry
+                    VTK::IOPLY)
+
 # Conformance with OpenFOAM: each case is generated at test time by OpenFOAM's own tools
 # (a fixture), then imported and compared with what checkMesh printed for it.
 option(TSFSL_OPENFOAM_TESTS "Run the conformance tests against OpenFOAM (needs openfoam, tetgen)" ON)

@@ -73,7 +73,7 @@ bool has(const std::string& text, const std::string& part) {
 
 TEST(ConvertOutput, ExistingOutputsAreKeptUnlessOverwriteIsGiven) {
     ScratchDir dir("tmp-convert-cli");
-    for (const char* name : {"m.tsfsl", "m.vtu", "m.vtm", "case"}) {
+    for (const char* name : {"m.tsfsl", "m.vtu", "m.vtm", "case", "m.obj"}) {
         SCOPED_TRACE(name);
         const fs::path out = dir.path() / name;
         RunResult r = convert(quoted(gCase) + " -o " + quoted(out) + " -q");
@@ -133,6 +133,42 @@ TEST(ConvertOutput, UnknownExtensionIsRefusedUnlessTheFormatIsNamed) {
     r = convert(quoted(gCase) + " -o " + quoted(out) + " -q --to openfoam");
     EXPECT_EQ(r.exitCode, 0) << r.err;
     EXPECT_TRUE(fs::exists(out / "constant" / "polyMesh" / "faces"));
+}
+
+TEST(ConvertOutput, SurfaceOutputTakesTheBoundaryPatchesNamed) {
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path all = dir.path() / "all.obj";
+    RunResult r = convert(quoted(gCase) + " -o " + quoted(all) + " -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string obj = slurp(all);
+    EXPECT_TRUE(has(obj, "\nv ") && has(obj, "\nvn ") && has(obj, "\nf ")) << obj.substr(0, 200);
+    EXPECT_TRUE(r.out.empty()) << r.out; // (-q: OpenMesh's own log too)
+    // an unknown patch: the patches there are, and nothing written
+    const fs::path none = dir.path() / "none.stl";
+    r = convert(quoted(gCase) + " -o " + quoted(none) + " --patch no-such-patch -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "no boundary patch 'no-such-patch'; the mesh has: ")) << r.err;
+    EXPECT_FALSE(fs::exists(none));
+    // one patch named: fewer triangles than all of them
+    const std::size_t at = r.err.find("the mesh has: ") + 14;
+    const std::string first = r.err.substr(at, r.err.find_first_of(",\n", at) - at);
+    const fs::path one = dir.path() / "one.obj";
+    r = convert(quoted(gCase) + " -o " + quoted(one) + " --patch " + first + " -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto faces = [](const std::string& text) {
+        std::size_t n = 0;
+        for (std::size_t at = text.find("\nf "); at != std::string::npos;
+             at = text.find("\nf ", at + 1))
+            ++n;
+        return n;
+    };
+    EXPECT_GT(faces(slurp(one)), 0u);
+    EXPECT_LT(faces(slurp(one)), faces(obj));
+    // --patch is for surfaces only
+    r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "m.vtu") + " --patch " + first +
+                " -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "--patch applies to surface output")) << r.err;
 }
 
 TEST(ConvertOutput, MissingDirectoryIsAWriteFailureAndIsNotCreated) {

@@ -1,6 +1,7 @@
 #include "OutputTarget.hpp"
 
 #include "ExitCodes.hpp"
+#include "tsfsl/assets/SurfaceFile.hpp"
 
 namespace tsfsl::tools {
 
@@ -15,12 +16,14 @@ OutputKind outputKind(const fs::path& output, const std::string& to) {
     if (ext == ".tsfsl") return OutputKind::Tsfsl;
     if (ext == ".vtu") return OutputKind::Vtu;
     if (ext == ".vtm") return OutputKind::Vtm;
+    if (isSurfaceFile(output)) return OutputKind::Surface;
     std::error_code ec;
     if (ext.empty() || fs::is_directory(output, ec)) return OutputKind::OpenFoam;
     throw OutputRefused(
         kExitBadInput,
         output.string() + ": unknown output type '" + ext.string() +
-            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm or an OpenFOAM case directory (a "
+            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm, a surface NAME.obj, .ply, .stl or .off, "
+            "or an OpenFOAM case directory (a "
             "name without extension; --to openfoam for any other name)");
 }
 
@@ -34,6 +37,8 @@ const char* outputKindName(OutputKind kind) {
         return "vtm";
     case OutputKind::OpenFoam:
         return "openfoam";
+    case OutputKind::Surface:
+        return "surface";
     }
     return "?";
 }

@@ -11,7 +11,7 @@
 
 namespace tsfsl::tools {
 
-enum class OutputKind { Tsfsl, Vtu, Vtm, OpenFoam };
+enum class OutputKind { Tsfsl, Vtu, Vtm, OpenFoam, Surface };
 
 // Thrown for an output that is refused; `code` is the exit code to return (ExitCodes.hpp).
 struct OutputRefused : std::runtime_error {
@@ -20,12 +20,14 @@ struct OutputRefused : std::runtime_error {
 };
 
 // The output kind: `to` ("tsfsl", "vtu", "vtm", "openfoam") if given, else from the name: .tsfsl,
-// .vtu, .vtm; an existing directory or a name without an extension is an OpenFOAM case. Any other
+// .vtu, .vtm, a surface file (.obj, .ply, .stl, .off: the boundary's triangles, assets/); an
+// existing directory or a name without an extension is an OpenFOAM case. Any other
 // extension is refused (an OpenFOAM case named "out.txt" is rarely what was meant; --to
 // openfoam writes one all the same).
 OutputKind outputKind(const std::filesystem::path& output, const std::string& to);
 
-// "tsfsl", "vtu", "vtm" or "openfoam": the --to value for `kind`.
+// "tsfsl", "vtu", "vtm", "openfoam" or "surface": the --to value for `kind` (a surface's format is
+// its extension's).
 const char* outputKindName(OutputKind kind);
 
 // Checks that `output` can be written as `kind`: its parent directory exists (as for every

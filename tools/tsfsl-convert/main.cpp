@@ -23,6 +23,8 @@
 #include "OutputTarget.hpp"
 #include "Stopwatch.hpp"
 #include "TetStep.hpp"
+#include "tsfsl/assets/BoundarySurface.hpp"
+#include "tsfsl/assets/SurfaceFile.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
 #include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/converters/OpenFoamWriter.hpp"
@@ -230,7 +232,7 @@ int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
     CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
-                 "VTU, VTM, OpenFOAM out)."};
+                 "VTU, VTM, OpenFOAM, and the boundary as OBJ, PLY, STL or OFF out)."};
     tools::addVersionFlag(app, "tsfsl-convert");
     std::string input, output, to;
     MeshReadOptions readOptions;
@@ -238,8 +240,13 @@ int main(int argc, char** argv) {
     bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
     app.add_option("-o,--output", output,
-                   "file (.tsfsl, .vtu, .vtm) or OpenFOAM case directory to write")
+                   "file (.tsfsl, .vtu, .vtm; .obj, .ply, .stl, .off: the boundary's triangles) "
+                   "or OpenFOAM case directory to write")
         ->required();
+    std::vector<std::string> patches;
+    app.add_option("--patch", patches,
+                   "surface output (.obj, .ply, .stl, .off): this boundary patch (repeat for "
+                   "more; default: every patch)");
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;
@@ -297,6 +304,16 @@ int main(int argc, char** argv) {
     if (cellToPoint && kind == tools::OutputKind::OpenFoam) {
         fmt::print(stderr, "tsfsl-convert: error: --cell-to-point needs .tsfsl or .vtu output (an "
                            "OpenFOAM case holds cell fields only)\n");
+        return tools::kExitBadInput;
+    }
+
+    if (!patches.empty() && kind != tools::OutputKind::Surface) {
+        fmt::print(stderr, "tsfsl-convert: error: --patch applies to surface output (.obj, .ply, "
+                           ".stl, .off) only\n");
+        return tools::kExitBadInput;
+    }
+    if (cellToPoint && kind == tools::OutputKind::Surface) {
+        fmt::print(stderr, "tsfsl-convert: error: --cell-to-point needs .tsfsl or .vtu output\n");
         return tools::kExitBadInput;
     }
 
@@ -360,7 +377,11 @@ int main(int argc, char** argv) {
     // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.
     if (source.format == MeshFormat::OpenFoam) foam.settingsFrom = source.caseDir;
     const int rc = reportingErrors(source.path, output, [&] {
-        if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
+        if (kind == tools::OutputKind::Surface) {
+            // The boundary as the .tsfsl splits its faces (assets/BoundarySurface.hpp).
+            const FaceTriangulation tri = triangulateFaces(mesh);
+            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output);
+        } else if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
             VtuWriteOptions o;
             o.ascii = ascii;
             VtuWriteReport report;

@@ -10,7 +10,7 @@ packages=(
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
     libvtk9-dev libcgal-dev libembree-dev libpng-dev libtet1.5-dev
     # assets for other renderers (assets/): OpenMesh for surfaces and their OBJ/PLY/STL/OFF
-    libopenmesh-dev
+    libopenmesh-dev libtinygltf-dev
     # the viewer (viewer/): its OpenGL 4.3 core context (GLFW) and GL loader (libepoxy); its tests
     # run headless under xvfb-run (xvfb, xauth) on Mesa's software renderer llvmpipe
     # (libgl1-mesa-dri); xdotool drives tsfsl-view's window with real X mouse and key events
@@ -22,15 +22,28 @@ packages=(
     openfoam openfoam-examples tetgen
 )
 
+# node and npm run the Khronos glTF-Validator in the tests; a machine with its own node (e.g.
+# NodeSource's, which brings npm) keeps it
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
+
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${db:Status-Status}' "$p" 2>/dev/null | grep -qx installed || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+    sudo=
+    [ "$(id -u)" -eq 0 ] || sudo=sudo
+    echo "setup: installing ${missing[*]}" >&2
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
 
-sudo=
-[ "$(id -u)" -eq 0 ] || sudo=sudo
-echo "setup: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# From npm: the Khronos glTF-Validator, pinned, into .cache/npm (the tests' GLTF_VALIDATOR_DIR)
+validator=2.0.0-dev.3.10
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if ! grep -qs "\"version\": \"$validator\"" "$root/.cache/npm/node_modules/gltf-validator/package.json"; then
+    echo "setup: installing gltf-validator $validator from npm" >&2
+    npm install --silent --no-audit --no-fund --prefix "$root/.cache/npm" "gltf-validator@$validator" >/dev/null
+fi

@@ -95,9 +95,17 @@ gtest_discover_tests(test_vtu_writer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
 vtk_module_autoinit(TARGETS test_vtu_writer MODULES ${vtk_test_modules} VTK::FiltersVerdict)
 
 # assets: boundary surfaces and their files, read back by OpenMesh and by VTK's readers
+# glTF through the Khronos glTF-Validator (npm; scripts/setup.sh installs it into .cache/npm)
+find_program(TSFSL_NODE node REQUIRED)
+set(TSFSL_GLTF_VALIDATOR_DIR ${PROJECT_SOURCE_DIR}/.cache/npm CACHE PATH
+    "where npm installed gltf-validator (scripts/setup.sh)")
 tsfsl_add_test(test_surface_export test_surface_export.cpp
-               LIBS tsfsl::assets tsfsl_test_support OpenMeshCore ${vtk_test_modules}
-                    VTK::IOGeometry VTK::IOPLY)
+               LIBS tsfsl::assets tsfsl_test_support OpenMeshCore TinyGLTF::TinyGLTF
+                    ${vtk_test_modules} VTK::IOGeometry VTK::IOPLY)
+target_compile_definitions(test_surface_export PRIVATE
+    TSFSL_NODE="${TSFSL_NODE}"
+    TSFSL_VALIDATE_GLTF_JS="${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js"
+    TSFSL_GLTF_VALIDATOR_DIR="${TSFSL_GLTF_VALIDATOR_DIR}")
 vtk_module_autoinit(TARGETS test_surface_export MODULES ${vtk_test_modules} VTK::IOGeometry
                     VTK::IOPLY)
 

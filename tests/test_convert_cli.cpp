@@ -73,7 +73,7 @@ bool has(const std::string& text, const std::string& part) {
 
 TEST(ConvertOutput, ExistingOutputsAreKeptUnlessOverwriteIsGiven) {
     ScratchDir dir("tmp-convert-cli");
-    for (const char* name : {"m.tsfsl", "m.vtu", "m.vtm", "case", "m.obj"}) {
+    for (const char* name : {"m.tsfsl", "m.vtu", "m.vtm", "case", "m.obj", "m.glb"}) {
         SCOPED_TRACE(name);
         const fs::path out = dir.path() / name;
         RunResult r = convert(quoted(gCase) + " -o " + quoted(out) + " -q");

@@ -3,7 +3,9 @@
 // (area), the whole boundary closes (every edge in two triangles, once each way), and each file
 // (OBJ, PLY, STL, OFF) reads back through OpenMesh's readers and, but for OFF, VTK's, with the
 // same triangles, the same points and the same area, watertight; an unknown patch is an error
-// naming the patches there are, and a failed write leaves nothing behind.
+// naming the patches there are, and a failed write leaves nothing behind. glTF (.glb, .gltf):
+// the Khronos glTF-Validator (npm, through tests/validate_gltf.js) finds no error, and tinygltf
+// reads back every patch's mesh and node, positions to float rounding, the triangles.
 #include "support/HardCaseMeshes.hpp"
 #include "support/ScratchDir.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
@@ -13,14 +15,18 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <tiny_gltf.h>
 #include <utility>
 #include <vector>
 #include <vtkAlgorithm.h>
@@ -251,5 +257,79 @@ TEST(SurfaceExport, AFailedWriteLeavesNothingBehind) {
         ++entries;
     EXPECT_EQ(entries, 1u) << "a temporary was left behind";
     EXPECT_TRUE(fs::is_directory(target / "inside"));
-    EXPECT_THROW(writeSurfaceFile(patches, dir.path() / "box.gltf"), std::invalid_argument);
+    EXPECT_THROW(writeSurfaceFile(patches, dir.path() / "box.dae"), std::invalid_argument);
+}
+
+namespace {
+
+// The validator's verdict on `files`: its exit code and its report lines.
+std::pair<int, std::string> validateGltf(const std::vector<fs::path>& files) {
+    std::string cmd = std::string("'") + TSFSL_NODE + "' '" + TSFSL_VALIDATE_GLTF_JS + "' '" +
+                      TSFSL_GLTF_VALIDATOR_DIR + "'";
+    for (const fs::path& f : files)
+        cmd += " '" + f.string() + "'";
+    cmd += " 2>&1";
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(::popen(cmd.c_str(), "r"), ::pclose);
+    if (!pipe) return {-1, "cannot run " + cmd};
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), pipe.get()))
+        out += buf.data();
+    const int status = ::pclose(pipe.release());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+} // namespace
+
+TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
+    // far from the origin, so that the node translation is tested too
+    const PolyMesh m = test::hard::translated(polygonBox(), {1e6, -2e6, 3e6});
+    const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m));
+    test::ScratchDir dir("tmp-surface-gltf");
+    const fs::path glb = dir.path() / "box.glb", gltf = dir.path() / "box.gltf";
+    writeSurfaceFile(patches, glb, {"tsfsl test", "polygonBox"});
+    writeSurfaceFile(patches, gltf, {"tsfsl test", "polygonBox"});
+    const auto [rc, report] = validateGltf({glb, gltf});
+    EXPECT_EQ(rc, 0) << report << "(the validator: scripts/setup.sh installs it)";
+    EXPECT_NE(report.find("\"errors\":0"), std::string::npos) << report;
+
+    for (const fs::path& file : {glb, gltf}) {
+        SCOPED_TRACE(file.filename().string());
+        tinygltf::Model model;
+        tinygltf::TinyGLTF loader;
+        std::string err, warn;
+        const bool ok = file.extension() == ".glb"
+                            ? loader.LoadBinaryFromFile(&model, &err, &warn, file.string())
+                            : loader.LoadASCIIFromFile(&model, &err, &warn, file.string());
+        ASSERT_TRUE(ok) << err;
+        EXPECT_EQ(model.asset.generator, "tsfsl test");
+        EXPECT_EQ(model.asset.extras.Get("source").Get<std::string>(), "polygonBox");
+        ASSERT_EQ(model.meshes.size(), patches.size());
+        ASSERT_EQ(model.nodes.size(), patches.size());
+        for (std::size_t i = 0; i < patches.size(); ++i) {
+            const SurfacePatch& s = patches[i];
+            EXPECT_EQ(model.meshes[i].name, s.name);
+            EXPECT_EQ(model.nodes[i].name, s.name);
+            ASSERT_EQ(model.nodes[i].translation.size(), 3u);
+            const tinygltf::Primitive& prim = model.meshes[i].primitives.at(0);
+            const tinygltf::Accessor& ia =
+                model.accessors.at(static_cast<std::size_t>(prim.indices));
+            EXPECT_EQ(ia.count, 3 * s.triangles.size());
+            const tinygltf::Accessor& pa =
+                model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
+            ASSERT_EQ(pa.count, s.points.size());
+            const tinygltf::BufferView& view =
+                model.bufferViews.at(static_cast<std::size_t>(pa.bufferView));
+            const auto* f = reinterpret_cast<const float*>(model.buffers.at(0).data.data() +
+                                                           view.byteOffset + pa.byteOffset);
+            const std::vector<double>& t = model.nodes[i].translation;
+            double worst = 0;
+            for (std::size_t v = 0; v < s.points.size(); ++v) {
+                const Vec3 back{t[0] + f[3 * v], t[1] + f[3 * v + 1], t[2] + f[3 * v + 2]};
+                worst = std::max(worst, norm(back - s.points[v]));
+            }
+            // float32 relative to the corner: a rounding of the box's size (1), not of 1e6
+            EXPECT_LT(worst, 1e-6) << "points far from the origin lost their precision";
+        }
+    }
 }

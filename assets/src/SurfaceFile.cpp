@@ -1,30 +1,27 @@
 #include "tsfsl/assets/SurfaceFile.hpp"
 
+#include "AtomicWrite.hpp"
+#include "GltfFile.hpp"
+#include "OpenMeshSurface.hpp"
+
 #include <OpenMesh/Core/IO/MeshIO.hh>
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <array>
 #include <stdexcept>
 #include <string>
-#include <system_error>
-#include <unistd.h>
 #include <unordered_map>
 
 namespace tsfsl {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-struct DoubleTraits : OpenMesh::DefaultTraits {
-    using Point = OpenMesh::Vec3d;
-    using Normal = OpenMesh::Vec3d;
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<DoubleTraits>;
+namespace {
 
-constexpr std::array<const char*, 4> kExtensions{".obj", ".ply", ".stl", ".off"};
+constexpr std::array<const char*, 6> kExtensions{".obj", ".ply", ".stl", ".off", ".glb", ".gltf"};
 
-TriMesh toTriMesh(std::span<const SurfacePatch> patches) {
+} // namespace
+
+detail::TriMesh detail::toTriMesh(std::span<const SurfacePatch> patches, bool normals) {
     TriMesh mesh;
     std::unordered_map<Label, TriMesh::VertexHandle> shared; // mesh point -> vertex
     for (const SurfacePatch& s : patches) {
@@ -41,9 +38,6 @@ TriMesh toTriMesh(std::span<const SurfacePatch> patches) {
             }
         }
         for (const std::array<std::uint32_t, 3>& t : s.triangles) {
-            // OpenMesh's half-edge structure refuses a triangle that would make an edge or a
-            // vertex non-manifold (a boundary that touches itself); such a triangle is added on
-            // copies of its vertices, so that no triangle is lost.
             if (mesh.add_face(v[t[0]], v[t[1]], v[t[2]]).is_valid()) continue;
             std::array<TriMesh::VertexHandle, 3> copy;
             for (int k = 0; k < 3; ++k)
@@ -51,10 +45,13 @@ TriMesh toTriMesh(std::span<const SurfacePatch> patches) {
             mesh.add_face(copy[0], copy[1], copy[2]);
         }
     }
+    if (normals) {
+        mesh.request_face_normals();
+        mesh.request_vertex_normals();
+        mesh.update_normals();
+    }
     return mesh;
 }
-
-} // namespace
 
 bool isSurfaceFile(const fs::path& file) {
     const std::string ext = file.extension().string();
@@ -63,37 +60,27 @@ bool isSurfaceFile(const fs::path& file) {
     return false;
 }
 
-void writeSurfaceFile(std::span<const SurfacePatch> patches, const fs::path& file) {
+void writeSurfaceFile(std::span<const SurfacePatch> patches, const fs::path& file,
+                      const SurfaceFileInfo& info) {
     if (!isSurfaceFile(file))
         throw std::invalid_argument(file.string() +
-                                    ": not a surface file (.obj, .ply, .stl, .off)");
+                                    ": not a surface file (.obj, .ply, .stl, .off, .glb, .gltf)");
+    const fs::path ext = file.extension();
+    if (ext == ".glb" || ext == ".gltf") {
+        detail::writeGltf(patches, file, info);
+        return;
+    }
     omlog().disable(); // (OpenMesh's writers log each file to stdout; its errors still go out)
-    TriMesh mesh = toTriMesh(patches);
+    const bool normals = ext != ".stl"; // (STL has facet normals only: its writer makes them)
+    const detail::TriMesh mesh = detail::toTriMesh(patches, normals);
     OpenMesh::IO::Options options;
-    if (file.extension() != ".stl") {
-        mesh.request_face_normals();
-        mesh.request_vertex_normals();
-        mesh.update_normals();
-        options += OpenMesh::IO::Options::VertexNormal;
-    }
-    // The temporary keeps the extension: OpenMesh picks its writer by it.
-    std::string name = "."; // (appended piecewise: GCC 12 warns falsely on "." + string)
-    name += file.stem().string();
-    name += ".tmp-" + std::to_string(::getpid());
-    name += file.extension().string();
-    const fs::path tmp = file.parent_path() / name;
-    std::error_code ec;
-    if (!OpenMesh::IO::write_mesh(mesh, tmp.string(), options, 17)) {
-        fs::remove(tmp, ec);
-        throw std::system_error(std::make_error_code(std::errc::io_error),
-                                file.string() + ": cannot write it (OpenMesh's writer failed)");
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        throw std::system_error(ec, file.string() + ": cannot write it");
-    }
+    if (normals) options += OpenMesh::IO::Options::VertexNormal;
+    detail::writeBeside(
+        file,
+        [&](const fs::path& tmp) {
+            return OpenMesh::IO::write_mesh(mesh, tmp.string(), options, 17);
+        },
+        "OpenMesh's writer");
 }
 
 } // namespace tsfsl

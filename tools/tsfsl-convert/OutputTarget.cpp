@@ -22,7 +22,7 @@ OutputKind outputKind(const fs::path& output, const std::string& to) {
     throw OutputRefused(
         kExitBadInput,
         output.string() + ": unknown output type '" + ext.string() +
-            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm, a surface NAME.obj, .ply, .stl or .off, "
+            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm, a surface NAME.obj, .ply, .stl, .off, .glb or .gltf, "
             "or an OpenFOAM case directory (a "
             "name without extension; --to openfoam for any other name)");
 }

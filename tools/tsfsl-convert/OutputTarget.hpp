@@ -20,7 +20,8 @@ struct OutputRefused : std::runtime_error {
 };
 
 // The output kind: `to` ("tsfsl", "vtu", "vtm", "openfoam") if given, else from the name: .tsfsl,
-// .vtu, .vtm, a surface file (.obj, .ply, .stl, .off: the boundary's triangles, assets/); an
+// .vtu, .vtm, a surface file (.obj, .ply, .stl, .off, .glb, .gltf: the boundary's triangles,
+// assets/); an
 // existing directory or a name without an extension is an OpenFOAM case. Any other
 // extension is refused (an OpenFOAM case named "out.txt" is rarely what was meant; --to
 // openfoam writes one all the same).

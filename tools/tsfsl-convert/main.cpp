@@ -23,6 +23,7 @@
 #include "OutputTarget.hpp"
 #include "Stopwatch.hpp"
 #include "TetStep.hpp"
+#include "Version.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
 #include "tsfsl/assets/SurfaceFile.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
@@ -232,7 +233,7 @@ int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
     CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
-                 "VTU, VTM, OpenFOAM, and the boundary as OBJ, PLY, STL or OFF out)."};
+                 "VTU, VTM, OpenFOAM, and the boundary as OBJ, PLY, STL, OFF or glTF out)."};
     tools::addVersionFlag(app, "tsfsl-convert");
     std::string input, output, to;
     MeshReadOptions readOptions;
@@ -240,13 +241,15 @@ int main(int argc, char** argv) {
     bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
     app.add_option("-o,--output", output,
-                   "file (.tsfsl, .vtu, .vtm; .obj, .ply, .stl, .off: the boundary's triangles) "
+                   "file (.tsfsl, .vtu, .vtm; .obj, .ply, .stl, .off, .glb, .gltf: the boundary's "
+                   "triangles) "
                    "or OpenFOAM case directory to write")
         ->required();
     std::vector<std::string> patches;
-    app.add_option("--patch", patches,
-                   "surface output (.obj, .ply, .stl, .off): this boundary patch (repeat for "
-                   "more; default: every patch)");
+    app.add_option(
+        "--patch", patches,
+        "surface output (.obj, .ply, .stl, .off, .glb, .gltf): this boundary patch (repeat for "
+        "more; default: every patch)");
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;
@@ -309,7 +312,7 @@ int main(int argc, char** argv) {
 
     if (!patches.empty() && kind != tools::OutputKind::Surface) {
         fmt::print(stderr, "tsfsl-convert: error: --patch applies to surface output (.obj, .ply, "
-                           ".stl, .off) only\n");
+                           ".stl, .off, .glb, .gltf) only\n");
         return tools::kExitBadInput;
     }
     if (cellToPoint && kind == tools::OutputKind::Surface) {
@@ -380,7 +383,9 @@ int main(int argc, char** argv) {
         if (kind == tools::OutputKind::Surface) {
             // The boundary as the .tsfsl splits its faces (assets/BoundarySurface.hpp).
             const FaceTriangulation tri = triangulateFaces(mesh);
-            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output);
+            const std::string version = tools::versionText("tsfsl-convert");
+            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output,
+                             {version.substr(0, version.find('\n')), source.path.string()});
         } else if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
             VtuWriteOptions o;
             o.ascii = ascii;

@@ -1,9 +1,14 @@
-// Triangle surfaces to the files other renderers and mesh tools read: OBJ, PLY, STL and OFF,
-// written by OpenMesh's writers (the format from the file's extension). The patches become one
-// triangle mesh, sharing the points they share in the mesh (so a closed boundary stays closed),
-// with per-vertex normals where the format holds them (OBJ, PLY, OFF; STL has facet normals).
-// Coordinates are written in ASCII with 17 significant digits: OBJ and OFF read back to the bit;
-// OpenMesh's PLY header declares float32 (as STL is), so those readers round to float.
+// Triangle surfaces to the files other renderers and mesh tools read, the format from the file's
+// extension:
+//  * OBJ, PLY, STL, OFF, through OpenMesh's writers: the patches as one triangle mesh, sharing
+//    the points they share in the mesh (so a closed boundary stays closed), with per-vertex
+//    normals where the format holds them (OBJ, PLY, OFF; STL has facet normals). ASCII with 17
+//    significant digits: OBJ and OFF read back to the bit; OpenMesh's PLY header declares
+//    float32 (as STL is), so those readers round to float.
+//  * glTF 2.0 (.glb binary, .gltf with its buffer embedded), through tinygltf: one named mesh and
+//    node per patch, float32 positions relative to the surfaces' lowest corner (the node's
+//    translation holds it, in double: CFD meshes far from the origin keep their precision),
+//    vertex normals, uint32 indices; asset.generator and asset.extras (source, patches).
 // The file is written beside its target and renamed over it: a reader never sees half a file,
 // and a failed write leaves nothing behind.
 #pragma once
@@ -12,15 +17,23 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 
 namespace tsfsl {
 
+// What a file says about itself where its format has room (glTF's asset).
+struct SurfaceFileInfo {
+    std::string generator = "tsfsl"; // e.g. "tsfsl-convert 0.1.0"
+    std::string source;              // the mesh it was made from
+};
+
 // Whether `file`'s extension names a surface format writeSurfaceFile writes (.obj, .ply, .stl,
-// .off; case-sensitive, as the tools' other outputs).
+// .off, .glb, .gltf; case-sensitive, as the tools' other outputs).
 [[nodiscard]] bool isSurfaceFile(const std::filesystem::path& file);
 
 // Throws std::invalid_argument for an extension that is no surface format, std::system_error
 // "FILE: cannot write it ..." when the file cannot be written.
-void writeSurfaceFile(std::span<const SurfacePatch> patches, const std::filesystem::path& file);
+void writeSurfaceFile(std::span<const SurfacePatch> patches, const std::filesystem::path& file,
+                      const SurfaceFileInfo& info = {});
 
 } // namespace tsfsl

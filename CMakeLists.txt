@@ -37,6 +37,7 @@ find_package(PNG REQUIRED)
 # assets: surfaces and their files (CONFIG: CGAL puts a FindOpenMesh module on the module path)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED)
 # GLFW and libepoxy: the viewer's OpenGL 4.3 core context (a window, hidden when headless) and GL
 # loader; its tests run under xvfb-run on Mesa's llvmpipe.
 find_package(glfw3 3.3 REQUIRED)

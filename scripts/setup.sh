@@ -9,8 +9,9 @@ packages=(
     # libraries
     libtbb-dev libfmt-dev libcli11-dev nlohmann-json3-dev libfast-float-dev zlib1g-dev
     libvtk9-dev libcgal-dev libembree-dev libpng-dev libtet1.5-dev
-    # assets for other renderers (assets/): OpenMesh for surfaces and their OBJ/PLY/STL/OFF
-    libopenmesh-dev libtinygltf-dev
+    # assets for other renderers (assets/): OpenMesh for surfaces and their OBJ/PLY/STL/OFF,
+    # tinygltf for glTF, Draco for its compression
+    libopenmesh-dev libtinygltf-dev libdraco-dev
     # the viewer (viewer/): its OpenGL 4.3 core context (GLFW) and GL loader (libepoxy); its tests
     # run headless under xvfb-run (xvfb, xauth) on Mesa's software renderer llvmpipe
     # (libgl1-mesa-dri); xdotool drives tsfsl-view's window with real X mouse and key events

@@ -101,7 +101,8 @@ set(TSFSL_GLTF_VALIDATOR_DIR ${PROJECT_SOURCE_DIR}/.cache/npm CACHE PATH
     "where npm installed gltf-validator (scripts/setup.sh)")
 tsfsl_add_test(test_surface_export test_surface_export.cpp
                LIBS tsfsl::assets tsfsl_test_support OpenMeshCore TinyGLTF::TinyGLTF
-                    ${vtk_test_modules} VTK::IOGeometry VTK::IOPLY)
+                    draco::draco nlohmann_json::nlohmann_json ${vtk_test_modules}
+                    VTK::IOGeometry VTK::IOPLY)
 target_compile_definitions(test_surface_export PRIVATE
     TSFSL_NODE="${TSFSL_NODE}"
     TSFSL_VALIDATE_GLTF_JS="${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.js"

@@ -164,6 +164,15 @@ TEST(ConvertOutput, SurfaceOutputTakesTheBoundaryPatchesNamed) {
     };
     EXPECT_GT(faces(slurp(one)), 0u);
     EXPECT_LT(faces(slurp(one)), faces(obj));
+    // Draco's options are for glTF only; a .glb without Draco is larger than with it
+    r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "x.obj") + " --no-draco -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "apply to glTF output")) << r.err;
+    const fs::path draco = dir.path() / "d.glb", plain = dir.path() / "p.glb";
+    ASSERT_EQ(convert(quoted(gCase) + " -o " + quoted(draco) + " -q").exitCode, 0);
+    ASSERT_EQ(convert(quoted(gCase) + " -o " + quoted(plain) + " --no-draco -q").exitCode, 0);
+    EXPECT_TRUE(has(slurp(draco), "KHR_draco_mesh_compression"));
+    EXPECT_FALSE(has(slurp(plain), "KHR_draco_mesh_compression"));
     // --patch is for surfaces only
     r = convert(quoted(gCase) + " -o " + quoted(dir.path() / "m.vtu") + " --patch " + first +
                 " -q");

@@ -3,9 +3,11 @@
 // (area), the whole boundary closes (every edge in two triangles, once each way), and each file
 // (OBJ, PLY, STL, OFF) reads back through OpenMesh's readers and, but for OFF, VTK's, with the
 // same triangles, the same points and the same area, watertight; an unknown patch is an error
-// naming the patches there are, and a failed write leaves nothing behind. glTF (.glb, .gltf):
-// the Khronos glTF-Validator (npm, through tests/validate_gltf.js) finds no error, and tinygltf
-// reads back every patch's mesh and node, positions to float rounding, the triangles.
+// naming the patches there are, and a failed write leaves nothing behind. glTF (.glb, .gltf),
+// with Draco and without: the Khronos glTF-Validator (npm, through tests/validate_gltf.js) finds
+// no error; tinygltf reads back every patch's mesh and node; the positions come back to float
+// rounding (plain) or, decoded by Draco's decoder, to within its quantisation step (Draco), and
+// the triangles all.
 #include "support/HardCaseMeshes.hpp"
 #include "support/ScratchDir.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
@@ -18,10 +20,16 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <draco/compression/decode.h>
 #include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
+#include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -30,6 +38,7 @@
 #include <utility>
 #include <vector>
 #include <vtkAlgorithm.h>
+#include <vtkBase64Utilities.h>
 #include <vtkCellArray.h>
 #include <vtkNew.h>
 #include <vtkOBJReader.h>
@@ -281,55 +290,162 @@ std::pair<int, std::string> validateGltf(const std::vector<fs::path>& files) {
 
 } // namespace
 
+// A glTF file as its JSON and its one buffer's bytes: a .glb's two chunks (glTF 2.0 §4.4), or a
+// .gltf with its buffer in a base64 data URI (decoded by VTK's). (tinygltf's loader refuses files
+// with KHR_draco_mesh_compression, which it was built without: a required extension.)
+struct GltfDocument {
+    nlohmann::json json;
+    std::vector<unsigned char> bin;
+};
+GltfDocument readGltf(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    GltfDocument d;
+    if (file.extension() == ".glb") {
+        auto u32 = [&](std::size_t at) {
+            std::uint32_t v;
+            std::memcpy(&v, bytes.data() + at, 4);
+            return v;
+        };
+        EXPECT_EQ(bytes.substr(0, 4), "glTF");
+        EXPECT_EQ(u32(8), bytes.size());
+        const std::uint32_t jsonLength = u32(12);
+        d.json = nlohmann::json::parse(bytes.substr(20, jsonLength));
+        const std::size_t bin = 20 + jsonLength;
+        d.bin.assign(bytes.begin() + static_cast<std::ptrdiff_t>(bin + 8),
+                     bytes.begin() + static_cast<std::ptrdiff_t>(bin + 8 + u32(bin)));
+    } else {
+        d.json = nlohmann::json::parse(bytes);
+        const std::string uri = d.json["buffers"][0]["uri"];
+        const std::string b64 = uri.substr(uri.find(',') + 1);
+        d.bin.resize(b64.size() * 3 / 4 + 3);
+        d.bin.resize(
+            vtkBase64Utilities::DecodeSafely(reinterpret_cast<const unsigned char*>(b64.data()),
+                                             b64.size(), d.bin.data(), d.bin.size()));
+    }
+    return d;
+}
+
+// The positions of a primitive as stored (plain: its buffer view; Draco: decoded by Draco's
+// decoder), relative to its node; its triangle count.
+std::pair<std::vector<Vec3>, std::size_t> storedPrimitive(const GltfDocument& d,
+                                                          const nlohmann::json& prim) {
+    std::vector<Vec3> points;
+    const nlohmann::json& pa = d.json["accessors"][prim["attributes"]["POSITION"].get<int>()];
+    const std::size_t count = pa["count"];
+    if (!prim.contains("extensions")) {
+        const nlohmann::json& view = d.json["bufferViews"][pa["bufferView"].get<int>()];
+        const std::size_t at =
+            view.value("byteOffset", std::size_t{0}) + pa.value("byteOffset", std::size_t{0});
+        for (std::size_t v = 0; v < count; ++v) {
+            float f[3];
+            std::memcpy(f, d.bin.data() + at + 12 * v, 12);
+            points.push_back({f[0], f[1], f[2]});
+        }
+        return {points,
+                d.json["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>() / 3};
+    }
+    const nlohmann::json& ext = prim["extensions"]["KHR_draco_mesh_compression"];
+    EXPECT_FALSE(pa.contains("bufferView")) << "a Draco attribute keeps no buffer view";
+    const nlohmann::json& view = d.json["bufferViews"][ext["bufferView"].get<int>()];
+    draco::DecoderBuffer in;
+    in.Init(reinterpret_cast<const char*>(d.bin.data() + view.value("byteOffset", std::size_t{0})),
+            view["byteLength"].get<std::size_t>());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    if (!decoded.ok()) {
+        ADD_FAILURE() << "Draco cannot decode it: " << decoded.status().error_msg_string();
+        return {};
+    }
+    const draco::Mesh& mesh = *decoded.value();
+    EXPECT_EQ(mesh.num_points(), count);
+    const draco::PointAttribute* pos =
+        mesh.GetAttributeByUniqueId(ext["attributes"]["POSITION"].get<std::uint32_t>());
+    if (!pos) {
+        ADD_FAILURE() << "no POSITION attribute of the id the extension names";
+        return {};
+    }
+    for (draco::PointIndex p(0); p < mesh.num_points(); ++p) {
+        float xyz[3];
+        pos->GetMappedValue(p, xyz);
+        points.push_back({xyz[0], xyz[1], xyz[2]});
+    }
+    return {points, mesh.num_faces()};
+}
+
 TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
     // far from the origin, so that the node translation is tested too
     const PolyMesh m = test::hard::translated(polygonBox(), {1e6, -2e6, 3e6});
     const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m));
     test::ScratchDir dir("tmp-surface-gltf");
-    const fs::path glb = dir.path() / "box.glb", gltf = dir.path() / "box.gltf";
-    writeSurfaceFile(patches, glb, {"tsfsl test", "polygonBox"});
-    writeSurfaceFile(patches, gltf, {"tsfsl test", "polygonBox"});
-    const auto [rc, report] = validateGltf({glb, gltf});
+    SurfaceFileOptions plain{"tsfsl test", "polygonBox"};
+    plain.draco = false;
+    SurfaceFileOptions draco = plain;
+    draco.draco = true;
+    draco.positionBits = 12;
+    struct Case {
+        fs::path file;
+        SurfaceFileOptions options;
+    };
+    const std::vector<Case> cases{{dir.path() / "plain.glb", plain},
+                                  {dir.path() / "plain.gltf", plain},
+                                  {dir.path() / "draco.glb", draco},
+                                  {dir.path() / "draco.gltf", draco}};
+    std::vector<fs::path> files;
+    for (const Case& c : cases)
+        writeSurfaceFile(patches, c.file, c.options), files.push_back(c.file);
+    const auto [rc, report] = validateGltf(files);
     EXPECT_EQ(rc, 0) << report << "(the validator: scripts/setup.sh installs it)";
-    EXPECT_NE(report.find("\"errors\":0"), std::string::npos) << report;
+    std::size_t clean = 0;
+    for (std::size_t at = report.find("\"errors\":0,"); at != std::string::npos;
+         at = report.find("\"errors\":0,", at + 1))
+        ++clean;
+    EXPECT_EQ(clean, files.size()) << report;
 
-    for (const fs::path& file : {glb, gltf}) {
-        SCOPED_TRACE(file.filename().string());
-        tinygltf::Model model;
-        tinygltf::TinyGLTF loader;
-        std::string err, warn;
-        const bool ok = file.extension() == ".glb"
-                            ? loader.LoadBinaryFromFile(&model, &err, &warn, file.string())
-                            : loader.LoadASCIIFromFile(&model, &err, &warn, file.string());
-        ASSERT_TRUE(ok) << err;
-        EXPECT_EQ(model.asset.generator, "tsfsl test");
-        EXPECT_EQ(model.asset.extras.Get("source").Get<std::string>(), "polygonBox");
-        ASSERT_EQ(model.meshes.size(), patches.size());
-        ASSERT_EQ(model.nodes.size(), patches.size());
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file.filename().string());
+        if (!c.options.draco) { // tinygltf reads it (a Draco file it refuses: see readGltf)
+            tinygltf::Model model;
+            tinygltf::TinyGLTF loader;
+            std::string err, warn;
+            const bool ok = c.file.extension() == ".glb"
+                                ? loader.LoadBinaryFromFile(&model, &err, &warn, c.file.string())
+                                : loader.LoadASCIIFromFile(&model, &err, &warn, c.file.string());
+            EXPECT_TRUE(ok) << err;
+            EXPECT_EQ(model.meshes.size(), patches.size());
+        }
+        const GltfDocument d = readGltf(c.file);
+        EXPECT_EQ(d.json["asset"]["generator"], "tsfsl test");
+        EXPECT_EQ(d.json["asset"]["extras"]["source"], "polygonBox");
+        EXPECT_EQ(d.json.value("extensionsRequired", nlohmann::json::array()).size(),
+                  c.options.draco ? 1u : 0u);
+        ASSERT_EQ(d.json["meshes"].size(), patches.size());
+        ASSERT_EQ(d.json["nodes"].size(), patches.size());
         for (std::size_t i = 0; i < patches.size(); ++i) {
             const SurfacePatch& s = patches[i];
-            EXPECT_EQ(model.meshes[i].name, s.name);
-            EXPECT_EQ(model.nodes[i].name, s.name);
-            ASSERT_EQ(model.nodes[i].translation.size(), 3u);
-            const tinygltf::Primitive& prim = model.meshes[i].primitives.at(0);
-            const tinygltf::Accessor& ia =
-                model.accessors.at(static_cast<std::size_t>(prim.indices));
-            EXPECT_EQ(ia.count, 3 * s.triangles.size());
-            const tinygltf::Accessor& pa =
-                model.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
-            ASSERT_EQ(pa.count, s.points.size());
-            const tinygltf::BufferView& view =
-                model.bufferViews.at(static_cast<std::size_t>(pa.bufferView));
-            const auto* f = reinterpret_cast<const float*>(model.buffers.at(0).data.data() +
-                                                           view.byteOffset + pa.byteOffset);
-            const std::vector<double>& t = model.nodes[i].translation;
+            const nlohmann::json& mesh = d.json["meshes"][i];
+            const nlohmann::json& node = d.json["nodes"][i];
+            EXPECT_EQ(mesh["name"], s.name);
+            EXPECT_EQ(node["name"], s.name);
+            EXPECT_EQ(node["mesh"], i);
+            const std::vector<double> t = node["translation"];
+            ASSERT_EQ(t.size(), 3u);
+            const auto [stored, triangles] = storedPrimitive(d, mesh["primitives"][0]);
+            EXPECT_EQ(triangles, s.triangles.size());
+            ASSERT_EQ(stored.size(), s.points.size());
+            // Draco's step: the patch's extent over 2^bits - 1 (a box patch: extent 1); plain:
+            // float32 relative to the corner, a rounding of the box's size, not of 1e6
+            const double bound = c.options.draco ? 1.0 / ((1 << c.options.positionBits) - 1) : 1e-6;
+            // (Draco orders the points its own way: each is matched to the nearest original)
             double worst = 0;
-            for (std::size_t v = 0; v < s.points.size(); ++v) {
-                const Vec3 back{t[0] + f[3 * v], t[1] + f[3 * v + 1], t[2] + f[3 * v + 2]};
-                worst = std::max(worst, norm(back - s.points[v]));
+            for (const Vec3& q : stored) {
+                const Vec3 back{t[0] + q.x, t[1] + q.y, t[2] + q.z};
+                double nearest = std::numeric_limits<double>::infinity();
+                for (const Vec3& p : s.points)
+                    nearest = std::min(nearest, norm(back - p));
+                worst = std::max(worst, nearest);
             }
-            // float32 relative to the corner: a rounding of the box's size (1), not of 1e6
-            EXPECT_LT(worst, 1e-6) << "points far from the origin lost their precision";
+            EXPECT_LT(worst, bound);
         }
     }
 }

@@ -5,7 +5,12 @@
 
 #include <algorithm>
 #include <cstring>
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <tiny_gltf.h>
 
 namespace tsfsl::detail {
@@ -41,10 +46,110 @@ int addAccessor(tinygltf::Model& model, int view, int componentType, int type, s
     return static_cast<int>(model.accessors.size()) - 1;
 }
 
+constexpr const char* kDraco = "KHR_draco_mesh_compression";
+
+// One primitive's arrays, as stored: float32 positions (relative) and normals, uint32 indices.
+struct PrimitiveData {
+    std::vector<float> positions, normals;
+    std::vector<std::uint32_t> indices;
+    [[nodiscard]] std::size_t points() const { return positions.size() / 3; }
+};
+
+// The bounds of float triples, as accessors want them.
+std::pair<std::vector<double>, std::vector<double>> bounds(const std::vector<float>& xyz) {
+    std::vector<double> lo(3, std::numeric_limits<double>::infinity()),
+        hi(3, -std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], double(xyz[i]));
+        hi[i % 3] = std::max(hi[i % 3], double(xyz[i]));
+    }
+    return {lo, hi};
+}
+
+// The primitive's attributes and indices as plain buffer views.
+void storePlain(tinygltf::Model& model, tinygltf::Primitive& prim, const PrimitiveData& d) {
+    const auto [lo, hi] = bounds(d.positions);
+    prim.attributes["POSITION"] =
+        addAccessor(model,
+                    addView(model, d.positions.data(), d.positions.size() * sizeof(float),
+                            TINYGLTF_TARGET_ARRAY_BUFFER),
+                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, d.points(), lo, hi);
+    prim.attributes["NORMAL"] =
+        addAccessor(model,
+                    addView(model, d.normals.data(), d.normals.size() * sizeof(float),
+                            TINYGLTF_TARGET_ARRAY_BUFFER),
+                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, d.points());
+    prim.indices =
+        addAccessor(model,
+                    addView(model, d.indices.data(), d.indices.size() * sizeof(std::uint32_t),
+                            TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, d.indices.size());
+}
+
+// The primitive compressed by Draco (KHR_draco_mesh_compression): one buffer view of Draco's
+// bytes; the accessors keep type, count and bounds but no buffer view, their counts and the
+// position bounds those of the mesh Draco decodes (decoded here once for them).
+void storeDraco(tinygltf::Model& model, tinygltf::Primitive& prim, const PrimitiveData& d,
+                const SurfaceFileOptions& o) {
+    draco::Mesh mesh;
+    mesh.set_num_points(static_cast<draco::PointIndex::ValueType>(d.points()));
+    mesh.SetNumFaces(d.indices.size() / 3);
+    for (std::size_t f = 0; f < d.indices.size() / 3; ++f)
+        mesh.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
+                     {draco::PointIndex(d.indices[3 * f]), draco::PointIndex(d.indices[3 * f + 1]),
+                      draco::PointIndex(d.indices[3 * f + 2])});
+    auto addAttribute = [&](draco::GeometryAttribute::Type type, const std::vector<float>& xyz) {
+        draco::GeometryAttribute a;
+        a.Init(type, nullptr, 3, draco::DT_FLOAT32, false, 3 * sizeof(float), 0);
+        const int id = mesh.AddAttribute(a, true, static_cast<std::uint32_t>(d.points()));
+        for (std::size_t v = 0; v < d.points(); ++v)
+            mesh.attribute(id)->SetAttributeValue(
+                draco::AttributeValueIndex(static_cast<std::uint32_t>(v)), &xyz[3 * v]);
+        return mesh.attribute(id)->unique_id();
+    };
+    const std::uint32_t posId = addAttribute(draco::GeometryAttribute::POSITION, d.positions);
+    const std::uint32_t nrmId = addAttribute(draco::GeometryAttribute::NORMAL, d.normals);
+    draco::Encoder encoder;
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, o.positionBits);
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, o.normalBits);
+    draco::EncoderBuffer bytes;
+    if (const draco::Status st = encoder.EncodeMeshToBuffer(mesh, &bytes); !st.ok())
+        throw std::runtime_error(std::string("Draco cannot encode a patch: ") +
+                                 st.error_msg_string());
+    draco::DecoderBuffer in;
+    in.Init(bytes.data(), bytes.size());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    if (!decoded.ok())
+        throw std::runtime_error(std::string("Draco cannot decode its own patch: ") +
+                                 decoded.status().error_msg_string());
+    const draco::Mesh& back = *decoded.value();
+    const draco::PointAttribute* pos = back.GetAttributeByUniqueId(posId);
+    std::vector<float> decodedPositions(3 * back.num_points());
+    for (draco::PointIndex p(0); p < back.num_points(); ++p)
+        pos->GetMappedValue(p, &decodedPositions[3 * p.value()]);
+    const auto [lo, hi] = bounds(decodedPositions);
+    prim.attributes["POSITION"] = addAccessor(model, -1, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                              TINYGLTF_TYPE_VEC3, back.num_points(), lo, hi);
+    prim.attributes["NORMAL"] = addAccessor(model, -1, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                            TINYGLTF_TYPE_VEC3, back.num_points());
+    prim.indices = addAccessor(model, -1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                               TINYGLTF_TYPE_SCALAR, 3 * back.num_faces());
+    const int view = addView(model, bytes.data(), bytes.size(), 0);
+    prim.extensions[kDraco] = tinygltf::Value(tinygltf::Value::Object{
+        {"bufferView", tinygltf::Value(view)},
+        {"attributes",
+         tinygltf::Value(tinygltf::Value::Object{{"POSITION", tinygltf::Value(int(posId))},
+                                                 {"NORMAL", tinygltf::Value(int(nrmId))}})}});
+}
+
 } // namespace
 
 void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::path& file,
-               const SurfaceFileInfo& info) {
+               const SurfaceFileOptions& options) {
+    if (options.positionBits < 1 || options.positionBits > 30 || options.normalBits < 1 ||
+        options.normalBits > 30)
+        throw std::invalid_argument("Draco quantisation bits must be in 1..30");
     // The lowest corner of every point: positions are stored relative to it in float32, the
     // nodes translate by it in double.
     Vec3 origin{0, 0, 0};
@@ -55,58 +160,33 @@ void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::pat
 
     tinygltf::Model model;
     model.asset.version = "2.0";
-    model.asset.generator = info.generator;
+    model.asset.generator = options.generator;
     tinygltf::Value::Array names;
     for (const SurfacePatch& s : patches)
         names.emplace_back(s.name);
     model.asset.extras = tinygltf::Value(tinygltf::Value::Object{
-        {"source", tinygltf::Value(info.source)}, {"patches", tinygltf::Value(names)}});
+        {"source", tinygltf::Value(options.source)}, {"patches", tinygltf::Value(names)}});
     model.buffers.emplace_back();
     tinygltf::Scene scene;
     for (const SurfacePatch& s : patches) {
         const TriMesh mesh = toTriMesh(std::span(&s, 1), true);
-        std::vector<float> positions, normals;
-        std::vector<double> lo(3, std::numeric_limits<double>::infinity()),
-            hi(3, -std::numeric_limits<double>::infinity());
+        PrimitiveData d;
         for (const auto& v : mesh.vertices()) {
             const auto& p = mesh.point(v);
             const auto& n = mesh.normal(v);
-            const double rel[3] = {p[0] - origin.x, p[1] - origin.y, p[2] - origin.z};
-            for (int k = 0; k < 3; ++k) {
-                const float f = static_cast<float>(rel[k]);
-                positions.push_back(f);
-                normals.push_back(static_cast<float>(n[k]));
-                // (the accessor's bounds are those of the stored floats, as validators check)
-                lo[static_cast<std::size_t>(k)] =
-                    std::min(lo[static_cast<std::size_t>(k)], double(f));
-                hi[static_cast<std::size_t>(k)] =
-                    std::max(hi[static_cast<std::size_t>(k)], double(f));
-            }
+            d.positions.insert(d.positions.end(), {static_cast<float>(p[0] - origin.x),
+                                                   static_cast<float>(p[1] - origin.y),
+                                                   static_cast<float>(p[2] - origin.z)});
+            d.normals.insert(d.normals.end(), {static_cast<float>(n[0]), static_cast<float>(n[1]),
+                                               static_cast<float>(n[2])});
         }
-        std::vector<std::uint32_t> indices;
         for (const auto& f : mesh.faces())
             for (const auto& v : f.vertices())
-                indices.push_back(static_cast<std::uint32_t>(v.idx()));
+                d.indices.push_back(static_cast<std::uint32_t>(v.idx()));
         tinygltf::Primitive prim;
         prim.mode = TINYGLTF_MODE_TRIANGLES;
-        const std::size_t nv = mesh.n_vertices();
-        if (nv > 0) {
-            prim.attributes["POSITION"] =
-                addAccessor(model,
-                            addView(model, positions.data(), positions.size() * sizeof(float),
-                                    TINYGLTF_TARGET_ARRAY_BUFFER),
-                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv, lo, hi);
-            prim.attributes["NORMAL"] =
-                addAccessor(model,
-                            addView(model, normals.data(), normals.size() * sizeof(float),
-                                    TINYGLTF_TARGET_ARRAY_BUFFER),
-                            TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv);
-            prim.indices = addAccessor(
-                model,
-                addView(model, indices.data(), indices.size() * sizeof(std::uint32_t),
-                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, indices.size());
-        }
+        if (d.points() > 0)
+            (options.draco ? storeDraco(model, prim, d, options) : storePlain(model, prim, d));
         tinygltf::Mesh m;
         m.name = s.name;
         m.primitives.push_back(prim);
@@ -117,6 +197,10 @@ void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::pat
         node.translation = {origin.x, origin.y, origin.z};
         model.nodes.push_back(node);
         scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
+    }
+    if (options.draco) {
+        model.extensionsUsed.push_back(kDraco);
+        model.extensionsRequired.push_back(kDraco);
     }
     model.scenes.push_back(scene);
     model.defaultScene = 0;

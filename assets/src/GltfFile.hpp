@@ -6,6 +6,6 @@
 namespace tsfsl::detail {
 
 void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::path& file,
-               const SurfaceFileInfo& info);
+               const SurfaceFileOptions& options);
 
 } // namespace tsfsl::detail

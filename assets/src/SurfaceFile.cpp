@@ -61,24 +61,24 @@ bool isSurfaceFile(const fs::path& file) {
 }
 
 void writeSurfaceFile(std::span<const SurfacePatch> patches, const fs::path& file,
-                      const SurfaceFileInfo& info) {
+                      const SurfaceFileOptions& options) {
     if (!isSurfaceFile(file))
         throw std::invalid_argument(file.string() +
                                     ": not a surface file (.obj, .ply, .stl, .off, .glb, .gltf)");
     const fs::path ext = file.extension();
     if (ext == ".glb" || ext == ".gltf") {
-        detail::writeGltf(patches, file, info);
+        detail::writeGltf(patches, file, options);
         return;
     }
     omlog().disable(); // (OpenMesh's writers log each file to stdout; its errors still go out)
     const bool normals = ext != ".stl"; // (STL has facet normals only: its writer makes them)
     const detail::TriMesh mesh = detail::toTriMesh(patches, normals);
-    OpenMesh::IO::Options options;
-    if (normals) options += OpenMesh::IO::Options::VertexNormal;
+    OpenMesh::IO::Options io;
+    if (normals) io += OpenMesh::IO::Options::VertexNormal;
     detail::writeBeside(
         file,
         [&](const fs::path& tmp) {
-            return OpenMesh::IO::write_mesh(mesh, tmp.string(), options, 17);
+            return OpenMesh::IO::write_mesh(mesh, tmp.string(), io, 17);
         },
         "OpenMesh's writer");
 }

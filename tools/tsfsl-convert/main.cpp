@@ -250,6 +250,17 @@ int main(int argc, char** argv) {
         "--patch", patches,
         "surface output (.obj, .ply, .stl, .off, .glb, .gltf): this boundary patch (repeat for "
         "more; default: every patch)");
+    SurfaceFileOptions surface;
+    app.add_flag("--draco,!--no-draco", surface.draco,
+                 "glTF output (.glb, .gltf): compress each patch's mesh with Draco "
+                 "(KHR_draco_mesh_compression; the default) or not");
+    app.add_option("--quantize-position", surface.positionBits,
+                   "glTF with Draco: bits per position coordinate over the patch's extent "
+                   "(default 14)")
+        ->check(CLI::Range(1, 30));
+    app.add_option("--quantize-normal", surface.normalBits,
+                   "glTF with Draco: bits per normal (default 10)")
+        ->check(CLI::Range(1, 30));
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;
@@ -313,6 +324,14 @@ int main(int argc, char** argv) {
     if (!patches.empty() && kind != tools::OutputKind::Surface) {
         fmt::print(stderr, "tsfsl-convert: error: --patch applies to surface output (.obj, .ply, "
                            ".stl, .off, .glb, .gltf) only\n");
+        return tools::kExitBadInput;
+    }
+    const bool gltf = output.ends_with(".glb") || output.ends_with(".gltf");
+    if (!gltf &&
+        app.count("--draco") + app.count("--quantize-position") + app.count("--quantize-normal") >
+            0) {
+        fmt::print(stderr, "tsfsl-convert: error: --draco, --no-draco and --quantize-* apply to "
+                           "glTF output (.glb, .gltf) only\n");
         return tools::kExitBadInput;
     }
     if (cellToPoint && kind == tools::OutputKind::Surface) {
@@ -384,8 +403,9 @@ int main(int argc, char** argv) {
             // The boundary as the .tsfsl splits its faces (assets/BoundarySurface.hpp).
             const FaceTriangulation tri = triangulateFaces(mesh);
             const std::string version = tools::versionText("tsfsl-convert");
-            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output,
-                             {version.substr(0, version.find('\n')), source.path.string()});
+            surface.generator = version.substr(0, version.find('\n'));
+            surface.source = source.path.string();
+            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output, surface);
         } else if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
             VtuWriteOptions o;
             o.ascii = ascii;

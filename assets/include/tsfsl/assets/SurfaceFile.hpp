@@ -8,7 +8,9 @@
 //  * glTF 2.0 (.glb binary, .gltf with its buffer embedded), through tinygltf: one named mesh and
 //    node per patch, float32 positions relative to the surfaces' lowest corner (the node's
 //    translation holds it, in double: CFD meshes far from the origin keep their precision),
-//    vertex normals, uint32 indices; asset.generator and asset.extras (source, patches).
+//    vertex normals, uint32 indices; asset.generator and asset.extras (source, patches). By
+//    default each mesh is compressed by Draco (KHR_draco_mesh_compression), its positions
+//    quantised to `positionBits` over the mesh's extent, its normals to `normalBits`.
 // The file is written beside its target and renamed over it: a reader never sees half a file,
 // and a failed write leaves nothing behind.
 #pragma once
@@ -21,19 +23,23 @@
 
 namespace tsfsl {
 
-// What a file says about itself where its format has room (glTF's asset).
-struct SurfaceFileInfo {
+struct SurfaceFileOptions {
+    // what a file says about itself where its format has room (glTF's asset)
     std::string generator = "tsfsl"; // e.g. "tsfsl-convert 0.1.0"
     std::string source;              // the mesh it was made from
+    // glTF: Draco compression and its quantisation (bits, 1..30; Draco's own bounds)
+    bool draco = true;
+    int positionBits = 14;
+    int normalBits = 10;
 };
 
 // Whether `file`'s extension names a surface format writeSurfaceFile writes (.obj, .ply, .stl,
 // .off, .glb, .gltf; case-sensitive, as the tools' other outputs).
 [[nodiscard]] bool isSurfaceFile(const std::filesystem::path& file);
 
-// Throws std::invalid_argument for an extension that is no surface format, std::system_error
-// "FILE: cannot write it ..." when the file cannot be written.
+// Throws std::invalid_argument for an extension that is no surface format or quantisation bits
+// out of range, std::system_error "FILE: cannot write it ..." when the file cannot be written.
 void writeSurfaceFile(std::span<const SurfacePatch> patches, const std::filesystem::path& file,
-                      const SurfaceFileInfo& info = {});
+                      const SurfaceFileOptions& options = {});
 
 } // namespace tsfsl

@@ -374,8 +374,10 @@ std::pair<std::vector<Vec3>, std::size_t> storedPrimitive(const GltfDocument& d,
 }
 
 TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
-    // far from the origin, so that the node translation is tested too
-    const PolyMesh m = test::hard::translated(polygonBox(), {1e6, -2e6, 3e6});
+    // far from the origin, so that the node translation is tested too; and an empty patch, as
+    // OpenFOAM's often are
+    PolyMesh m = test::hard::translated(polygonBox(), {1e6, -2e6, 3e6});
+    m.patches.push_back({"empty", "patch", m.nFaces(), 0});
     const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m));
     test::ScratchDir dir("tmp-surface-gltf");
     SurfaceFileOptions plain{"tsfsl test", "polygonBox"};
@@ -412,16 +414,18 @@ TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
                                 ? loader.LoadBinaryFromFile(&model, &err, &warn, c.file.string())
                                 : loader.LoadASCIIFromFile(&model, &err, &warn, c.file.string());
             EXPECT_TRUE(ok) << err;
-            EXPECT_EQ(model.meshes.size(), patches.size());
+            EXPECT_EQ(model.meshes.size(), patches.size() - 1);
         }
         const GltfDocument d = readGltf(c.file);
         EXPECT_EQ(d.json["asset"]["generator"], "tsfsl test");
         EXPECT_EQ(d.json["asset"]["extras"]["source"], "polygonBox");
         EXPECT_EQ(d.json.value("extensionsRequired", nlohmann::json::array()).size(),
                   c.options.draco ? 1u : 0u);
-        ASSERT_EQ(d.json["meshes"].size(), patches.size());
+        ASSERT_EQ(d.json["meshes"].size(), patches.size() - 1);
         ASSERT_EQ(d.json["nodes"].size(), patches.size());
-        for (std::size_t i = 0; i < patches.size(); ++i) {
+        EXPECT_EQ(d.json["nodes"].back()["name"], "empty");
+        EXPECT_FALSE(d.json["nodes"].back().contains("mesh"));
+        for (std::size_t i = 0; i + 1 < patches.size(); ++i) {
             const SurfacePatch& s = patches[i];
             const nlohmann::json& mesh = d.json["meshes"][i];
             const nlohmann::json& node = d.json["nodes"][i];

@@ -183,17 +183,21 @@ void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::pat
         for (const auto& f : mesh.faces())
             for (const auto& v : f.vertices())
                 d.indices.push_back(static_cast<std::uint32_t>(v.idx()));
-        tinygltf::Primitive prim;
-        prim.mode = TINYGLTF_MODE_TRIANGLES;
-        if (d.points() > 0)
-            (options.draco ? storeDraco(model, prim, d, options) : storePlain(model, prim, d));
-        tinygltf::Mesh m;
-        m.name = s.name;
-        m.primitives.push_back(prim);
-        model.meshes.push_back(m);
         tinygltf::Node node;
         node.name = s.name;
-        node.mesh = static_cast<int>(model.meshes.size()) - 1;
+        if (d.points() > 0) { // (an empty patch, as OpenFOAM's often are, is a node alone)
+            tinygltf::Primitive prim;
+            prim.mode = TINYGLTF_MODE_TRIANGLES;
+            if (options.draco)
+                storeDraco(model, prim, d, options);
+            else
+                storePlain(model, prim, d);
+            tinygltf::Mesh m;
+            m.name = s.name;
+            m.primitives.push_back(prim);
+            model.meshes.push_back(m);
+            node.mesh = static_cast<int>(model.meshes.size()) - 1;
+        }
         node.translation = {origin.x, origin.y, origin.z};
         model.nodes.push_back(node);
         scene.nodes.push_back(static_cast<int>(model.nodes.size()) - 1);

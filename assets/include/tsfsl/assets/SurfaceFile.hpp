@@ -6,7 +6,7 @@
 //    significant digits: OBJ and OFF read back to the bit; OpenMesh's PLY header declares
 //    float32 (as STL is), so those readers round to float.
 //  * glTF 2.0 (.glb binary, .gltf with its buffer embedded), through tinygltf: one named mesh and
-//    node per patch, float32 positions relative to the surfaces' lowest corner (the node's
+//    node per patch (an empty patch: a node alone), float32 positions relative to the surfaces' lowest corner (the node's
 //    translation holds it, in double: CFD meshes far from the origin keep their precision),
 //    vertex normals, uint32 indices; asset.generator and asset.extras (source, patches). By
 //    default each mesh is compressed by Draco (KHR_draco_mesh_compression), its positions

@@ -27,8 +27,8 @@ struct OutputRefused : std::runtime_error {
 // openfoam writes one all the same).
 OutputKind outputKind(const std::filesystem::path& output, const std::string& to);
 
-// "tsfsl", "vtu", "vtm", "openfoam" or "surface": the --to value for `kind` (a surface's format is
-// its extension's).
+// "tsfsl", "vtu", "vtm" or "openfoam": the --to value for `kind`; "surface" for a surface, which
+// --to does not name (its format is its extension's).
 const char* outputKindName(OutputKind kind);
 
 // Checks that `output` can be written as `kind`: its parent directory exists (as for every

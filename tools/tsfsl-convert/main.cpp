@@ -241,9 +241,8 @@ int main(int argc, char** argv) {
     bool ascii = false, quiet = false, cellToPoint = false;
     tools::addInputOptions(app, input, readOptions);
     app.add_option("-o,--output", output,
-                   "file (.tsfsl, .vtu, .vtm; .obj, .ply, .stl, .off, .glb, .gltf: the boundary's "
-                   "triangles) "
-                   "or OpenFOAM case directory to write")
+                   "file (.tsfsl, .vtu, .vtm; .obj, .ply, .stl, .off, .glb, .gltf: the "
+                   "boundary's triangles) or OpenFOAM case directory to write")
         ->required();
     std::vector<std::string> patches;
     app.add_option(
@@ -326,7 +325,8 @@ int main(int argc, char** argv) {
                            ".stl, .off, .glb, .gltf) only\n");
         return tools::kExitBadInput;
     }
-    const bool gltf = output.ends_with(".glb") || output.ends_with(".gltf");
+    const bool gltf = kind == tools::OutputKind::Surface &&
+                      (output.ends_with(".glb") || output.ends_with(".gltf"));
     if (!gltf &&
         app.count("--draco") + app.count("--quantize-position") + app.count("--quantize-normal") >
             0) {

@@ -7,8 +7,8 @@
 #include "support/MeshGenerators.hpp"
 #include "support/TestSupport.hpp"
 #include "tsfsl/builder/FaceTriangulation.hpp"
-#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/math/HugePages.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
 
 #include <algorithm>
 #include <array>

@@ -77,11 +77,8 @@ double surfaceArea(const SurfacePatch& s) {
 
 double patchFaceArea(const PolyMesh& m, const Patch& p) {
     double area = 0;
-    for (Label f = p.start; f < p.start + p.size; ++f) {
-        const auto b = static_cast<std::size_t>(m.faceOffsets[f]),
-                   e = static_cast<std::size_t>(m.faceOffsets[f + 1]);
-        area += norm(faceGeometry(m.points, std::span(m.faceVertices).subspan(b, e - b)).area);
-    }
+    for (Label f = p.start; f < p.start + p.size; ++f)
+        area += norm(faceGeometry(m.points, m.face(f)).area);
     return area;
 }
 

@@ -31,13 +31,8 @@ SurfacePatch surfaceOf(const PolyMesh& mesh, const FaceTriangulation& tri, const
         auto localOf = [&](Label v) {
             if (v == centroid) {
                 if (centroidLocal == kUnset) {
-                    const auto face =
-                        std::span(mesh.faceVertices)
-                            .subspan(static_cast<std::size_t>(mesh.faceOffsets[f]),
-                                     static_cast<std::size_t>(mesh.faceOffsets[f + 1] -
-                                                              mesh.faceOffsets[f]));
                     centroidLocal = static_cast<std::uint32_t>(s.points.size());
-                    s.points.push_back(faceFan(mesh.points, face).centroid);
+                    s.points.push_back(faceFan(mesh.points, mesh.face(f)).centroid);
                     s.meshPoints.push_back(SurfacePatch::kNoPoint);
                 }
                 return centroidLocal;

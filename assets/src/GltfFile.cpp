@@ -4,7 +4,6 @@
 #include "OpenMeshSurface.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
@@ -147,9 +146,11 @@ void storeDraco(tinygltf::Model& model, tinygltf::Primitive& prim, const Primiti
 
 void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::path& file,
                const SurfaceFileOptions& options) {
-    if (options.positionBits < 1 || options.positionBits > 30 || options.normalBits < 1 ||
-        options.normalBits > 30)
-        throw std::invalid_argument("Draco quantisation bits must be in 1..30");
+    constexpr int kMax = SurfaceFileOptions::kMaxQuantizationBits;
+    if (options.positionBits < 1 || options.positionBits > kMax || options.normalBits < 1 ||
+        options.normalBits > kMax)
+        throw std::invalid_argument("Draco quantisation bits must be in 1.." +
+                                    std::to_string(kMax));
     // The lowest corner of every point: positions are stored relative to it in float32, the
     // nodes translate by it in double.
     Vec3 origin{0, 0, 0};

@@ -77,9 +77,7 @@ void writeSurfaceFile(std::span<const SurfacePatch> patches, const fs::path& fil
     if (normals) io += OpenMesh::IO::Options::VertexNormal;
     detail::writeBeside(
         file,
-        [&](const fs::path& tmp) {
-            return OpenMesh::IO::write_mesh(mesh, tmp.string(), io, 17);
-        },
+        [&](const fs::path& tmp) { return OpenMesh::IO::write_mesh(mesh, tmp.string(), io, 17); },
         "OpenMesh's writer");
 }
 

@@ -17,8 +17,8 @@
 #include "VtkCells.hpp"
 #include "VtkMessages.hpp"
 #include "tsfsl/converters/ImportError.hpp"
-#include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/math/HugePages.hpp"
+#include "tsfsl/mesh/CellFaceMatching.hpp"
 
 #include <algorithm>
 #include <array>

@@ -175,9 +175,11 @@ public:
         // The arrays' memory is taken in parallel, the bytes are read in order (one file
         // position), then each brick's checksums and checks run in parallel: they are most of a
         // load. The error reported is the first brick's, as a serial check would find it.
-        for (std::size_t b = 0; b < bricks_.size(); ++b)
+        for (std::size_t b = 0; b < bricks_.size(); ++b) {
+            file.bricks[b].fields.resize(fields_.size());
             forEachArray(static_cast<std::uint32_t>(b), file.bricks[b],
                          [&](const Entry& e, std::uint64_t, auto&) { fitsMemory(e); });
+        }
         forEachBrickInParallel([&](std::uint32_t b) { allocateBrickArrays(b, file.bricks[b]); });
         for (std::size_t b = 0; b < bricks_.size(); ++b)
             readBrickArrays(static_cast<std::uint32_t>(b), file.bricks[b]);
@@ -644,9 +646,9 @@ private:
     }
 
     // Each u32 or f32 array of a brick in turn: f(its entry, its element count, its vector).
+    // (brick.fields must hold one vector per field already)
     template <class F> void forEachArray(std::uint32_t index, Brick& brick, F&& f) const {
         const BrickSections& s = bricks_[index];
-        brick.fields.resize(fields_.size());
         f(*s.positions, 3 * s.positions->count, brick.positions);
         f(*s.words, s.words->count, brick.words);
         f(*s.boundary, s.boundary->count, brick.boundaryFaces);

@@ -19,12 +19,12 @@ OutputKind outputKind(const fs::path& output, const std::string& to) {
     if (isSurfaceFile(output)) return OutputKind::Surface;
     std::error_code ec;
     if (ext.empty() || fs::is_directory(output, ec)) return OutputKind::OpenFoam;
-    throw OutputRefused(
-        kExitBadInput,
-        output.string() + ": unknown output type '" + ext.string() +
-            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm, a surface NAME.obj, .ply, .stl, .off, .glb or .gltf, "
-            "or an OpenFOAM case directory (a "
-            "name without extension; --to openfoam for any other name)");
+    throw OutputRefused(kExitBadInput,
+                        output.string() + ": unknown output type '" + ext.string() +
+                            "': expected NAME.tsfsl, NAME.vtu, NAME.vtm, a surface NAME.obj, .ply, "
+                            ".stl, .off, .glb or .gltf, "
+                            "or an OpenFOAM case directory (a "
+                            "name without extension; --to openfoam for any other name)");
 }
 
 const char* outputKindName(OutputKind kind) {

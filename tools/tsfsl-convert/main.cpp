@@ -256,10 +256,10 @@ int main(int argc, char** argv) {
     app.add_option("--quantize-position", surface.positionBits,
                    "glTF with Draco: bits per position coordinate over the patch's extent "
                    "(default 14)")
-        ->check(CLI::Range(1, 30));
+        ->check(CLI::Range(1, SurfaceFileOptions::kMaxQuantizationBits));
     app.add_option("--quantize-normal", surface.normalBits,
                    "glTF with Draco: bits per normal (default 10)")
-        ->check(CLI::Range(1, 30));
+        ->check(CLI::Range(1, SurfaceFileOptions::kMaxQuantizationBits));
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;

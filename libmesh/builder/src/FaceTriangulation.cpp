@@ -1,7 +1,7 @@
 #include "tsfsl/builder/FaceTriangulation.hpp"
 
-#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/math/HugePages.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -1,7 +1,7 @@
 #include "tsfsl/mesh/MeshLocality.hpp"
 
-#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/math/HugePages.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
 
 #include <algorithm>
 #include <cstdint>

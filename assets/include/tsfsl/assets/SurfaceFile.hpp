@@ -6,11 +6,11 @@
 //    significant digits: OBJ and OFF read back to the bit; OpenMesh's PLY header declares
 //    float32 (as STL is), so those readers round to float.
 //  * glTF 2.0 (.glb binary, .gltf with its buffer embedded), through tinygltf: one named mesh and
-//    node per patch (an empty patch: a node alone), float32 positions relative to the surfaces' lowest corner (the node's
-//    translation holds it, in double: CFD meshes far from the origin keep their precision),
-//    vertex normals, uint32 indices; asset.generator and asset.extras (source, patches). By
-//    default each mesh is compressed by Draco (KHR_draco_mesh_compression), its positions
-//    quantised to `positionBits` over the mesh's extent, its normals to `normalBits`.
+//    node per patch (an empty patch: a node alone), float32 positions relative to the surfaces'
+//    lowest corner (the node's translation holds it, in double: CFD meshes far from the origin keep
+//    their precision), vertex normals, uint32 indices; asset.generator and asset.extras (source,
+//    patches). By default each mesh is compressed by Draco (KHR_draco_mesh_compression), its
+//    positions quantised to `positionBits` over the mesh's extent, its normals to `normalBits`.
 // The file is written beside its target and renamed over it: a reader never sees half a file,
 // and a failed write leaves nothing behind.
 #pragma once
@@ -27,7 +27,8 @@ struct SurfaceFileOptions {
     // what a file says about itself where its format has room (glTF's asset)
     std::string generator = "tsfsl"; // e.g. "tsfsl-convert 0.1.0"
     std::string source;              // the mesh it was made from
-    // glTF: Draco compression and its quantisation (bits, 1..30; Draco's own bounds)
+    // glTF: Draco compression and its quantisation (bits, 1..kMaxQuantizationBits)
+    static constexpr int kMaxQuantizationBits = 30; // Draco's own bound
     bool draco = true;
     int positionBits = 14;
     int normalBits = 10;

@@ -71,7 +71,7 @@ set(tsfsl_layers
   "converters:converters:mesh,math,formats"
   "render:render:formats,math"
   "viewer:viewer:formats,math"
-  "assets:assets:builder,mesh,math")
+  "assets:assets:tetra,builder,mesh,math")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)

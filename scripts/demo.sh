@@ -28,9 +28,11 @@ sample=build/release/demo/lprism-poly
     --time constant --field C --magnitude --cell-to-point --report "$sample/lprism-poly.tsfsl.json"
 "$bin/tsfsl-stats/tsfsl-stats" "$sample/lprism-poly.tsfsl"
 echo "demo: wrote $sample/lprism-poly.tsfsl (creation report: $sample/lprism-poly.tsfsl.json)"
-# The boundary as an asset for other renderers: glTF 2.0, a mesh per patch
-"$bin/tsfsl-convert/tsfsl-convert" "$sample" -o "$sample/lprism-poly-boundary.glb" --overwrite -q
-echo "demo: wrote the boundary patches as glTF to $sample/lprism-poly-boundary.glb"
+# The boundary as an asset for other renderers: glTF 2.0 (Draco), a mesh per patch, coloured by
+# |C| and with C's values in the attribute _C, and the iso-surface Cx = 1 (docs/assets.md)
+"$bin/tsfsl-convert/tsfsl-convert" "$sample" -o "$sample/lprism-poly-boundary.glb" --overwrite -q \
+    --time constant --field C --iso Cx=1
+echo "demo: wrote the boundary patches and the iso-surface Cx=1 as glTF to $sample/lprism-poly-boundary.glb"
 "$bin/tsfsl-render/tsfsl-render" "$sample/lprism-poly.tsfsl" -o "$sample/lprism-poly.png" \
     --pfm "$sample/lprism-poly.pfm" --field '|C|' --sampling linear
 echo "demo: rendered $sample/lprism-poly.png (camera, options and timings: $sample/lprism-poly.json)"

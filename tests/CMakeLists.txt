@@ -109,6 +109,8 @@ target_compile_definitions(test_surface_export PRIVATE
     TSFSL_GLTF_VALIDATOR_DIR="${TSFSL_GLTF_VALIDATOR_DIR}")
 vtk_module_autoinit(TARGETS test_surface_export MODULES ${vtk_test_modules} VTK::IOGeometry
                     VTK::IOPLY)
+# assets: iso-surfaces through the centroid tetrahedralisation
+tsfsl_add_test(test_iso_surface test_iso_surface.cpp LIBS tsfsl::assets tsfsl_test_support)
 
 # Conformance with OpenFOAM: each case is generated at test time by OpenFOAM's own tools
 # (a fixture), then imported and compared with what checkMesh printed for it.

@@ -180,6 +180,66 @@ TEST(ConvertOutput, SurfaceOutputTakesTheBoundaryPatchesNamed) {
     EXPECT_TRUE(has(r.err, "--patch applies to surface output")) << r.err;
 }
 
+TEST(ConvertOutput, GltfTakesFieldsIsoSurfacesAndDecimation) {
+    // the case with a cell field T: each cell's id (OpenFOAM's 0/T, nonuniform)
+    ScratchDir dir("tmp-convert-cli");
+    const fs::path c = dir.path() / "case";
+    fs::copy(gCase, c, fs::copy_options::recursive);
+    const tsfsl::PolyMesh m = tsfsl::readOpenFoam(gCase);
+    fs::create_directories(c / "0");
+    std::ofstream t(c / "0" / "T");
+    t << "FoamFile { version 2.0; format ascii; class volScalarField; object T; }\n"
+         "dimensions [0 0 0 1 0 0 0];\ninternalField nonuniform List<scalar> "
+      << m.nCells << "(";
+    for (tsfsl::Label i = 0; i < m.nCells; ++i)
+        t << i << ' ';
+    t << ");\nboundaryField { \".*\" { type zeroGradient; } }\n";
+    t.close();
+    const std::string mid = std::to_string(m.nCells / 2) + ".5";
+    const fs::path glb = dir.path() / "t.glb";
+    RunResult r =
+        convert(quoted(c) + " -o " + quoted(glb) + " --field T --colormap jet --iso T=" + mid +
+                " --decimate 0.5 --no-draco -q");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string bytes = slurp(glb);
+    const std::uint32_t jsonLength = *reinterpret_cast<const std::uint32_t*>(bytes.data() + 12);
+    const nlohmann::json j = nlohmann::json::parse(bytes.substr(20, jsonLength));
+    const nlohmann::json& extras = j["asset"]["extras"];
+    EXPECT_EQ(extras["fields"][0]["name"], "T");
+    EXPECT_EQ(extras["fields"][0]["units"], "K");
+    EXPECT_EQ(extras["colors"]["colormap"], "jet");
+    EXPECT_EQ(extras["patches"].back(), "T=" + mid);
+    EXPECT_EQ(j["meshes"].back()["name"], "T=" + mid);
+    for (const nlohmann::json& mesh : j["meshes"]) {
+        EXPECT_TRUE(mesh["primitives"][0]["attributes"].contains("_T")) << mesh;
+        EXPECT_TRUE(mesh["primitives"][0]["attributes"].contains("COLOR_0")) << mesh;
+    }
+    // an iso-surface alone is read with its field; its field need not be on the surfaces
+    r = convert(quoted(c) + " -o " + quoted(dir.path() / "iso.obj") + " --iso T=" + mid + " -q");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    // bad requests: what there is, and nothing written
+    const fs::path none = dir.path() / "none.glb";
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {" --field nope", "nope"},
+             {" --iso nope=1", "no field 'nope'; the mesh has: T"},
+             {" --iso T", "--iso T: expected FIELD=VALUE"},
+             {" --colormap jet", "--colormap and --window need --field"},
+             {" --field T --window 2 1", "--window 2 1: LO < HI"},
+             {" --field T --colormap rainbow", "--colormap"},
+             {" --decimate 0", "--decimate"}}) {
+        r = convert(quoted(c) + " -o " + quoted(none) + args + " -q");
+        EXPECT_EQ(r.exitCode, 2) << args << ": " << r.err;
+        EXPECT_TRUE(has(r.err, message)) << args << ": " << r.err;
+        EXPECT_FALSE(fs::exists(none)) << args;
+    }
+    r = convert(quoted(c) + " -o " + quoted(dir.path() / "x.stl") + " --field T --window 0 1 -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "apply to glTF output")) << r.err;
+    r = convert(quoted(c) + " -o " + quoted(dir.path() / "x.vtu") + " --iso T=1 -q");
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(has(r.err, "--iso and --decimate apply to surface output")) << r.err;
+}
+
 TEST(ConvertOutput, MissingDirectoryIsAWriteFailureAndIsNotCreated) {
     ScratchDir dir("tmp-convert-cli");
     for (const char* name : {"nodir/deeper/case", "nodir/m.vtu", "nodir/m.tsfsl", "nodir/m.vtm"}) {

@@ -7,12 +7,18 @@
 // with Draco and without: the Khronos glTF-Validator (npm, through tests/validate_gltf.js) finds
 // no error; tinygltf reads back every patch's mesh and node; the positions come back to float
 // rounding (plain) or, decoded by Draco's decoder, to within its quantisation step (Draco), and
-// the triangles all.
+// the triangles all. Fields: on the surfaces at the mesh's points and at the fan centroids (their
+// faces' means), in glTF as "_NAME" attributes holding the values and as COLOR_0 through the colour
+// map (linear RGB), described in asset.extras; the Draco streams decode to the same values.
+// Decimation keeps the boundary closed, its area (planar patches) and its points' values.
 #include "support/HardCaseMeshes.hpp"
 #include "support/ScratchDir.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
+#include "tsfsl/assets/SurfaceDecimation.hpp"
+#include "tsfsl/assets/SurfaceFields.hpp"
 #include "tsfsl/assets/SurfaceFile.hpp"
 #include "tsfsl/builder/FaceTriangulation.hpp"
+#include "tsfsl/math/ColorMaps.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -285,6 +291,15 @@ std::pair<int, std::string> validateGltf(const std::vector<fs::path>& files) {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// How many files the validator's report passes with 0 errors.
+std::size_t filesWithoutErrors(const std::string& report) {
+    std::size_t clean = 0;
+    for (std::size_t at = report.find("\"errors\":0,"); at != std::string::npos;
+         at = report.find("\"errors\":0,", at + 1))
+        ++clean;
+    return clean;
+}
+
 } // namespace
 
 // A glTF file as its JSON and its one buffer's bytes: a .glb's two chunks (glTF 2.0 §4.4), or a
@@ -323,6 +338,23 @@ GltfDocument readGltf(const fs::path& file) {
     return d;
 }
 
+// A Draco-compressed primitive's mesh, decoded by Draco's decoder (null, and a failure, where it
+// cannot be).
+std::unique_ptr<draco::Mesh> decodeDraco(const GltfDocument& d, const nlohmann::json& prim) {
+    const nlohmann::json& ext = prim["extensions"]["KHR_draco_mesh_compression"];
+    const nlohmann::json& view = d.json["bufferViews"][ext["bufferView"].get<int>()];
+    draco::DecoderBuffer in;
+    in.Init(reinterpret_cast<const char*>(d.bin.data() + view.value("byteOffset", std::size_t{0})),
+            view["byteLength"].get<std::size_t>());
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&in);
+    if (!decoded.ok()) {
+        ADD_FAILURE() << "Draco cannot decode it: " << decoded.status().error_msg_string();
+        return nullptr;
+    }
+    return std::move(decoded).value();
+}
+
 // The positions of a primitive as stored (plain: its buffer view; Draco: decoded by Draco's
 // decoder), relative to its node; its triangle count.
 std::pair<std::vector<Vec3>, std::size_t> storedPrimitive(const GltfDocument& d,
@@ -344,17 +376,9 @@ std::pair<std::vector<Vec3>, std::size_t> storedPrimitive(const GltfDocument& d,
     }
     const nlohmann::json& ext = prim["extensions"]["KHR_draco_mesh_compression"];
     EXPECT_FALSE(pa.contains("bufferView")) << "a Draco attribute keeps no buffer view";
-    const nlohmann::json& view = d.json["bufferViews"][ext["bufferView"].get<int>()];
-    draco::DecoderBuffer in;
-    in.Init(reinterpret_cast<const char*>(d.bin.data() + view.value("byteOffset", std::size_t{0})),
-            view["byteLength"].get<std::size_t>());
-    draco::Decoder decoder;
-    auto decoded = decoder.DecodeMeshFromBuffer(&in);
-    if (!decoded.ok()) {
-        ADD_FAILURE() << "Draco cannot decode it: " << decoded.status().error_msg_string();
-        return {};
-    }
-    const draco::Mesh& mesh = *decoded.value();
+    const std::unique_ptr<draco::Mesh> decoded = decodeDraco(d, prim);
+    if (!decoded) return {};
+    const draco::Mesh& mesh = *decoded;
     EXPECT_EQ(mesh.num_points(), count);
     const draco::PointAttribute* pos =
         mesh.GetAttributeByUniqueId(ext["attributes"]["POSITION"].get<std::uint32_t>());
@@ -377,7 +401,9 @@ TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
     m.patches.push_back({"empty", "patch", m.nFaces(), 0});
     const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m));
     test::ScratchDir dir("tmp-surface-gltf");
-    SurfaceFileOptions plain{"tsfsl test", "polygonBox"};
+    SurfaceFileOptions plain;
+    plain.generator = "tsfsl test";
+    plain.source = "polygonBox";
     plain.draco = false;
     SurfaceFileOptions draco = plain;
     draco.draco = true;
@@ -395,11 +421,7 @@ TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
         writeSurfaceFile(patches, c.file, c.options), files.push_back(c.file);
     const auto [rc, report] = validateGltf(files);
     EXPECT_EQ(rc, 0) << report << "(the validator: scripts/setup.sh installs it)";
-    std::size_t clean = 0;
-    for (std::size_t at = report.find("\"errors\":0,"); at != std::string::npos;
-         at = report.find("\"errors\":0,", at + 1))
-        ++clean;
-    EXPECT_EQ(clean, files.size()) << report;
+    EXPECT_EQ(filesWithoutErrors(report), files.size()) << report;
 
     for (const Case& c : cases) {
         SCOPED_TRACE(c.file.filename().string());
@@ -449,4 +471,239 @@ TEST(SurfaceExport, GltfPassesTheValidatorAndReadsBack) {
             EXPECT_LT(worst, bound);
         }
     }
+}
+
+namespace {
+
+// polygonBox with a linear point field "f" and its cell field "cellId" (makeHexBox's).
+PolyMesh boxWithFields() {
+    PolyMesh m = polygonBox();
+    Field f;
+    f.name = "f";
+    f.centring = FieldCentring::Point;
+    f.units = "K";
+    for (const Vec3& p : m.points)
+        f.values.push_back(300 + 10 * p.x - 4 * p.z);
+    m.fields.push_back(f);
+    return m;
+}
+
+double fOf(const Vec3& p) {
+    return 300 + 10 * p.x - 4 * p.z;
+}
+
+// An attribute of a primitive as floats: plain from its buffer view; Draco through Draco's
+// decoder, by the id the extension gives it, each point with its position (Draco reorders them).
+struct Attribute {
+    std::vector<Vec3> positions;
+    std::vector<std::vector<double>> values; // per point
+};
+Attribute readAttribute(const GltfDocument& d, const nlohmann::json& prim,
+                        const std::string& name) {
+    Attribute out;
+    out.positions = storedPrimitive(d, prim).first;
+    const nlohmann::json& acc = d.json["accessors"][prim["attributes"][name].get<int>()];
+    const int components = acc["type"] == "SCALAR" ? 1 : acc["type"] == "VEC3" ? 3 : 4;
+    const bool u16 = acc["componentType"] == 5123;
+    if (!prim.contains("extensions")) {
+        const nlohmann::json& view = d.json["bufferViews"][acc["bufferView"].get<int>()];
+        const std::size_t at = view.value("byteOffset", std::size_t{0});
+        for (std::size_t v = 0; v < acc["count"].get<std::size_t>(); ++v) {
+            std::vector<double> value;
+            for (int k = 0; k < components; ++k) {
+                if (u16) {
+                    std::uint16_t x;
+                    std::memcpy(&x, d.bin.data() + at + 2 * (components * v + k), 2);
+                    value.push_back(x);
+                } else {
+                    float x;
+                    std::memcpy(&x, d.bin.data() + at + 4 * (components * v + k), 4);
+                    value.push_back(x);
+                }
+            }
+            out.values.push_back(value);
+        }
+        return out;
+    }
+    const nlohmann::json& ext = prim["extensions"]["KHR_draco_mesh_compression"];
+    const std::unique_ptr<draco::Mesh> decoded = decodeDraco(d, prim);
+    if (!decoded) return out;
+    const draco::PointAttribute* a =
+        decoded->GetAttributeByUniqueId(ext["attributes"][name].get<std::uint32_t>());
+    if (a == nullptr) {
+        ADD_FAILURE() << "no Draco attribute for " << name;
+        return out;
+    }
+    EXPECT_EQ(a->num_components(), components);
+    for (draco::PointIndex p(0); p < decoded->num_points(); ++p) {
+        std::vector<double> value(static_cast<std::size_t>(components));
+        if (u16) {
+            std::uint16_t x[4];
+            a->GetMappedValue(p, x);
+            for (int k = 0; k < components; ++k)
+                value[k] = x[k];
+        } else {
+            float x[4];
+            a->GetMappedValue(p, x);
+            for (int k = 0; k < components; ++k)
+                value[k] = x[k];
+        }
+        out.values.push_back(value);
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(SurfaceExport, FieldsSitAtThePointsAndTheFanCentroids) {
+    const PolyMesh m = boxWithFields();
+    const std::vector<Field> at = fieldsAtPoints(m, std::vector<std::string>{"f", "cellId"});
+    ASSERT_EQ(at.size(), 2u);
+    EXPECT_EQ(at[1].centring, FieldCentring::Point) << "a cell field averaged to the points";
+    const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m), {}, at);
+    std::size_t centroids = 0;
+    for (const SurfacePatch& s : patches) {
+        ASSERT_EQ(s.fields.size(), 2u);
+        EXPECT_EQ(s.fields[0].units, "K");
+        EXPECT_EQ(s.fields[0].centring, FieldCentring::Point);
+        EXPECT_EQ(s.fields[1].centring, FieldCentring::Cell);
+        for (std::size_t i = 0; i < s.points.size(); ++i) {
+            // f is linear and a fan's centroid the mean of its face's vertices: f there exactly
+            EXPECT_NEAR(s.fields[0].values[i], fOf(s.points[i]), 1e-12);
+            if (s.meshPoints[i] == SurfacePatch::kNoPoint) {
+                ++centroids;
+            } else {
+                EXPECT_EQ(s.fields[1].values[i],
+                          at[1].values[static_cast<std::size_t>(s.meshPoints[i])]);
+            }
+        }
+    }
+    EXPECT_GT(centroids, 0u);
+    try {
+        (void)fieldsAtPoints(m, std::vector<std::string>{"nope"});
+        ADD_FAILURE() << "an unknown field was taken";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("no field 'nope'; the mesh has: cellId, position, f"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(SurfaceExport, GltfCarriesFieldsAsColoursAndValues) {
+    const PolyMesh m = boxWithFields();
+    const std::vector<Field> at = fieldsAtPoints(m, std::vector<std::string>{"f", "position"});
+    const std::vector<SurfacePatch> patches = boundarySurfaces(m, triangulateFaces(m), {}, at);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const SurfacePatch& s : patches)
+        for (const double v : s.fields[0].values)
+            lo = std::min(lo, v), hi = std::max(hi, v);
+    test::ScratchDir dir("tmp-surface-fields");
+    SurfaceFileOptions o;
+    o.colorField = "f";
+    o.colormap = "inferno";
+    o.draco = false;
+    SurfaceFileOptions windowed = o;
+    windowed.window = std::array<double, 2>{302, 306};
+    windowed.draco = true;
+    const std::vector<std::pair<fs::path, SurfaceFileOptions>> cases{
+        {dir.path() / "plain.glb", o}, {dir.path() / "draco.gltf", windowed}};
+    std::vector<fs::path> files;
+    for (const auto& [file, options] : cases)
+        writeSurfaceFile(patches, file, options), files.push_back(file);
+    const auto [rc, report] = validateGltf(files);
+    EXPECT_EQ(rc, 0) << report;
+    EXPECT_EQ(filesWithoutErrors(report), files.size()) << report;
+
+    const std::vector<ColorPoint> inferno = namedColormap("inferno");
+    for (const auto& [file, options] : cases) {
+        SCOPED_TRACE(file.filename().string());
+        const GltfDocument d = readGltf(file);
+        const nlohmann::json& extras = d.json["asset"]["extras"];
+        ASSERT_EQ(extras["fields"].size(), 2u);
+        EXPECT_EQ(extras["fields"][0]["name"], "f");
+        EXPECT_EQ(extras["fields"][0]["attribute"], "_f");
+        EXPECT_EQ(extras["fields"][0]["units"], "K");
+        EXPECT_EQ(extras["fields"][0]["range"], nlohmann::json::array({lo, hi}));
+        EXPECT_EQ(extras["fields"][1]["components"], 3);
+        EXPECT_EQ(extras["fields"][1]["componentRanges"].size(), 3u);
+        EXPECT_EQ(extras["colors"]["field"], "f");
+        EXPECT_EQ(extras["colors"]["colormap"], "inferno");
+        const double wlo = options.window ? (*options.window)[0] : lo;
+        const double whi = options.window ? (*options.window)[1] : hi;
+        EXPECT_EQ(extras["colors"]["window"], nlohmann::json::array({wlo, whi}));
+        EXPECT_EQ(d.json["materials"][0]["pbrMetallicRoughness"]["metallicFactor"], 0.0);
+        for (std::size_t i = 0; i < patches.size(); ++i) {
+            const nlohmann::json& prim = d.json["meshes"][i]["primitives"][0];
+            EXPECT_EQ(prim["material"], 0);
+            const Vec3 t{d.json["nodes"][i]["translation"][0], d.json["nodes"][i]["translation"][1],
+                         d.json["nodes"][i]["translation"][2]};
+            const Attribute values = readAttribute(d, prim, "_f");
+            const Attribute colors = readAttribute(d, prim, "COLOR_0");
+            const Attribute position = readAttribute(d, prim, "_position");
+            ASSERT_EQ(values.values.size(), patches[i].points.size());
+            ASSERT_EQ(colors.values.size(), values.values.size());
+            const SurfacePatch& s = patches[i];
+            for (std::size_t v = 0; v < values.values.size(); ++v) {
+                // the point it is (Draco quantises positions and reorders them): the nearest
+                const Vec3 p = values.positions[v] + t;
+                std::size_t nearest = 0;
+                for (std::size_t j = 1; j < s.points.size(); ++j)
+                    if (norm(s.points[j] - p) < norm(s.points[nearest] - p)) nearest = j;
+                ASSERT_LT(norm(s.points[nearest] - p), 1e-3);
+                // the values as they are, in float
+                EXPECT_EQ(values.values[v][0], static_cast<float>(s.fields[0].values[nearest]));
+                for (std::size_t k = 0; k < 3; ++k)
+                    EXPECT_EQ(position.values[v][k],
+                              static_cast<float>(s.fields[1].values[3 * nearest + k]));
+                // COLOR_0: the colour map's sRGB colour of the value, in linear RGB
+                const double x = std::clamp((values.values[v][0] - wlo) / (whi - wlo), 0.0, 1.0);
+                const std::array<double, 3> srgb = colorAt(inferno, x);
+                for (int k = 0; k < 3; ++k) {
+                    const double linear = srgb[k] <= 0.04045
+                                              ? srgb[k] / 12.92
+                                              : std::pow((srgb[k] + 0.055) / 1.055, 2.4);
+                    EXPECT_NEAR(colors.values[v][k] / 65535.0, linear, 2e-5);
+                }
+                EXPECT_EQ(colors.values[v][3], 65535);
+            }
+        }
+    }
+    // a colour field the surfaces do not carry, a bad window: errors, nothing written
+    SurfaceFileOptions bad = o;
+    bad.colorField = "g";
+    EXPECT_THROW(writeSurfaceFile(patches, dir.path() / "bad.glb", bad), std::invalid_argument);
+    bad = o;
+    bad.window = std::array<double, 2>{1, 1};
+    EXPECT_THROW(writeSurfaceFile(patches, dir.path() / "bad.glb", bad), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(dir.path() / "bad.glb"));
+}
+
+TEST(SurfaceExport, DecimationKeepsTheBoundaryClosedFlatAndItsValues) {
+    const PolyMesh m = boxWithFields();
+    const std::vector<Field> at = fieldsAtPoints(m, std::vector<std::string>{"f"});
+    const std::vector<SurfacePatch> full = boundarySurfaces(m, triangulateFaces(m), {}, at);
+    std::vector<SurfacePatch> fewer = full;
+    decimateSurfaces(fewer, 0.3);
+    const Totals before = totals(full), after = totals(fewer);
+    EXPECT_LT(after.triangles, before.triangles / 2);
+    EXPECT_GT(after.triangles, 0u);
+    EXPECT_NEAR(after.area, before.area, 1e-12 * before.area) << "planar patches keep their area";
+    // closed: every edge, over the patches sharing the mesh's points, once each way
+    std::map<std::pair<Label, Label>, int> directed;
+    for (const SurfacePatch& s : fewer) {
+        EXPECT_EQ(s.fields.size(), 1u);
+        for (std::size_t i = 0; i < s.points.size(); ++i) {
+            EXPECT_NEAR(s.fields[0].values[i], fOf(s.points[i]), 1e-12) << "a value moved";
+            EXPECT_NE(s.meshPoints[i], SurfacePatch::kNoPoint) << "(a box's centroids go)";
+        }
+        for (const auto& t : s.triangles)
+            for (int k = 0; k < 3; ++k)
+                ++directed[{s.meshPoints[t[k]], s.meshPoints[t[(k + 1) % 3]]}];
+    }
+    std::size_t open = 0;
+    for (const auto& [e, n] : directed)
+        open += n != 1 || !directed.contains({e.second, e.first});
+    EXPECT_EQ(open, 0u);
+    EXPECT_THROW(decimateSurfaces(fewer, 0), std::invalid_argument);
+    EXPECT_THROW(decimateSurfaces(fewer, 1.5), std::invalid_argument);
 }

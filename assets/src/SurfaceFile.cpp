@@ -21,8 +21,18 @@ constexpr std::array<const char*, 6> kExtensions{".obj", ".ply", ".stl", ".off",
 
 } // namespace
 
-detail::TriMesh detail::toTriMesh(std::span<const SurfacePatch> patches, bool normals) {
+detail::TriMesh detail::toTriMesh(std::span<const SurfacePatch> patches, bool normals,
+                                  std::vector<VertexOrigin>* origin) {
     TriMesh mesh;
+    std::uint32_t patch = 0;
+    const auto standsFor = [&](std::size_t i) {
+        if (origin != nullptr) origin->push_back({patch, static_cast<std::uint32_t>(i)});
+    };
+    // (add_face reports each triangle it refuses on omerr; they are added on copies below)
+    struct Quiet {
+        Quiet() { omerr().disable(); }
+        ~Quiet() { omerr().enable(); }
+    } quiet;
     std::unordered_map<Label, TriMesh::VertexHandle> shared; // mesh point -> vertex
     for (const SurfacePatch& s : patches) {
         std::vector<TriMesh::VertexHandle> v(s.points.size());
@@ -31,19 +41,21 @@ detail::TriMesh detail::toTriMesh(std::span<const SurfacePatch> patches, bool no
             const Label m = s.meshPoints[i];
             if (m != SurfacePatch::kNoPoint) {
                 const auto [it, added] = shared.try_emplace(m);
-                if (added) it->second = mesh.add_vertex({p.x, p.y, p.z});
+                if (added) it->second = mesh.add_vertex({p.x, p.y, p.z}), standsFor(i);
                 v[i] = it->second;
             } else {
                 v[i] = mesh.add_vertex({p.x, p.y, p.z});
+                standsFor(i);
             }
         }
         for (const std::array<std::uint32_t, 3>& t : s.triangles) {
             if (mesh.add_face(v[t[0]], v[t[1]], v[t[2]]).is_valid()) continue;
             std::array<TriMesh::VertexHandle, 3> copy;
             for (int k = 0; k < 3; ++k)
-                copy[k] = mesh.add_vertex(mesh.point(v[t[k]]));
+                copy[k] = mesh.add_vertex(mesh.point(v[t[k]])), standsFor(t[k]);
             mesh.add_face(copy[0], copy[1], copy[2]);
         }
+        ++patch;
     }
     if (normals) {
         mesh.request_face_normals();

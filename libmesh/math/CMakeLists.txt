@@ -1,8 +1,10 @@
-# math: what the mesh model, the tetrahedralisations and the renderer share: the small vector type
-# (header-only), mean value coordinates (Ju, Schaefer, Warren 2005), which the renderer samples
-# with (§4.3.3) and the tetrahedralisations give their added points' values with, and the huge-page
-# advice for big arrays (HugePages.hpp) that the mesh model and the renderer both take.
-add_library(tsfsl_math STATIC src/MeanValueCoordinates.cpp)
+# math: what the mesh model, the tetrahedralisations, the renderer and the assets share: the small
+# vector type (header-only), the named colour maps (ColorMaps.hpp: tsfsl-render's transfer
+# functions and the assets' vertex colours), mean value coordinates (Ju, Schaefer, Warren 2005),
+# which the renderer samples with (§4.3.3) and the tetrahedralisations give their added points'
+# values with, and the huge-page advice for big arrays (HugePages.hpp) that the mesh model and the
+# renderer both take.
+add_library(tsfsl_math STATIC src/ColorMaps.cpp src/MeanValueCoordinates.cpp)
 add_library(tsfsl::math ALIAS tsfsl_math)
 target_include_directories(tsfsl_math PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(tsfsl_math PUBLIC cxx_std_20)

@@ -25,11 +25,15 @@
 #include "TetStep.hpp"
 #include "Version.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
+#include "tsfsl/assets/IsoSurface.hpp"
+#include "tsfsl/assets/SurfaceDecimation.hpp"
+#include "tsfsl/assets/SurfaceFields.hpp"
 #include "tsfsl/assets/SurfaceFile.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
 #include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/converters/OpenFoamWriter.hpp"
 #include "tsfsl/converters/VtuWriter.hpp"
+#include "tsfsl/math/ColorMaps.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
 
@@ -37,12 +41,14 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
 #include <new>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <unistd.h>
@@ -260,6 +266,30 @@ int main(int argc, char** argv) {
     app.add_option("--quantize-normal", surface.normalBits,
                    "glTF with Draco: bits per normal (default 10)")
         ->check(CLI::Range(1, SurfaceFileOptions::kMaxQuantizationBits));
+    app.add_option("--quantize-field", surface.fieldBits,
+                   "glTF with Draco: bits per field value over its range (default 0: exact)")
+        ->check(CLI::Range(0, SurfaceFileOptions::kMaxQuantizationBits));
+    app.add_option("--colormap", surface.colormap,
+                   "glTF output: the fields named by --field go on the surfaces as attributes "
+                   "_NAME (their values; a cell field averaged to the points), the first also as "
+                   "vertex colours (COLOR_0; a vector by its magnitude) through this colour map "
+                   "(default viridis)")
+        ->check(CLI::IsMember(colormapNames()));
+    std::vector<double> window;
+    app.add_option("--window", window,
+                   "glTF with --field: the values the colour map spans, LO HI (default: the "
+                   "field's range on the surfaces written)")
+        ->expected(2);
+    std::vector<std::string> isoTexts;
+    app.add_option("--iso", isoTexts,
+                   "surface output: also the iso-surface FIELD=VALUE of a scalar field, "
+                   "through the centroid tetrahedralisation (a cell field averaged to the "
+                   "points; repeat for more)");
+    double decimate = 1;
+    app.add_option("--decimate", decimate,
+                   "surface output: keep this fraction of each surface's triangles, (0, 1] "
+                   "(OpenMesh's quadric decimater; patch borders kept)")
+        ->check(CLI::Range(0.0, 1.0));
     app.add_option("--to", to, "output format (default: from the output name)")
         ->check(CLI::IsMember({"tsfsl", "vtu", "vtm", "openfoam"}));
     bool overwrite = false;
@@ -327,12 +357,59 @@ int main(int argc, char** argv) {
     }
     const bool gltf = kind == tools::OutputKind::Surface &&
                       (output.ends_with(".glb") || output.ends_with(".gltf"));
-    if (!gltf &&
-        app.count("--draco") + app.count("--quantize-position") + app.count("--quantize-normal") >
-            0) {
-        fmt::print(stderr, "tsfsl-convert: error: --draco, --no-draco and --quantize-* apply to "
-                           "glTF output (.glb, .gltf) only\n");
+    if (!gltf && app.count("--draco") + app.count("--quantize-position") +
+                         app.count("--quantize-normal") + app.count("--quantize-field") +
+                         app.count("--colormap") + app.count("--window") >
+                     0) {
+        fmt::print(stderr, "tsfsl-convert: error: --draco, --no-draco, --quantize-*, --colormap "
+                           "and --window apply to glTF output (.glb, .gltf) only (the other "
+                           "surface formats hold geometry only)\n");
         return tools::kExitBadInput;
+    }
+    // glTF: the fields read (--field) go on the surfaces; the other formats take none.
+    const std::vector<std::string> surfaceFields =
+        gltf ? readOptions.fields : std::vector<std::string>{};
+    if (surfaceFields.empty() && app.count("--colormap") + app.count("--window") > 0) {
+        fmt::print(stderr, "tsfsl-convert: error: --colormap and --window need --field\n");
+        return tools::kExitBadInput;
+    }
+    if (kind != tools::OutputKind::Surface && app.count("--iso") + app.count("--decimate") > 0) {
+        fmt::print(stderr, "tsfsl-convert: error: --iso and --decimate apply to surface output "
+                           "(.obj, .ply, .stl, .off, .glb, .gltf) only\n");
+        return tools::kExitBadInput;
+    }
+    if (!(decimate > 0)) {
+        fmt::print(stderr,
+                   "tsfsl-convert: error: --decimate: the fraction of triangles to keep "
+                   "must be in (0, 1], not {}\n",
+                   decimate);
+        return tools::kExitBadInput;
+    }
+    if (!window.empty()) {
+        if (!(window[0] < window[1]) || !std::isfinite(window[0]) || !std::isfinite(window[1])) {
+            fmt::print(stderr, "tsfsl-convert: error: --window {} {}: LO < HI, both finite\n",
+                       window[0], window[1]);
+            return tools::kExitBadInput;
+        }
+        surface.window = std::array<double, 2>{window[0], window[1]};
+    }
+    if (!surfaceFields.empty()) surface.colorField = surfaceFields.front();
+    std::vector<IsoValue> isos;
+    for (const std::string& text : isoTexts) {
+        const std::optional<IsoValue> iso = parseIsoValue(text);
+        if (!iso) {
+            fmt::print(stderr,
+                       "tsfsl-convert: error: --iso {}: expected FIELD=VALUE, VALUE a "
+                       "finite number\n",
+                       text);
+            return tools::kExitBadInput;
+        }
+        isos.push_back(*iso);
+        // (a field an iso-surface is of is read too, when --field names which to read)
+        if (!readOptions.fields.empty() &&
+            std::find(readOptions.fields.begin(), readOptions.fields.end(), iso->field) ==
+                readOptions.fields.end())
+            readOptions.fields.push_back(iso->field);
     }
     if (cellToPoint && kind == tools::OutputKind::Surface) {
         fmt::print(stderr, "tsfsl-convert: error: --cell-to-point needs .tsfsl or .vtu output\n");
@@ -405,7 +482,18 @@ int main(int argc, char** argv) {
             const std::string version = tools::versionText("tsfsl-convert");
             surface.generator = version.substr(0, version.find('\n'));
             surface.source = source.path.string();
-            writeSurfaceFile(boundarySurfaces(mesh, tri, patches), output, surface);
+            const std::vector<Field> atPoints = fieldsAtPoints(mesh, surfaceFields);
+            std::vector<SurfacePatch> surfaces = boundarySurfaces(mesh, tri, patches, atPoints);
+            for (SurfacePatch& iso : isoSurfaces(mesh, isos, atPoints)) {
+                if (iso.triangles.empty() && !quiet)
+                    fmt::print(stderr,
+                               "tsfsl-convert: warning: the iso-surface {} is empty (the "
+                               "field does not take that value)\n",
+                               iso.name);
+                surfaces.push_back(std::move(iso));
+            }
+            decimateSurfaces(surfaces, decimate);
+            writeSurfaceFile(surfaces, output, surface);
         } else if (kind == tools::OutputKind::Vtu || kind == tools::OutputKind::Vtm) {
             VtuWriteOptions o;
             o.ascii = ascii;

@@ -102,6 +102,7 @@ std::vector<Field> cellToPointAverage(const PolyMesh& mesh,
     for (const Field* f : cellFields) {
         Field p;
         p.name = f->name;
+        p.units = f->units;
         p.centring = FieldCentring::Point;
         p.components = f->components;
         p.values.assign(nPoints * static_cast<std::size_t>(f->components), 0.0);

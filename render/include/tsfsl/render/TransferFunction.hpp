@@ -6,6 +6,8 @@
 // (linear interpolation between entries), so evaluation costs the same for every definition.
 #pragma once
 
+#include "tsfsl/math/ColorMaps.hpp"
+
 #include <array>
 #include <filesystem>
 #include <string>
@@ -14,20 +16,17 @@
 
 namespace tsfsl::render {
 
-struct Rgb {
-    float r = 0, g = 0, b = 0;
-};
+// The colour maps and their curves are math's (tsfsl/math/ColorMaps.hpp), shared with the assets.
+using tsfsl::colormapNames;
+using tsfsl::ColorPoint;
+using tsfsl::Rgb;
 
 struct TransferSample {
     Rgb color;        // emitted colour, each channel in [0, 1]
     double sigma = 0; // extinction coefficient, >= 0
 };
 
-// A control point of a piecewise-linear curve; x in [0, 1] over the window.
-struct ColorPoint {
-    double x = 0;
-    Rgb color;
-};
+// A control point of the opacity curve; x in [0, 1] over the window (colour points likewise).
 struct OpacityPoint {
     double x = 0;
     double opacity = 0; // [0, 1], multiplies the density
@@ -90,8 +89,5 @@ private:
     double scale_ = 0; // (kTableSize - 1) / (hi - lo): the table index per field unit
     std::vector<std::array<float, 4>> table_; // r, g, b, opacity
 };
-
-// "viridis", "inferno", "cool-warm", "grayscale", "jet" (at least).
-[[nodiscard]] std::vector<std::string> colormapNames();
 
 } // namespace tsfsl::render

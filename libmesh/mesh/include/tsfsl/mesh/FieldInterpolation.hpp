@@ -17,7 +17,7 @@ namespace tsfsl {
 // the cells that use it (a vertex of any of a cell's faces), each cell counted once however many
 // of its faces hold the point; component by component for vectors. Values are summed from the
 // last cell to the first and divided by the count, VTK 9.1's order, so the results equal VTK's bit
-// for bit; a point no cell uses gets 0, as in VTK. The result has the field's name and
+// for bit; a point no cell uses gets 0, as in VTK. The result has the field's name, units and
 // components, centring Point.
 // Throws std::invalid_argument for a field that is not cell-centred, has fewer than one
 // component or not nCells * components values, and for a mesh whose face vertices are out of

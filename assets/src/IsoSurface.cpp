@@ -1,0 +1,161 @@
+#include "tsfsl/assets/IsoSurface.hpp"
+
+#include "tsfsl/tetra/TetFields.hpp"
+#include "tsfsl/tetra/Tetrahedralize.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace tsfsl {
+
+namespace {
+
+// The fields an iso-surface carries, on the tetrahedralisation's points.
+struct TetPointFields {
+    std::vector<Field> fields;     // per tet point
+    std::vector<FieldCentring> of; // the mesh field's centring, for SurfaceField
+};
+
+// Marching tetrahedra for one value: the surface over `tets`, `s` the scalar at the tets' points.
+class IsoMarcher {
+public:
+    IsoMarcher(const TetMesh& tets, const std::vector<double>& s, double value,
+               const TetPointFields& carried, SurfacePatch& out)
+        : tets_(tets), s_(s), value_(value), carried_(carried), out_(out) {}
+
+    void march() {
+        for (const std::array<Label, 4>& t : tets_.tets) {
+            std::array<Label, 4> above{}, below{};
+            int na = 0, nb = 0;
+            for (const Label v : t)
+                (above_(v) ? above[na++] : below[nb++]) = v;
+            if (na == 0 || nb == 0) continue;
+            if (na == 1 || nb == 1) { // one vertex alone: a triangle about it
+                const bool alone = na == 1;
+                const Label a = alone ? above[0] : below[0];
+                const std::array<Label, 4>& others = alone ? below : above;
+                triangle({point(a, others[0]), point(a, others[1]), point(a, others[2])});
+            } else { // two and two: a quad, split on its diagonal
+                const std::uint32_t p00 = point(above[0], below[0]),
+                                    p01 = point(above[0], below[1]),
+                                    p11 = point(above[1], below[1]),
+                                    p10 = point(above[1], below[0]);
+                triangle({p00, p01, p11});
+                triangle({p00, p11, p10});
+            }
+        }
+    }
+
+private:
+    [[nodiscard]] bool above_(Label v) const { return s_[static_cast<std::size_t>(v)] >= value_; }
+
+    // The surface point on edge (a, b), one side each of the value; made once per edge, with t
+    // from the lower id so that every tetrahedron around the edge finds the same point.
+    std::uint32_t point(Label a, Label b) {
+        if (a > b) std::swap(a, b);
+        const std::uint64_t key = (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+        const auto [it, added] = edges_.try_emplace(key, 0u);
+        if (!added) return it->second;
+        const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+        const double t = (value_ - s_[ia]) / (s_[ib] - s_[ia]); // (the ends differ in side)
+        const Vec3& pa = tets_.points[ia];
+        out_.points.push_back(pa + t * (tets_.points[ib] - pa));
+        out_.meshPoints.push_back(SurfacePatch::kNoPoint);
+        for (std::size_t k = 0; k < carried_.fields.size(); ++k) {
+            const Field& f = carried_.fields[k];
+            const auto c = static_cast<std::size_t>(f.components);
+            for (std::size_t j = 0; j < c; ++j) {
+                const double va = f.values[c * ia + j], vb = f.values[c * ib + j];
+                out_.fields[k].values.push_back(va + t * (vb - va));
+            }
+        }
+        it->second = static_cast<std::uint32_t>(out_.points.size() - 1);
+        up_.push_back(tets_.points[ib] - pa); // (the field's direction along the edge)
+        if (s_[ib] < s_[ia]) up_.back() = -up_.back();
+        return it->second;
+    }
+
+    // A triangle facing the way the field increases (along an edge it crosses).
+    void triangle(std::array<std::uint32_t, 3> t) {
+        const Vec3 n =
+            cross(out_.points[t[1]] - out_.points[t[0]], out_.points[t[2]] - out_.points[t[0]]);
+        if (dot(n, up_[t[0]]) < 0) std::swap(t[1], t[2]);
+        out_.triangles.push_back(t);
+    }
+
+    const TetMesh& tets_;
+    const std::vector<double>& s_;
+    double value_;
+    const TetPointFields& carried_;
+    SurfacePatch& out_;
+    std::unordered_map<std::uint64_t, std::uint32_t> edges_;
+    std::vector<Vec3> up_; // per surface point: its edge, from below the value to above
+};
+
+} // namespace
+
+std::string isoSurfaceName(const IsoValue& iso) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, iso.value);
+    return iso.field + "=" + std::string(buf, r.ptr);
+}
+
+std::optional<IsoValue> parseIsoValue(std::string_view text) {
+    const std::size_t eq = text.rfind('=');
+    if (eq == std::string_view::npos || eq == 0 || eq + 1 == text.size()) return std::nullopt;
+    IsoValue iso{std::string(text.substr(0, eq)), 0};
+    const char* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data() + eq + 1, end, iso.value);
+    if (r.ec != std::errc{} || r.ptr != end || !std::isfinite(iso.value)) return std::nullopt;
+    return iso;
+}
+
+std::vector<SurfacePatch> isoSurfaces(const PolyMesh& mesh, std::span<const IsoValue> isos,
+                                      std::span<const Field> pointFields) {
+    if (isos.empty()) return {};
+    std::vector<std::string> isoFields;
+    for (const IsoValue& iso : isos) {
+        if (!std::isfinite(iso.value))
+            throw std::invalid_argument("iso-surface " + isoSurfaceName(iso) +
+                                        ": the value is not a finite number");
+        isoFields.push_back(iso.field);
+    }
+    const std::vector<Field> isoAtPoints = fieldsAtPoints(mesh, isoFields); // (names checked)
+    for (const Field& f : isoAtPoints)
+        if (f.components != 1)
+            throw std::invalid_argument("iso-surface of '" + f.name + "': it has " +
+                                        std::to_string(f.components) +
+                                        " components; iso-surfaces are of scalar fields");
+    const Tetrahedralization t = tetrahedralize(mesh, TetScheme::Centroid, /*check=*/false);
+    if (t.tets.points.size() > std::size_t{1} << 32)
+        throw std::invalid_argument("iso-surfaces: the tetrahedralisation has more than 2^32 "
+                                    "points");
+    const auto onTets = [&](const Field& f) {
+        return tetField(mesh, t.triangulation, t.fanCentroid, t.tets, f);
+    };
+    TetPointFields carried;
+    for (const Field& f : pointFields) {
+        carried.fields.push_back(onTets(f));
+        const Field* source = mesh.findField(f.name);
+        carried.of.push_back(source != nullptr ? source->centring : FieldCentring::Point);
+    }
+    std::vector<SurfacePatch> out;
+    for (std::size_t i = 0; i < isos.size(); ++i) {
+        const std::vector<double> s = onTets(isoAtPoints[i]).values;
+        SurfacePatch patch;
+        patch.name = isoSurfaceName(isos[i]);
+        for (std::size_t k = 0; k < pointFields.size(); ++k)
+            patch.fields.push_back({pointFields[k].name,
+                                    pointFields[k].components,
+                                    {},
+                                    pointFields[k].units,
+                                    carried.of[k]});
+        IsoMarcher(t.tets, s, isos[i].value, carried, patch).march();
+        out.push_back(std::move(patch));
+    }
+    return out;
+}
+
+} // namespace tsfsl

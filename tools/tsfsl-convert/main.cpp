@@ -287,7 +287,7 @@ int main(int argc, char** argv) {
                    "points; repeat for more)");
     double decimate = 1;
     app.add_option("--decimate", decimate,
-                   "surface output: keep this fraction of each surface's triangles, (0, 1] "
+                   "surface output: keep this fraction of the surfaces' triangles, (0, 1] "
                    "(OpenMesh's quadric decimater; patch borders kept)")
         ->check(CLI::Range(0.0, 1.0));
     app.add_option("--to", to, "output format (default: from the output name)")

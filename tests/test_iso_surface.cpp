@@ -3,12 +3,14 @@
 // star-shaped, so that TetGen splits their cells): a linear field gives the exact plane (every
 // point on it to rounding, the area of the box's section), its triangles facing the way the field
 // increases; a radial field gives a closed surface (every edge in two triangles, once each way)
-// inside the sphere, enclosing most of its volume; carried fields are interpolated as the points
-// are; bad requests are errors naming what there is.
+// inside the sphere, enclosing most of its volume; a value the grid's points hold themselves
+// leaves no triangle without area; carried fields are interpolated as the points are; bad requests
+// are errors naming what there is.
 #include "support/HardCaseMeshes.hpp"
 #include "tsfsl/assets/IsoSurface.hpp"
 #include "tsfsl/assets/SurfaceFields.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <map>
@@ -120,6 +122,31 @@ TEST(IsoSurface, ARadialFieldGivesAClosedOutwardSurface) {
         const double sphere = 4.0 / 3.0 * std::numbers::pi * r * r * r;
         EXPECT_GT(volume, 0.5 * sphere);
         EXPECT_LT(volume, sphere);
+    }
+}
+
+TEST(IsoSurface, AValueAtTheVerticesLeavesNoTriangleWithoutArea) {
+    // the plane x = 0.5 through a layer of the grid's points: the surface passes through them,
+    // one point each, the faces in the plane once, nothing of zero area, no point unused
+    for (PolyMesh m : {test::hard::hexBox(4, 4, 4), test::hard::lCells(3, 0, 5)}) {
+        m.fields.push_back(pointField(m, "x", [](const Vec3& p) { return p.x; }));
+        const SurfacePatch s = isoSurfaces(m, std::vector<IsoValue>{{"x", 0.5}}).front();
+        EXPECT_NEAR(area(s), 1.0, 1e-12);
+        std::vector<int> uses(s.points.size(), 0);
+        std::map<std::pair<std::uint32_t, std::uint32_t>, int> edges;
+        for (const auto& t : s.triangles) {
+            EXPECT_GT(norm(cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]])),
+                      0);
+            for (int k = 0; k < 3; ++k) {
+                ++uses[t[k]];
+                ++edges[std::minmax(t[k], t[(k + 1) % 3])];
+            }
+        }
+        EXPECT_EQ(std::count(uses.begin(), uses.end(), 0), 0) << "points no triangle uses";
+        for (const auto& [e, n] : edges)
+            EXPECT_LE(n, 2) << "an edge in " << n << " triangles";
+        for (const Vec3& p : s.points)
+            EXPECT_NEAR(p.x, 0.5, 1e-15);
     }
 }
 

@@ -707,3 +707,22 @@ TEST(SurfaceExport, DecimationKeepsTheBoundaryClosedFlatAndItsValues) {
     EXPECT_THROW(decimateSurfaces(fewer, 0), std::invalid_argument);
     EXPECT_THROW(decimateSurfaces(fewer, 1.5), std::invalid_argument);
 }
+
+TEST(SurfaceExport, TrianglesOfNoAreaStillPassTheValidator) {
+    // a collapsed face's fan (its points in a line) gives points without a normal; glTF wants a
+    // unit normal at every point
+    SurfacePatch s;
+    s.name = "collapsed";
+    s.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}};
+    s.meshPoints = {0, 1, 2, 3, 4, 5};
+    s.triangles = {{0, 1, 2}, {3, 4, 5}};
+    test::ScratchDir dir("tmp-surface-collapsed");
+    std::vector<fs::path> files{dir.path() / "plain.glb", dir.path() / "draco.glb"};
+    SurfaceFileOptions o;
+    o.draco = false;
+    writeSurfaceFile(std::vector<SurfacePatch>{s}, files[0], o);
+    writeSurfaceFile(std::vector<SurfacePatch>{s}, files[1]);
+    const auto [rc, report] = validateGltf(files);
+    EXPECT_EQ(rc, 0) << report;
+    EXPECT_EQ(filesWithoutErrors(report), files.size()) << report;
+}

@@ -375,8 +375,12 @@ void writeGltf(std::span<const SurfacePatch> patches, const std::filesystem::pat
             d.positions.insert(d.positions.end(), {static_cast<float>(p[0] - origin.x),
                                                    static_cast<float>(p[1] - origin.y),
                                                    static_cast<float>(p[2] - origin.z)});
-            d.normals.insert(d.normals.end(), {static_cast<float>(n[0]), static_cast<float>(n[1]),
-                                               static_cast<float>(n[2])});
+            // A point only on triangles of no area (a degenerate face) has no normal, and glTF
+            // wants a unit one: any will do, those triangles cover nothing.
+            const bool unit = std::abs(n.norm() - 1) < 1e-3;
+            d.normals.insert(d.normals.end(), {unit ? static_cast<float>(n[0]) : 0.0f,
+                                               unit ? static_cast<float>(n[1]) : 0.0f,
+                                               unit ? static_cast<float>(n[2]) : 1.0f});
         }
         for (const auto& f : mesh.faces())
             for (const auto& v : f.vertices())

@@ -32,57 +32,112 @@ public:
             for (const Label v : t)
                 (above_(v) ? above[na++] : below[nb++]) = v;
             if (na == 0 || nb == 0) continue;
+            // The way the field increases in this tet: s is linear in it, so the mean of the
+            // vertices above lies up the gradient of the mean of those below.
+            Vec3 up{0, 0, 0};
+            for (int k = 0; k < na; ++k)
+                up += (1.0 / na) * tets_.points[static_cast<std::size_t>(above[k])];
+            for (int k = 0; k < nb; ++k)
+                up -= (1.0 / nb) * tets_.points[static_cast<std::size_t>(below[k])];
             if (na == 1 || nb == 1) { // one vertex alone: a triangle about it
                 const bool alone = na == 1;
                 const Label a = alone ? above[0] : below[0];
                 const std::array<Label, 4>& others = alone ? below : above;
-                triangle({point(a, others[0]), point(a, others[1]), point(a, others[2])});
-            } else { // two and two: a quad, split on its diagonal
+                triangle({point(a, others[0]), point(a, others[1]), point(a, others[2])}, up);
+            } else { // two and two: a quad (its corners in order around it), on a diagonal
                 const std::uint32_t p00 = point(above[0], below[0]),
                                     p01 = point(above[0], below[1]),
                                     p11 = point(above[1], below[1]),
                                     p10 = point(above[1], below[0]);
-                triangle({p00, p01, p11});
-                triangle({p00, p11, p10});
+                triangle({p00, p01, p11}, up);
+                triangle({p00, p11, p10}, up);
             }
         }
+        dropUnusedPoints();
     }
 
 private:
     [[nodiscard]] bool above_(Label v) const { return s_[static_cast<std::size_t>(v)] >= value_; }
 
+    [[nodiscard]] static std::uint64_t key(Label a, Label b) {
+        return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+    }
+
     // The surface point on edge (a, b), one side each of the value; made once per edge, with t
-    // from the lower id so that every tetrahedron around the edge finds the same point.
+    // from the lower id so that every tetrahedron around the edge finds the same point. An end
+    // at the value itself is the point: one surface point for it, whichever edges reach it, so
+    // that no triangle of zero area stands where the surface passes through a vertex.
     std::uint32_t point(Label a, Label b) {
         if (a > b) std::swap(a, b);
-        const std::uint64_t key = (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
-        const auto [it, added] = edges_.try_emplace(key, 0u);
-        if (!added) return it->second;
         const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+        if (s_[ia] == value_) return vertexPoint(a);
+        if (s_[ib] == value_) return vertexPoint(b);
+        const auto [it, added] = edges_.try_emplace(key(a, b), 0u);
+        if (!added) return it->second;
         const double t = (value_ - s_[ia]) / (s_[ib] - s_[ia]); // (the ends differ in side)
+        it->second = addPoint(ia, ib, t);
+        return it->second;
+    }
+
+    std::uint32_t vertexPoint(Label v) {
+        const auto [it, added] = edges_.try_emplace(key(v, v), 0u); // (an edge has a < b)
+        if (added)
+            it->second = addPoint(static_cast<std::size_t>(v), static_cast<std::size_t>(v), 0);
+        return it->second;
+    }
+
+    // The point at t along tet points a to b, with the carried fields there.
+    std::uint32_t addPoint(std::size_t ia, std::size_t ib, double t) {
         const Vec3& pa = tets_.points[ia];
-        out_.points.push_back(pa + t * (tets_.points[ib] - pa));
+        out_.points.push_back(ia == ib ? pa : pa + t * (tets_.points[ib] - pa));
         out_.meshPoints.push_back(SurfacePatch::kNoPoint);
         for (std::size_t k = 0; k < carried_.fields.size(); ++k) {
             const Field& f = carried_.fields[k];
             const auto c = static_cast<std::size_t>(f.components);
             for (std::size_t j = 0; j < c; ++j) {
                 const double va = f.values[c * ia + j], vb = f.values[c * ib + j];
-                out_.fields[k].values.push_back(va + t * (vb - va));
+                out_.fields[k].values.push_back(ia == ib ? va : va + t * (vb - va));
             }
         }
-        it->second = static_cast<std::uint32_t>(out_.points.size() - 1);
-        up_.push_back(tets_.points[ib] - pa); // (the field's direction along the edge)
-        if (s_[ib] < s_[ia]) up_.back() = -up_.back();
-        return it->second;
+        return static_cast<std::uint32_t>(out_.points.size() - 1);
     }
 
-    // A triangle facing the way the field increases (along an edge it crosses).
-    void triangle(std::array<std::uint32_t, 3> t) {
+    // A triangle facing `up`; none where it has no area (two of its points one, or in a line).
+    void triangle(std::array<std::uint32_t, 3> t, const Vec3& up) {
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return;
         const Vec3 n =
             cross(out_.points[t[1]] - out_.points[t[0]], out_.points[t[2]] - out_.points[t[0]]);
-        if (dot(n, up_[t[0]]) < 0) std::swap(t[1], t[2]);
+        if (n.x == 0 && n.y == 0 && n.z == 0) return;
+        if (dot(n, up) < 0) std::swap(t[1], t[2]);
         out_.triangles.push_back(t);
+    }
+
+    // Points only degenerate triangles used (where the surface touches a vertex) are removed.
+    void dropUnusedPoints() {
+        constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+        std::vector<std::uint32_t> renumber(out_.points.size(), kUnused);
+        for (const auto& t : out_.triangles)
+            for (const std::uint32_t i : t)
+                renumber[i] = 0;
+        std::uint32_t next = 0;
+        for (std::uint32_t& r : renumber)
+            if (r != kUnused) r = next++;
+        if (next == out_.points.size()) return;
+        const auto keep = [&](auto& values, std::size_t per) {
+            std::size_t at = 0;
+            for (std::size_t i = 0; i < renumber.size(); ++i)
+                if (renumber[i] != kUnused)
+                    for (std::size_t j = 0; j < per; ++j)
+                        values[at++] = values[per * i + j];
+            values.resize(at);
+        };
+        keep(out_.points, 1);
+        keep(out_.meshPoints, 1);
+        for (SurfaceField& f : out_.fields)
+            keep(f.values, static_cast<std::size_t>(f.components));
+        for (auto& t : out_.triangles)
+            for (std::uint32_t& i : t)
+                i = renumber[i];
     }
 
     const TetMesh& tets_;
@@ -90,8 +145,7 @@ private:
     double value_;
     const TetPointFields& carried_;
     SurfacePatch& out_;
-    std::unordered_map<std::uint64_t, std::uint32_t> edges_;
-    std::vector<Vec3> up_; // per surface point: its edge, from below the value to above
+    std::unordered_map<std::uint64_t, std::uint32_t> edges_; // edge (or vertex) -> point
 };
 
 } // namespace

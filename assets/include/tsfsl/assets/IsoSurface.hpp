@@ -5,8 +5,9 @@
 // coordinates: both exact for a linear field), and each tetrahedron marched: the surface crosses an
 // edge whose ends lie on either side of the value, at the point linear interpolation puts it.
 // Points on an edge are shared by the tetrahedra around it, so the surface is closed wherever it
-// does not reach the mesh's boundary; a linear field gives the exact plane. Triangles face the
-// way the field increases.
+// does not reach the mesh's boundary; a linear field gives the exact plane. Where a vertex holds
+// the value itself, the surface passes through it (one point, whichever edges reach it) and
+// triangles of no area are left out. Triangles face the way the field increases.
 #pragma once
 
 #include "tsfsl/assets/BoundarySurface.hpp"

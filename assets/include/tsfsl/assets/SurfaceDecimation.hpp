@@ -1,7 +1,7 @@
 // Fewer triangles for the same surfaces (tsfsl-convert --decimate): OpenMesh's Decimater, edges
 // collapsed in the order of the quadric error (Garland and Heckbert 1997, ModQuadricT), no
 // collapse that flips a triangle's normal (ModNormalFlippingT) or makes a triangle longer than 5
-// times its height unless it was so before (ModAspectRatioT, its default: without it, flat
+// times its height unless the collapse improves it (ModAspectRatioT, its default: without it, flat
 // regions decimate into triangles of zero area, which have no normal), until `keep` of the
 // surfaces' triangles remain or no collapse is allowed. The surfaces are decimated as one mesh,
 // sharing the points they share, with the points where patches meet and the mesh's borders locked:

@@ -183,9 +183,6 @@ std::vector<SurfacePatch> isoSurfaces(const PolyMesh& mesh, std::span<const IsoV
                                         std::to_string(f.components) +
                                         " components; iso-surfaces are of scalar fields");
     const Tetrahedralization t = tetrahedralize(mesh, TetScheme::Centroid, /*check=*/false);
-    if (t.tets.points.size() > std::size_t{1} << 32)
-        throw std::invalid_argument("iso-surfaces: the tetrahedralisation has more than 2^32 "
-                                    "points");
     const auto onTets = [&](const Field& f) {
         return tetField(mesh, t.triangulation, t.fanCentroid, t.tets, f);
     };

@@ -243,10 +243,15 @@ void Reader::checkTotals() {
                 (cellsDecl_ ? " (declared at " + s_.where(cellsDecl_->at) + ")" : std::string()));
     if (nCells == 0) throw ImportError::inFile(s_.file, "the mesh has no cells");
     // Each face bounds at most two cells: a larger total cannot all be referenced.
-    if (nCells > 2 * nFaces)
-        s_.fail(cellsDecl_ ? cellsDecl_->at : cellZones_.back().at,
-                "the file declares " + str(nCells) + " cells but its " + str(nFaces) +
-                    " faces can bound at most " + str(2 * nFaces));
+    if (nCells > 2 * nFaces) {
+        // where the count comes from: the declaration, the last cell zone, or the face naming it
+        const std::string cells = str(nCells) + " cells but its " + str(nFaces) +
+                                  " faces can bound at most " + str(2 * nFaces);
+        if (cellsDecl_) s_.fail(cellsDecl_->at, "the file declares " + cells);
+        if (!cellZones_.empty()) s_.fail(cellZones_.back().at, "the cell zones hold " + cells);
+        if (cellAt) failAt(cellAt, cellAt->maxCellAt, "the faces name " + cells);
+        throw ImportError::inFile(s_.file, "the faces name " + cells);
+    }
     nCells_ = nCells;
     nFaces_ = nFaces;
 

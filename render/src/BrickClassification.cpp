@@ -53,7 +53,7 @@ std::vector<std::uint8_t> emptyBricks(const Scene& scene, const RenderOptions& o
             break;
         case OpticalModel::Iso:
             transparent = std::none_of(e.isoValues.begin(), e.isoValues.end(),
-                                       [&](double w) { return w >= lo && w <= hi; });
+                                       [lo = lo, hi = hi](double w) { return w >= lo && w <= hi; });
             break;
         }
         empty[i] = transparent || lambda == 0;

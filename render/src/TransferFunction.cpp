@@ -214,7 +214,9 @@ TransferFunction TransferFunction::fromJsonText(std::string_view text, const std
     for (const auto& [key, value] : root.items()) {
         if (key == "colormap") {
             if (value.is_string()) {
-                check(key, [&] { colors = namedColormap(value.get<std::string>()); });
+                // (a copy: clang 15 cannot capture a structured binding)
+                const std::string name = value.get<std::string>();
+                check(key, [&] { colors = namedColormap(name); });
             } else if (value.is_array()) {
                 colors.clear();
                 for (const auto& p : pointList(key, value, 4, "[x, r, g, b]"))

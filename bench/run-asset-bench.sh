@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# run-asset-bench.sh [-n RUNS] [-o OUT_DIR] [NAME=MESH...]
+# run-asset-bench.sh [-n RUNS] [-o OUT_DIR] NAME=MESH...
 #
 # The boundary as glTF (issue 17): size and time of
 #   - the raw .glb (tsfsl-convert MESH -o OUT.glb --no-draco),
@@ -19,14 +19,14 @@
 # and writing the surface, without the read. Prints one Markdown table per mesh (and writes them
 # to OUT_DIR/tables.md).
 #
-# MESH: an OpenFOAM case directory or a .tsfsl file; default: the corpus meshes of this machine
-# (flange-poly-20k, elbow, twoSolids-poly, flange-poly-1500k). A mesh that does not convert is
-# skipped, and said so.
+# MESH: an OpenFOAM case directory or a .tsfsl file (docs/benchmarks.md ran the corpus's
+# flange-poly-20k, elbow and twoSolids-poly cases and flange-poly-1500k as .tsfsl). A mesh that
+# does not convert is skipped, and said so.
 #
 # Environment:
 #   TSFSL_CONVERT      the converter (default build/release/tools/tsfsl-convert/tsfsl-convert of
 #                      this tree); copy it elsewhere first if the tree is being rebuilt meanwhile
-#   ASSET_BENCH_OUT    OUT_DIR when -o is not given (default a new /tmp/asset-bench.XXXXXX); it
+#   ASSET_BENCH_OUT    OUT_DIR when -o is not given (default a new $TMPDIR/asset-bench.XXXXXX); it
 #                      keeps one file of each variant, the per-run numbers and the validator's
 #                      reports; it must not lie inside the repository
 #   GLTF_TRANSFORM_PREFIX  npm prefix of @gltf-transform/cli (default .cache/npm-bench of this
@@ -34,7 +34,7 @@
 #   VALIDATOR_DIR      npm prefix holding gltf-validator (default .cache/npm, scripts/setup.sh)
 #
 # Example:
-#   TSFSL_CONVERT=/tmp/assetbench-bin/tsfsl-convert bench/run-asset-bench.sh -o /tmp/asset-bench
+#   bench/run-asset-bench.sh -o OUT flange-poly-20k=CASE elbow=CASE2 big=MESH.tsfsl
 set -euo pipefail
 gltf_transform_version=4.5.1
 runs=5
@@ -44,7 +44,7 @@ while [ $# -gt 0 ]; do
         -n) runs=$2; shift 2 ;;
         -o) out=$2; shift 2 ;;
         -h | --help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
-        -*) echo "usage: $0 [-n RUNS] [-o OUT_DIR] [NAME=MESH...]" >&2; exit 2 ;;
+        -*) echo "usage: $0 [-n RUNS] [-o OUT_DIR] NAME=MESH..." >&2; exit 2 ;;
         *) break ;;
     esac
 done
@@ -55,11 +55,8 @@ conv=${TSFSL_CONVERT:-$root/build/release/tools/tsfsl-convert/tsfsl-convert}
 gtprefix=$(realpath -m "${GLTF_TRANSFORM_PREFIX:-$root/.cache/npm-bench}")
 valdir=${VALIDATOR_DIR:-$root/.cache/npm}
 [ -x "$conv" ] || { echo "$conv: not an executable (build it, or set TSFSL_CONVERT)" >&2; exit 2; }
-if [ $# -eq 0 ]; then
-    set -- flange-poly-20k=/work/big/f20k elbow=/tmp/corpus/elbow \
-        twoSolids-poly=/tmp/corpus/twoSolids-poly flange-poly-1500k=/work/big/r1500k/f.tsfsl
-fi
-[ -n "$out" ] || out=$(mktemp -d /tmp/asset-bench.XXXXXX)
+[ $# -gt 0 ] || { echo "usage: $0 [-n RUNS] [-o OUT_DIR] NAME=MESH..." >&2; exit 2; }
+[ -n "$out" ] || out=$(mktemp -d -t asset-bench.XXXXXX)
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 case $out/ in "$root"/*) echo "$out: inside the repository; put the work files elsewhere" >&2; exit 2 ;; esac
@@ -238,7 +235,7 @@ rows=("${variants[@]}")
 variants+=(gtstart)
 tables=$out/tables.md
 {
-    echo "tsfsl-convert: $("$conv" --version | head -1) ($conv), Draco (libdraco-dev) $ourdraco"
+    echo "tsfsl-convert: $("$conv" --version | head -1), Draco (libdraco-dev) $ourdraco"
     echo "gltf-transform: @gltf-transform/cli $have, draco3dgltf $dracojs; node $(node --version)"
     echo "$runs runs per variant, alternating; $(nproc) CPUs; $(date -u '+%Y-%m-%d %H:%M UTC')"
 } | tee "$tables"
@@ -296,7 +293,7 @@ print('%d patch%s (nodes), %d with triangles; %d triangles, %d vertices' % (len(
     rawb=$(mid < "$d/b.raw")
     {
         echo
-        echo "### $name (\`$mesh\`): $info"
+        echo "### $name: $info"
         echo
         echo "| output | bytes | of them, Draco streams | vs raw | wall s, median (min–max) | surface s (tsfsl-convert's own) | max position error / bbox diagonal |"
         echo "|---|---:|---:|---:|---:|---:|---:|"

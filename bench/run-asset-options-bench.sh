@@ -20,7 +20,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 . "$root/bench/lib.sh"
 conv=${TSFSL_CONVERT:-$root/build/release/tools/tsfsl-convert/tsfsl-convert}
 read -r -a readArgs <<< "${READ_ARGS:-}"
-tmp=$(mktemp -d /tmp/asset-options.XXXXXX)
+tmp=$(mktemp -d -t asset-options.XXXXXX)
 declare -A args=([boundary]="" [field]="--field $field" [field16]="--field $field --quantize-field 16"
                  [iso]="--field $field --iso $field=$iso")
 names=(boundary field field16)
@@ -42,7 +42,7 @@ node "$root/tests/validate_gltf.js" "$root/.cache/npm" "${files[@]}" > "$tmp/val
 triangles() { python3 -c "import json,struct,sys
 b=open(sys.argv[1],'rb').read(); n=struct.unpack('<I',b[12:16])[0]; j=json.loads(b[20:20+n])
 print(sum(j['accessors'][p['indices']]['count'] // 3 for m in j.get('meshes', []) for p in m['primitives']))" "$1"; }
-echo "$("$conv" --version | head -1); $mesh ${READ_ARGS:-}; $runs runs each, alternating"
+echo "$("$conv" --version | head -1); $(basename "$mesh") ${READ_ARGS:-}; $runs runs each, alternating"
 echo
 echo "| options | bytes | triangles | wall s | surface s | peak RSS MiB |"
 echo "|---|---:|---:|---:|---:|---:|"

@@ -3,8 +3,8 @@
 // the input's first byte picks one file (points, faces, owner, neighbour, boundary or 0/cellId) and
 // the rest of the input replaces it. Every other file stays valid, so the fuzzer reaches deep into
 // the parse of the one it changes.
+#include "FuzzCase.hpp"
 #include "FuzzInput.hpp"
-#include "support/MeshGenerators.hpp"
 #include "tsfsl/converters/OpenFoamReader.hpp"
 #include "tsfsl/converters/OpenFoamWriter.hpp"
 
@@ -19,36 +19,27 @@ namespace {
 
 const std::filesystem::path& baseCase() {
     static const std::filesystem::path dir = [] {
-        tsfsl::HexBoxOptions o;
-        o.nx = o.ny = o.nz = 2;
-        tsfsl::PolyMesh mesh = tsfsl::makeHexBox(o);
-        std::erase_if(mesh.fields, [](const tsfsl::Field& f) { // (a case holds cell fields)
-            return f.centring != tsfsl::FieldCentring::Cell;
-        });
-        mesh.time.assign(1, '0'); // (not = "0": GCC 12 warns falsely on it, -Wrestrict)
         const std::filesystem::path d = tsfsl::fuzz::scratchDir() / "case";
         std::filesystem::remove_all(d);
-        tsfsl::writeOpenFoam(mesh, d);
+        tsfsl::writeOpenFoam(tsfsl::fuzz::baseCaseMesh(), d);
         return d;
     }();
     return dir;
 }
 
-constexpr std::array<const char*, 6> kFiles{
-    "constant/polyMesh/points",    "constant/polyMesh/faces",    "constant/polyMesh/owner",
-    "constant/polyMesh/neighbour", "constant/polyMesh/boundary", "0/cellId"};
+using tsfsl::fuzz::kOpenFoamFiles;
 
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const auto [which, rest] = tsfsl::fuzz::choose(data, size);
     const std::filesystem::path& dir = baseCase();
-    const std::filesystem::path file = dir / kFiles[which % kFiles.size()];
+    const std::filesystem::path file = dir / kOpenFoamFiles[which % kOpenFoamFiles.size()];
     // (the original back afterwards, so that one input changes one file only)
-    static std::array<std::string, kFiles.size()> originals = [&] {
-        std::array<std::string, kFiles.size()> o;
-        for (std::size_t i = 0; i < kFiles.size(); ++i) {
-            std::ifstream in(dir / kFiles[i], std::ios::binary);
+    static std::array<std::string, kOpenFoamFiles.size()> originals = [&] {
+        std::array<std::string, kOpenFoamFiles.size()> o;
+        for (std::size_t i = 0; i < kOpenFoamFiles.size(); ++i) {
+            std::ifstream in(dir / kOpenFoamFiles[i], std::ios::binary);
             o[i].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
         }
         return o;
@@ -58,6 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         (void)tsfsl::readOpenFoam(dir);
     } catch (const std::exception&) {
     }
-    std::ofstream(file, std::ios::binary | std::ios::trunc) << originals[which % kFiles.size()];
+    std::ofstream(file, std::ios::binary | std::ios::trunc)
+        << originals[which % kOpenFoamFiles.size()];
     return 0;
 }

@@ -1,6 +1,7 @@
 // tsfsl_fuzz_seeds OUT_DIR: the seed corpora of the fuzz targets (fuzz/README.md), made from small
 // generated meshes, into OUT_DIR/<target>/: valid inputs of every kind each target reads, so that
 // the fuzzer starts deep in the parsers and the replay test (ctest) runs each target on them.
+#include "FuzzCase.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
@@ -40,12 +41,6 @@ PolyMesh box() {
     HexBoxOptions o;
     o.nx = o.ny = o.nz = 2;
     return makeHexBox(o);
-}
-
-PolyMesh cellFieldsOnly(PolyMesh m) {
-    std::erase_if(m.fields, [](const Field& f) { return f.centring != FieldCentring::Cell; });
-    m.time = "0";
-    return m;
 }
 
 constexpr const char* kLegacyHex = R"(# vtk DataFile Version 3.0
@@ -134,17 +129,14 @@ int main(int argc, char** argv) {
         }
 
     // OpenFOAM: each file of an ASCII and a binary case, behind the byte that picks it
-    const std::array<const char*, 6> foamFiles{
-        "constant/polyMesh/points",    "constant/polyMesh/faces",    "constant/polyMesh/owner",
-        "constant/polyMesh/neighbour", "constant/polyMesh/boundary", "0/cellId"};
     for (const bool binary : {false, true}) {
         OpenFoamWriteOptions o;
         o.binary = binary;
         const fs::path c = work / (binary ? "binary" : "ascii");
-        writeOpenFoam(cellFieldsOnly(box()), c, o);
-        for (std::size_t i = 0; i < foamFiles.size(); ++i)
+        writeOpenFoam(fuzz::baseCaseMesh(), c, o);
+        for (std::size_t i = 0; i < fuzz::kOpenFoamFiles.size(); ++i)
             putChoice(out / "openfoam" / ((binary ? "binary-" : "ascii-") + std::to_string(i)),
-                      static_cast<char>(i), slurp(c / foamFiles[i]));
+                      static_cast<char>(i), slurp(c / fuzz::kOpenFoamFiles[i]));
     }
 
     // VTK: a legacy file (even first byte), .vtu ASCII and binary (odd)

@@ -1,6 +1,7 @@
 // CellFaceMatching: cells written as face loops (each face twice, in any rotation, order and
 // direction) come back as the face-based mesh they were made from.
 #include "support/MeshGenerators.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
@@ -67,13 +68,6 @@ BoundaryFaceLabels patchLabels(const PolyMesh& m) {
     return l;
 }
 
-double patchArea(const PolyMesh& m, const Patch& p) {
-    double a = 0;
-    for (Label f = p.start; f < p.start + p.size; ++f)
-        a += norm(faceGeometry(m.points, m.face(f)).area);
-    return a;
-}
-
 PolyMesh testMesh(int trial) {
     HexBoxOptions o;
     o.nx = 2 + trial % 3, o.ny = 2 + trial % 2, o.nz = 2, o.jitter = 0.2, o.seed = trial + 1;
@@ -107,7 +101,8 @@ void expectSameMesh(const PolyMesh& ref, const PolyMesh& m, bool samePatches) {
         for (std::size_t p = 0; p < ref.patches.size(); ++p) {
             EXPECT_EQ(m.patches[p].name, ref.patches[p].name);
             EXPECT_EQ(m.patches[p].size, ref.patches[p].size);
-            EXPECT_NEAR(patchArea(m, m.patches[p]), patchArea(ref, ref.patches[p]), 1e-12);
+            EXPECT_NEAR(test::patchArea(m, m.patches[p]), test::patchArea(ref, ref.patches[p]),
+                        1e-12);
         }
     }
 }

@@ -13,6 +13,7 @@
 // Decimation keeps the boundary closed, its area (planar patches) and its points' values.
 #include "support/HardCaseMeshes.hpp"
 #include "support/ScratchDir.hpp"
+#include "support/TestSupport.hpp"
 #include "tsfsl/assets/BoundarySurface.hpp"
 #include "tsfsl/assets/SurfaceDecimation.hpp"
 #include "tsfsl/assets/SurfaceFields.hpp"
@@ -81,13 +82,6 @@ double surfaceArea(const SurfacePatch& s) {
     return area;
 }
 
-double patchFaceArea(const PolyMesh& m, const Patch& p) {
-    double area = 0;
-    for (Label f = p.start; f < p.start + p.size; ++f)
-        area += norm(faceGeometry(m.points, m.face(f)).area);
-    return area;
-}
-
 double meshArea(const TriMesh& m) {
     double area = 0;
     for (const auto& f : m.faces()) {
@@ -143,7 +137,7 @@ TEST(SurfaceExport, EachPatchCoversItsFaces) {
         EXPECT_EQ(patches[i].name, m.patches[i].name);
         // each face of 8 vertices: a fan of 8 triangles about one added centroid
         EXPECT_EQ(patches[i].triangles.size(), 8 * static_cast<std::size_t>(m.patches[i].size));
-        const double want = patchFaceArea(m, m.patches[i]);
+        const double want = test::patchArea(m, m.patches[i]);
         EXPECT_NEAR(surfaceArea(patches[i]), want, 1e-12 * want);
         for (std::size_t p = 0; p < patches[i].points.size(); ++p)
             if (const Label v = patches[i].meshPoints[p]; v != SurfacePatch::kNoPoint) {

@@ -3,8 +3,10 @@
 #include "tsfsl/tetra/TetFields.hpp"
 #include "tsfsl/tetra/Tetrahedralize.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -176,12 +178,31 @@ std::vector<SurfacePatch> isoSurfaces(const PolyMesh& mesh, std::span<const IsoV
                                         ": the value is not a finite number");
         isoFields.push_back(iso.field);
     }
-    const std::vector<Field> isoAtPoints = fieldsAtPoints(mesh, isoFields); // (names checked)
-    for (const Field& f : isoAtPoints)
+    // Each iso field at the points once: a carried one as carried, the others averaged here.
+    const auto carriedIndex = [&](const std::string& name) {
+        return std::find_if(pointFields.begin(), pointFields.end(),
+                            [&](const Field& f) { return f.name == name; }) -
+               pointFields.begin();
+    };
+    std::vector<std::string> missing;
+    for (const std::string& name : isoFields)
+        if (carriedIndex(name) == std::ssize(pointFields) &&
+            std::find(missing.begin(), missing.end(), name) == missing.end())
+            missing.push_back(name);
+    const std::vector<Field> averaged = fieldsAtPoints(mesh, missing); // (names checked)
+    std::map<std::string, const Field*> isoAtPoints;
+    for (const Field& f : averaged)
+        isoAtPoints[f.name] = &f;
+    for (const std::string& name : isoFields) {
+        const auto k = carriedIndex(name);
+        const Field& f = k < std::ssize(pointFields) ? pointFields[static_cast<std::size_t>(k)]
+                                                     : *isoAtPoints.at(name);
         if (f.components != 1)
-            throw std::invalid_argument("iso-surface of '" + f.name + "': it has " +
+            throw std::invalid_argument("iso-surface of '" + name + "': it has " +
                                         std::to_string(f.components) +
                                         " components; iso-surfaces are of scalar fields");
+        isoAtPoints[name] = &f;
+    }
     const Tetrahedralization t = tetrahedralize(mesh, TetScheme::Centroid, /*check=*/false);
     const auto onTets = [&](const Field& f) {
         return tetField(mesh, t.triangulation, t.fanCentroid, t.tets, f);
@@ -192,9 +213,16 @@ std::vector<SurfacePatch> isoSurfaces(const PolyMesh& mesh, std::span<const IsoV
         const Field* source = mesh.findField(f.name);
         carried.of.push_back(source != nullptr ? source->centring : FieldCentring::Point);
     }
+    std::map<std::string, std::vector<double>> isoOnTets; // (a carried one: as carried)
+    for (const auto& [name, f] : isoAtPoints) {
+        const auto k = carriedIndex(name);
+        isoOnTets[name] = k < std::ssize(pointFields)
+                              ? carried.fields[static_cast<std::size_t>(k)].values
+                              : onTets(*f).values;
+    }
     std::vector<SurfacePatch> out;
     for (std::size_t i = 0; i < isos.size(); ++i) {
-        const std::vector<double> s = onTets(isoAtPoints[i]).values;
+        const std::vector<double>& s = isoOnTets.at(isos[i].field);
         SurfacePatch patch;
         patch.name = isoSurfaceName(isos[i]);
         for (std::size_t k = 0; k < pointFields.size(); ++k)

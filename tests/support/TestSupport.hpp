@@ -1,8 +1,9 @@
-// Small helpers shared by the tests: building meshes face by face (scratch
+// Small helpers shared by the tests: building meshes face by face, a patch's area (scratch
 // directories: ScratchDir.hpp, included here for the tests that use both).
 #pragma once
 
 #include "ScratchDir.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <vector>
@@ -26,6 +27,14 @@ inline PolyMesh singleCell(std::vector<Vec3> points, const std::vector<std::vect
     m.nCells = 1;
     m.patches.push_back({"walls", "wall", 0, m.nFaces()});
     return m;
+}
+
+// The summed areas of a patch's faces (faceGeometry's vector areas, their lengths).
+inline double patchArea(const PolyMesh& m, const Patch& p) {
+    double a = 0;
+    for (Label f = p.start; f < p.start + p.size; ++f)
+        a += norm(faceGeometry(m.points, m.face(f)).area);
+    return a;
 }
 
 } // namespace tsfsl::test

@@ -51,7 +51,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # VTK 9: the VTK importer and the VTU writer go through VTK's own readers and writers; only the
 # modules they need are linked. The benchmarks add VTK's OpenFOAM and Fluent readers (IOGeometry)
 # as peers. (One find_package for all: VTK's config cannot be loaded twice with other modules.)
-set(tsfsl_vtk_modules CommonCore CommonDataModel IOLegacy IOXML)
+set(tsfsl_vtk_modules CommonCore CommonDataModel IOCore IOLegacy IOXML IOXMLParser)
 if(TSFSL_BUILD_TESTS)
   # vtkMeshQuality: the VTU writer test's cell volumes; the OBJ, STL and PLY readers: the
   # surface export test's peers
@@ -76,7 +76,7 @@ set(tsfsl_layers
   "converters:converters:mesh,math,formats"
   "render:render:formats,math"
   "viewer:viewer:formats,math"
-  "assets:assets:tetra,builder,mesh,math")
+  "assets:assets:tetra,builder,mesh,math,formats")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)

@@ -8,5 +8,5 @@ add_library(tsfsl::assets ALIAS tsfsl_assets)
 target_include_directories(tsfsl_assets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(tsfsl_assets PUBLIC cxx_std_20)
 target_link_libraries(tsfsl_assets PUBLIC tsfsl::builder tsfsl::mesh tsfsl::math
-                                   PRIVATE tsfsl::tetra OpenMeshCore OpenMeshTools
+                                   PRIVATE tsfsl::tetra tsfsl::formats OpenMeshCore OpenMeshTools
                                            TinyGLTF::TinyGLTF draco::draco tsfsl_warnings)

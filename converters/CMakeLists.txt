@@ -16,6 +16,7 @@ add_library(tsfsl_converters
   src/VtkMessages.cpp
   src/VtkCells.cpp
   src/CheckedLegacyReader.cpp
+  src/VtkXmlSizes.cpp
   src/VtkReader.cpp
   src/VtuWriter.cpp
   src/MeshReader.cpp
@@ -26,6 +27,6 @@ target_include_directories(tsfsl_converters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(tsfsl_converters
   PUBLIC tsfsl::mesh
   PRIVATE tsfsl::formats ZLIB::ZLIB FastFloat::fast_float fmt::fmt TBB::tbb nlohmann_json::nlohmann_json tsfsl_warnings
-          VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
+          VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOCore)
 vtk_module_autoinit(TARGETS tsfsl_converters
-                    MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
+                    MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOCore)

@@ -3,6 +3,7 @@
 add_library(tsfsl_formats
   src/Xxh64.cpp
   src/Utf8.cpp
+  src/OutputTemporary.cpp
   src/KdCheck.cpp
   src/BrickValidator.cpp
   src/TsfslWriter.cpp

@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
     fs::remove_all(out);
     fs::create_directories(work);
 
-    // .tsfsl: a box of hexahedra and one of polygon-faced cells, 16- and 32-bit indices
+    // .tsfsl: a box of hexahedra and one of polygon-faced cells, 16- and 32-bit indices, behind
+    // the byte that picks whether the target reseals them
     const std::vector<std::pair<std::string, PolyMesh>> meshes{
         {"hex", box()},
         {"poly", test::hard::subdivideEdges(test::hard::hexBox(2, 2, 1), 0.5, 0.2, 3)}};
@@ -125,7 +126,9 @@ int main(int argc, char** argv) {
             o.maxBrickCells = name == "hex" ? 4 : 65536; // (two bricks of the box)
             const fs::path f = work / (name + std::to_string(bits) + ".tsfsl");
             exportTsfsl(mesh, {"seed", "generated", ""}, f, o);
-            put(out / "tsfsl" / f.filename(), slurp(f));
+            for (const char which : {0, 1}) // as it is, resealed
+                putChoice(out / "tsfsl" / (std::to_string(which) + f.filename().string()), which,
+                          slurp(f));
         }
 
     // OpenFOAM: each file of an ASCII and a binary case, behind the byte that picks it

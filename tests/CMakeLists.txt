@@ -7,13 +7,17 @@ add_library(tsfsl_test_support STATIC support/MeshGenerators.cpp)
 target_include_directories(tsfsl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tsfsl_test_support PUBLIC tsfsl::mesh PRIVATE tsfsl_warnings)
 
-# tsfsl_add_test(NAME SOURCES... [LIBS libs...])
+# tsfsl_add_test(NAME SOURCES... [LIBS libs...] [ENV VAR=VALUE...])
 function(tsfsl_add_test name)
-  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "LIBS;ENV" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main tsfsl_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(env)
+  if(T_ENV)
+    set(env ENVIRONMENT "${T_ENV}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
 endfunction()
 
 # the layers of docs/architecture.md, on the sources (the table: tsfsl_layers, root CMakeLists.txt)
@@ -35,7 +39,8 @@ tsfsl_add_test(test_field_interpolation test_field_interpolation.cpp LIBS tsfsl_
 # formats (xxhash: the reference the hand-written, dependency-free XXH64 is checked against)
 find_library(TSFSL_XXHASH_LIB xxhash REQUIRED)
 tsfsl_add_test(test_format test_format.cpp LIBS tsfsl::formats ${TSFSL_XXHASH_LIB})
-tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::formats)
+tsfsl_add_test(test_format_corruption test_format_corruption.cpp LIBS tsfsl::formats
+               ENV "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:max_allocation_size_mb=1024")
 tsfsl_add_test(test_face_record test_face_record.cpp LIBS tsfsl::formats)
 
 # the TSFSL build
@@ -76,7 +81,9 @@ tsfsl_add_test(test_openfoam_reader test_openfoam_reader.cpp LIBS tsfsl::convert
 tsfsl_add_test(test_foam_dimensions test_foam_dimensions.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_openfoam_bad_input test_openfoam_bad_input.cpp LIBS tsfsl::converters)
 tsfsl_add_test(test_fluent_reader test_fluent_reader.cpp LIBS tsfsl::converters tsfsl_test_support)
-# the importers' shared internals (converters/src): lexing and byte order
+# the importers' shared internals (converters/src): reading a file, lexing and byte order
+tsfsl_add_test(test_file_buffer test_file_buffer.cpp LIBS tsfsl::converters)
+target_include_directories(test_file_buffer PRIVATE ${PROJECT_SOURCE_DIR}/converters/src)
 tsfsl_add_test(test_text_scanner test_text_scanner.cpp LIBS tsfsl::converters FastFloat::fast_float)
 tsfsl_add_test(test_byte_order test_byte_order.cpp)
 target_include_directories(test_text_scanner PRIVATE ${PROJECT_SOURCE_DIR}/converters/src)
@@ -85,6 +92,11 @@ target_include_directories(test_byte_order PRIVATE ${PROJECT_SOURCE_DIR}/convert
 set(vtk_test_modules VTK::CommonCore VTK::CommonDataModel VTK::IOLegacy VTK::IOXML)
 tsfsl_add_test(test_vtk_reader test_vtk_reader.cpp LIBS tsfsl::converters tsfsl_test_support ${vtk_test_modules})
 vtk_module_autoinit(TARGETS test_vtk_reader MODULES ${vtk_test_modules})
+# counts near 2^31 and 2^63 in every input format (issue 18): under ASan, any allocation over
+# 1 GiB ends the test, so a count that reaches an allocation before its check fails it
+tsfsl_add_test(test_huge_counts test_huge_counts.cpp
+               LIBS tsfsl::converters tsfsl::render tsfsl_test_support ZLIB::ZLIB
+               ENV "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:max_allocation_size_mb=1024")
 # the VTU/VTM writer and the .tsfsl importer as VTK sees their meshes (own main: with "foam CASE"
 # the comparison with foamToVTK, registered with the import cases below)
 add_executable(test_vtu_writer test_vtu_writer.cpp)
@@ -200,6 +212,16 @@ if(TSFSL_OPENFOAM_TESTS)
            COMMAND test_convert_cli $<TARGET_FILE:tsfsl-stats> $<TARGET_FILE:tsfsl-convert>
                    $<TARGET_FILE:tsfsl-render> ${case_root}/hex-ascii)
   set_tests_properties(tools.convert-cli PROPERTIES FIXTURES_REQUIRED foam_hex-ascii TIMEOUT 300)
+
+  # kill -9 during a write of each kind of output (issue 18): the previous output stays, the next
+  # run leaves no temporary
+  add_executable(test_kill_during_write test_kill_during_write.cpp)
+  target_link_libraries(test_kill_during_write PRIVATE tsfsl::converters tsfsl_test_support
+                                                       GTest::gtest tsfsl_warnings)
+  target_include_directories(test_kill_during_write PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME tools.kill-during-write
+           COMMAND test_kill_during_write $<TARGET_FILE:tsfsl-convert> $<TARGET_FILE:tsfsl-render>)
+  set_tests_properties(tools.kill-during-write PROPERTIES TIMEOUT 300)
 
   # solve, convert, solve again: OpenFOAM's simpleFoam on pitzDaily and checkMesh on a cyclic
   # case judge the converted case (tests/openfoam-solver-roundtrip.sh)

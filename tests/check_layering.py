@@ -21,7 +21,7 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = {".hpp", ".cpp", ".h", ".inl"}
 # The operating system's headers a library of no dependencies may name, each with its use: math's
 # huge-page advice for big arrays (HugePages.hpp, guarded by __has_include). formats has none.
-PLATFORM_HEADERS = {"math": {"sys/mman.h"}}
+PLATFORM_HEADERS = {"math": {"sys/mman.h"}, "formats": {"unistd.h"}}
 
 
 def sources(folder):

@@ -441,7 +441,7 @@ std::vector<unsigned char> slurp(const fs::path& p) {
 std::vector<std::string> leftovers(const fs::path& dir) {
     std::vector<std::string> out;
     for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().filename().string().find(".tmp-") != std::string::npos)
+        if (e.path().filename().string().find(".tsfsl-tmp.") != std::string::npos)
             out.push_back(e.path().filename().string());
     return out;
 }

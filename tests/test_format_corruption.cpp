@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
 #include <initializer_list>
 #include <limits>
@@ -259,6 +260,49 @@ TEST_F(Corruption, MetadataAndFieldTable) {
 }
 
 // ---- the kD tree ------------------------------------------------------------------------------
+
+// Every count of the file set near 2^31, 2^32 and 2^63 (issue 18), checksums made right, so
+// that the count itself is what is refused: the header's section count, each section's count,
+// size and offset, each brick header's counts. ctest runs this under ASan with
+// max_allocation_size_mb=1024, so a count that reaches an allocation before its check fails.
+TEST_F(Corruption, HugeCountsInEveryField) {
+    const std::vector<std::uint64_t> huge = {
+        (1ull << 31) - 1, 1ull << 31, (1ull << 32) - 1, 1ull << 32, (1ull << 63) - 1,
+        1ull << 63,       ~0ull};
+    const auto refused = [&](const std::function<void(FileEditor&, std::uint64_t)>& set) {
+        for (const std::uint64_t v : huge) {
+            FileEditor ed = editor();
+            set(ed, v);
+            ed.rehash();
+            SCOPED_TRACE(v);
+            EXPECT_EQ(formatError(ed.bytes()).rfind(kName + ": byte ", 0), 0u);
+        }
+    };
+    refused([](FileEditor& ed, std::uint64_t v) {
+        ed.set<std::uint32_t>(layout::kSectionCount, static_cast<std::uint32_t>(v));
+    });
+    refused([](FileEditor& ed, std::uint64_t v) { ed.set<std::uint64_t>(layout::kFileSize, v); });
+    refused(
+        [](FileEditor& ed, std::uint64_t v) { ed.set<std::uint64_t>(layout::kTableOffset, v); });
+    const std::vector<FileEditor::Section> sections = editor().sections();
+    for (const FileEditor::Section& sec : sections) {
+        SCOPED_TRACE("section " + std::to_string(sec.entry));
+        for (const std::size_t field :
+             {layout::kEntryCount, layout::kEntryPayloadSize, layout::kEntryOffset})
+            refused([&](FileEditor& ed, std::uint64_t v) {
+                ed.set<std::uint64_t>(ed.entryAt(sec.entry) + field, v);
+            });
+        if (sec.type != static_cast<std::uint32_t>(SectionType::BrickHeader)) continue;
+        for (const std::size_t field :
+             {layout::kBrickCells, layout::kBrickPoints, layout::kBrickVertices,
+              layout::kBrickWords, layout::kBrickBoundaryFaces, layout::kBrickFields})
+            refused([&](FileEditor& ed, std::uint64_t v) {
+                ed.set<std::uint32_t>(sec.offset + field,
+                                      static_cast<std::uint32_t>(std::min<std::uint64_t>(
+                                          v, std::numeric_limits<std::uint32_t>::max())));
+            });
+    }
+}
 
 TEST_F(Corruption, KdTree) {
     auto node = [](std::uint32_t i, std::size_t f) { return i * layout::kKdNodeSize + f; };

@@ -26,6 +26,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <vector>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -977,10 +978,9 @@ TEST(WriteVtuErrors, MissingDirectoryAndInconsistentMesh) {
     } catch (const std::system_error& e) {
         EXPECT_NE(std::string(e.what()).find("mesh.vtu"), std::string::npos) << e.what();
     }
-    // VTK's writer cannot open its temporary file (a directory is in the way): an error naming
-    // the file, nothing on stderr, nothing left behind.
-    const fs::path blocked = dir.path() / "blocked.vtu";
-    fs::create_directories(dir.path() / ("blocked.vtu.tmp-" + std::to_string(::getpid())));
+    // VTK's writer cannot open its temporary file (no file can be made in /proc, even by
+    // root): an error naming the file, nothing on stderr, nothing left behind.
+    const fs::path blocked = "/proc/tsfsl-blocked.vtu";
     testing::internal::CaptureStderr();
     try {
         writeVtu(box, blocked);
@@ -1061,6 +1061,11 @@ TEST(VtkBadInput, AbsurdCountsInLegacy) {
     writeText(dir.path() / "cells.vtk",
               head + cube + "CELLS 1 99999999999\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 1\n12\n");
     expectRefused(dir.path() / "cells.vtk", {"CELLS claims 99999999999 values"});
+    // more cells than CELLS's values hold: the ids would run past the array (found by fuzzing)
+    writeText(dir.path() / "room.vtk", head + cube +
+                                           "CELLS 3 14\n8 0 1 2 3 4 5 6 7\n4 4 5 6 7\n"
+                                           "CELL_TYPES 2\n12\n10\n");
+    expectRefused(dir.path() / "room.vtk", {"cell 1 in CELLS claims 4 values", "leave room"});
     writeText(dir.path() / "types.vtk",
               head + cube + "CELLS 1 9\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 99999999999\n12\n");
     expectRefused(dir.path() / "types.vtk", {"CELL_TYPES claims 99999999999 types"});
@@ -1122,6 +1127,37 @@ TEST(VtkBadInput, PolyhedronStreamInXml) {
                   {"cell 0", "VTK_HEXAHEDRON (12)", "point 99", "out of range"});
     expectRefused(vtu("hexsize.vtu", "0 1 2 3 4 5 6 7", 10, "", ""),
                   {"cell 0", "VTK_TETRA (10)", "8 points, not 4"});
+    // Streams VTK 9.1's ReadFaceArray would walk past its arrays: checked before it reads.
+    expectRefused(vtu("count.vtu", "0 1 2 3 4 5 6 7", 42, "9" + cube.substr(1), "31"),
+                  {"byte ", "cell 0's faces run past the cell's stream"});
+    expectRefused(vtu("end.vtu", "0 1 2 3 4 5 6 7", 42, cube, "99"),
+                  {"cell 0's faces end at 99, outside [0, 31]"});
+    expectRefused(vtu("short.vtu", "0 1 2 3 4 5 6 7", 42, "5" + cube.substr(1), "31"),
+                  {"cell 0's faces do not fill the cell's stream"});
+}
+
+// A String array holding more strings than it declares: VTK 9.1 writes the extra ones past the
+// array's end. Checked in every encoding, compressed data unpacked by VTK's own compressor.
+TEST(VtkBadInput, MoreStringsThanDeclared) {
+    ScratchDir dir("tmp-vtk");
+    HexBoxOptions box;
+    box.nx = box.ny = box.nz = 2;
+    for (const auto& [name, ascii, compress] : std::vector<std::tuple<std::string, bool, bool>>{
+             {"ascii", true, false}, {"raw", false, false}, {"zlib", false, true}}) {
+        SCOPED_TRACE(name);
+        const fs::path f = dir.path() / (name + ".vtu");
+        VtuWriteOptions o;
+        o.ascii = ascii;
+        o.compress = compress;
+        writeVtu(makeHexBox(box), f, o); // the patches' names go in as field data: 6 strings
+        std::string text = readText(f);
+        const std::string from = "Name=\"PatchNames\" NumberOfTuples=\"6\"";
+        ASSERT_NE(text.find(from), std::string::npos);
+        text.replace(text.find(from), from.size(), "Name=\"PatchNames\" NumberOfTuples=\"2\"");
+        writeText(f, text);
+        expectRefused(
+            f, {"the string array 'PatchNames' declares 2 strings", "its data holds more (6)"});
+    }
 }
 
 TEST(VtkBadInput, VertexOutOfRangeInLegacy) {

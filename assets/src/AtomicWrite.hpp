@@ -1,13 +1,14 @@
 // A file written beside its target and renamed over it: a reader never sees half a file, and a
-// failed write leaves nothing behind. The temporary keeps the target's extension (OpenMesh picks
-// its writer by it).
+// failed write leaves nothing behind. The temporary (OutputTemporary.hpp) keeps the target's
+// extension (OpenMesh picks its writer by it).
 #pragma once
+
+#include "tsfsl/formats/OutputTemporary.hpp"
 
 #include <filesystem>
 #include <functional>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 namespace tsfsl::detail {
 
@@ -17,11 +18,7 @@ inline void writeBeside(const std::filesystem::path& file,
                         const std::function<bool(const std::filesystem::path&)>& write,
                         const std::string& writer) {
     namespace fs = std::filesystem;
-    std::string name = "."; // (appended piecewise: GCC 12 warns falsely on "." + string)
-    name += file.stem().string();
-    name += ".tmp-" + std::to_string(::getpid());
-    name += file.extension().string();
-    const fs::path tmp = file.parent_path() / name;
+    const fs::path tmp = format::outputTemporary(file);
     std::error_code ec;
     if (!write(tmp)) {
         fs::remove(tmp, ec);

@@ -147,6 +147,11 @@ bool CheckedLegacyReader::readLegacyCells(vtkSmartPointer<vtkCellArray>& cells) 
         if (n < 0 || n > size - pos)
             return fail("cell " + str(c) + " in CELLS claims " + str(n) + " values, " +
                         str(size - pos) + " are left");
+        // (ids has room for size - nCells: one count per cell, the rest ids)
+        if (n > size - nCells - out)
+            return fail("cell " + str(c) + " in CELLS claims " + str(n) + " values, but " +
+                        str(size) + " values leave room for " + str(size - nCells - out) +
+                        " more ids in " + str(nCells) + " cells");
         off[c] = out;
         for (vtkIdType k = 0; k < n; ++k)
             ids[out++] = raw[static_cast<std::size_t>(pos++)];

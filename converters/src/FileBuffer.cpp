@@ -37,56 +37,81 @@ std::size_t pageSize() {
     return size;
 }
 
-// Upper bound for a decompressed file: more than the machine's RAM cannot be held anyway, so a
-// larger stream is refused before it drives the process into swap or the OOM killer.
-std::size_t inflateLimit() {
+std::string gib(std::size_t bytes) {
+    return std::to_string((bytes + (std::size_t{1} << 29)) >> 30) + " GiB";
+}
+
+// Reads [0, len) of `fd` into `dst`. A file that shrinks meanwhile is an error naming it.
+void readInto(int fd, char* dst, std::size_t len, const std::filesystem::path& path) {
+    std::size_t got = 0;
+    while (got < len) {
+        const ssize_t n = ::pread(fd, dst + got, std::min<std::size_t>(len - got, 1 << 30),
+                                  static_cast<off_t>(got));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0)
+            throw ImportError::atByte(path, static_cast<std::int64_t>(got),
+                                      n == 0 ? "the file shrank while being read (it had " +
+                                                   std::to_string(len) + " bytes)"
+                                             : "read failed: " + errnoText(errno));
+        got += static_cast<std::size_t>(n);
+    }
+}
+
+// Reads [0, len) of `fd` into a fresh malloc'd buffer (header sniffing).
+char* readAll(int fd, std::size_t len, const std::filesystem::path& path) {
+    char* buf = static_cast<char*>(std::malloc(std::max<std::size_t>(len, 1)));
+    if (!buf) throw ImportError::inFile(path, "cannot allocate " + std::to_string(len) + " bytes");
+    try {
+        readInto(fd, buf, len, path);
+    } catch (...) {
+        std::free(buf);
+        throw;
+    }
+    return buf;
+}
+
+// Reads [0, len) of `fd` into fresh anonymous memory in huge pages where possible (the whole
+// file: faulting it in 4 KiB pages costs more than the copy). Not a mapping of the file: one
+// that another process truncates while it is parsed ends this process with SIGBUS.
+void* readAnonymous(int fd, std::size_t len, const std::filesystem::path& path) {
+    void* p = ::mmap(nullptr, len, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED)
+        throw ImportError::inFile(path, "cannot allocate " + std::to_string(len) + " bytes");
+    ::madvise(p, len, MADV_HUGEPAGE);
+    ::posix_fadvise(fd, 0, static_cast<off_t>(len), POSIX_FADV_SEQUENTIAL);
+    try {
+        readInto(fd, static_cast<char*>(p), len, path);
+    } catch (...) {
+        ::munmap(p, len);
+        throw;
+    }
+    return p;
+}
+
+} // namespace
+
+std::size_t physicalMemoryBytes() {
     const long pages = ::sysconf(_SC_PHYS_PAGES);
     if (pages <= 0) return std::size_t{64} << 30;
     return static_cast<std::size_t>(pages) * pageSize();
 }
 
-std::string gib(std::size_t bytes) {
-    return std::to_string((bytes + (std::size_t{1} << 29)) >> 30) + " GiB";
-}
-
-// Reads [0, len) of `fd` into a fresh malloc'd buffer (for files that cannot be mapped and for
-// header sniffing).
-char* readAll(int fd, std::size_t len, const std::filesystem::path& path) {
-    char* buf = static_cast<char*>(std::malloc(std::max<std::size_t>(len, 1)));
-    if (!buf) throw ImportError::inFile(path, "cannot allocate " + std::to_string(len) + " bytes");
-    std::size_t got = 0;
-    while (got < len) {
-        const ssize_t n = ::pread(fd, buf + got, std::min<std::size_t>(len - got, 1 << 30),
-                                  static_cast<off_t>(got));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int err = errno;
-            std::free(buf);
-            throw ImportError::inFile(path, n == 0 ? "file shrank while being read"
-                                                   : "read failed: " + errnoText(err));
-        }
-        got += static_cast<std::size_t>(n);
-    }
-    return buf;
-}
-
-} // namespace
-
 FileBuffer::FileBuffer(FileBuffer&& o) noexcept
-    : path_(std::move(o.path_)), data_(o.data_), size_(o.size_), mapped_(o.mapped_),
-      mappedLen_(o.mappedLen_), heap_(o.heap_), released_(o.released_), compressed_(o.compressed_),
-      truncated_(o.truncated_) {
-    o.data_ = nullptr, o.size_ = 0, o.mapped_ = nullptr, o.mappedLen_ = 0, o.heap_ = nullptr;
+    : path_(std::move(o.path_)), data_(o.data_), size_(o.size_), pages_(o.pages_),
+      pagesLen_(o.pagesLen_), heap_(o.heap_), released_(o.released_),
+      releasedLines_(o.releasedLines_), compressed_(o.compressed_), truncated_(o.truncated_) {
+    o.data_ = nullptr, o.size_ = 0, o.pages_ = nullptr, o.pagesLen_ = 0, o.heap_ = nullptr;
 }
 
 FileBuffer& FileBuffer::operator=(FileBuffer&& o) noexcept {
     if (this != &o) {
         reset();
         path_ = std::move(o.path_);
-        data_ = o.data_, size_ = o.size_, mapped_ = o.mapped_, mappedLen_ = o.mappedLen_;
-        heap_ = o.heap_, released_ = o.released_, compressed_ = o.compressed_;
+        data_ = o.data_, size_ = o.size_, pages_ = o.pages_, pagesLen_ = o.pagesLen_;
+        heap_ = o.heap_, released_ = o.released_, releasedLines_ = o.releasedLines_;
+        compressed_ = o.compressed_;
         truncated_ = o.truncated_;
-        o.data_ = nullptr, o.size_ = 0, o.mapped_ = nullptr, o.mappedLen_ = 0, o.heap_ = nullptr;
+        o.data_ = nullptr, o.size_ = 0, o.pages_ = nullptr, o.pagesLen_ = 0, o.heap_ = nullptr;
     }
     return *this;
 }
@@ -96,19 +121,26 @@ FileBuffer::~FileBuffer() {
 }
 
 void FileBuffer::reset() noexcept {
-    if (mapped_) ::munmap(mapped_, mappedLen_);
+    if (pages_) ::munmap(pages_, pagesLen_);
     std::free(heap_);
-    mapped_ = nullptr, heap_ = nullptr, data_ = nullptr, size_ = 0, mappedLen_ = 0;
+    pages_ = nullptr, heap_ = nullptr, data_ = nullptr, size_ = 0, pagesLen_ = 0;
 }
 
 void FileBuffer::release(std::size_t offset) {
-    if (!mapped_) return;
-    const std::size_t end = std::min(offset, mappedLen_) / pageSize() * pageSize();
+    if (!pages_) return;
+    const std::size_t end = std::min(offset, pagesLen_) / pageSize() * pageSize();
     if (end <= released_) return;
-    // Dropping pages of a private read-only file mapping is always safe: touching them again
-    // would just fault them back in from the file.
-    ::madvise(static_cast<char*>(mapped_) + released_, end - released_, MADV_DONTNEED);
+    // The parser does not come back to these bytes, so their pages can go (anonymous memory:
+    // touched again, they would read as zeros).
+    releasedLines_ += std::count(data_ + released_, data_ + end, '\n');
+    ::madvise(static_cast<char*>(pages_) + released_, end - released_, MADV_DONTNEED);
     released_ = end;
+}
+
+std::int64_t FileBuffer::lineAt(std::size_t offset) const {
+    offset = std::min(offset, size_);
+    return 1 + releasedLines_ +
+           std::count(data_ + std::min(released_, offset), data_ + offset, '\n');
 }
 
 std::optional<FileBuffer> FileBuffer::open(const std::filesystem::path& path,
@@ -148,40 +180,25 @@ std::optional<FileBuffer> FileBuffer::open(const std::filesystem::path& path,
             return buf;
         }
         if (fileSize == 0) return buf;
-        void* p = ::mmap(nullptr, fileSize, PROT_READ, MAP_PRIVATE, fd.fd, 0);
-        if (p != MAP_FAILED) {
-            // Sequential access: aggressive read-ahead, and pages behind the parser may go.
-            ::madvise(p, fileSize, MADV_SEQUENTIAL);
-            ::madvise(p, fileSize, MADV_WILLNEED);
-            buf.mapped_ = p, buf.mappedLen_ = fileSize;
-            buf.data_ = static_cast<const char*>(p), buf.size_ = fileSize;
-        } else {
-            buf.heap_ = readAll(fd.fd, fileSize, buf.path_);
-            buf.data_ = buf.heap_, buf.size_ = fileSize;
-        }
+        void* p = readAnonymous(fd.fd, fileSize, buf.path_);
+        buf.pages_ = p, buf.pagesLen_ = fileSize;
+        buf.data_ = static_cast<const char*>(p), buf.size_ = fileSize;
         return buf;
     }
 
-    // Compressed: map the archive, inflate into a growing heap buffer.
+    // Compressed: read the archive, inflate into a growing heap buffer.
     FileBuffer packed;
     packed.path_ = buf.path_;
     if (fileSize > 0) {
-        void* p = ::mmap(nullptr, fileSize, PROT_READ, MAP_PRIVATE, fd.fd, 0);
-        if (p != MAP_FAILED) {
-            ::madvise(p, fileSize, MADV_SEQUENTIAL);
-            packed.mapped_ = p, packed.mappedLen_ = fileSize;
-            packed.data_ = static_cast<const char*>(p);
-        } else {
-            packed.heap_ = readAll(fd.fd, fileSize, buf.path_);
-            packed.data_ = packed.heap_;
-        }
-        packed.size_ = fileSize;
+        void* p = readAnonymous(fd.fd, fileSize, buf.path_);
+        packed.pages_ = p, packed.pagesLen_ = fileSize;
+        packed.data_ = static_cast<const char*>(p), packed.size_ = fileSize;
     }
     if (fileSize < 18) // gzip header (10) + trailer (8)
         throw ImportError::atByte(buf.path_, static_cast<std::int64_t>(fileSize),
                                   "truncated gzip file (" + std::to_string(fileSize) + " bytes)");
 
-    const std::size_t hardLimit = inflateLimit();
+    const std::size_t hardLimit = physicalMemoryBytes();
     const std::size_t limit = std::min(maxBytes, hardLimit);
     // The gzip trailer holds the uncompressed size modulo 2^32: exact for all but huge files,
     // so it usually sizes the buffer in one allocation. A damaged file's trailer is garbage,

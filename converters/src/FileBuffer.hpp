@@ -1,12 +1,16 @@
 // FileBuffer: the whole content of one input file in memory, read in one go.
 //
-// Plain files are memory-mapped read-only (no copy); `NAME.gz` is stream-inflated with zlib into a
+// Plain files are read into anonymous memory, not mapped: a mapped file that another process
+// truncates while it is parsed ends this process with SIGBUS, where a read gives an error naming
+// the file (issue 18; the copy's cost is in docs/reliability.md). `NAME.gz` is read, then
+// stream-inflated with zlib into a
 // heap buffer that grows as needed, bounded by the machine's physical memory so a corrupt or
 // hostile archive fails with an ImportError instead of exhausting memory. isFile, isDir and
 // fileOrGz probe for such files without throwing.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string_view>
@@ -41,8 +45,11 @@ public:
     [[nodiscard]] bool truncated() const { return truncated_; }
 
     // Tells the kernel the bytes before `offset` will not be read again, so their pages can leave
-    // this process's resident set while the rest is parsed (mapped files only; no-op otherwise).
+    // this process's resident set while the rest is parsed (plain files only; no-op otherwise).
     void release(std::size_t offset);
+    // The line (from 1) of byte `offset`, counting the lines of released bytes as they went
+    // (released pages read as zeros).
+    [[nodiscard]] std::int64_t lineAt(std::size_t offset) const;
 
     static constexpr std::size_t kAll = static_cast<std::size_t>(-1);
 
@@ -52,13 +59,19 @@ private:
     std::filesystem::path path_;
     const char* data_ = nullptr;
     std::size_t size_ = 0;
-    void* mapped_ = nullptr; // mmap base, when mapped
-    std::size_t mappedLen_ = 0;
-    char* heap_ = nullptr;     // malloc'd buffer, when read or inflated
-    std::size_t released_ = 0; // bytes already handed back by release()
+    void* pages_ = nullptr; // the anonymous pages holding a plain file (or an archive)
+    std::size_t pagesLen_ = 0;
+    char* heap_ = nullptr;           // malloc'd buffer, when read or inflated
+    std::size_t released_ = 0;       // bytes already handed back by release()
+    std::int64_t releasedLines_ = 0; // the newlines among them
     bool compressed_ = false;
     bool truncated_ = false;
 };
+
+// The machine's physical memory in bytes: more than that cannot be held at once, so a file that
+// claims more (a gzip stream, a count in a header) is refused before it drives the process into
+// swap or the OOM killer.
+std::size_t physicalMemoryBytes();
 
 // Whether `p` is a regular file, or a directory; false on any error (a missing path, say), so
 // that probing for the files of a case never throws.

@@ -423,6 +423,7 @@ PolyMesh readFluent(const fs::path& file, const FluentReadOptions& options, Flue
     s.b = buf.data();
     s.e = buf.data() + buf.size();
     s.file = buf.path();
+    s.lines = &buf;
     if (buf.size() >= 2 && static_cast<unsigned char>(s.b[0]) == 0x1f &&
         static_cast<unsigned char>(s.b[1]) == 0x8b)
         throw ImportError::inFile(s.file, "the file is gzip-compressed; name it " +

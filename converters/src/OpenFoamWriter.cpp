@@ -3,14 +3,16 @@
 // Files are laid out as OpenFOAM v1912's own writers do (README of the corpus): ASCII lists one
 // entry per line, faces `n(v0 v1 ...)` with faces of more than 10 vertices over several lines,
 // binary lists as `N(<raw little-endian bytes>)`, an empty binary list as its size alone.
-// Every file goes to a temporary name in its directory first and is renamed into place, so a
-// reader never sees half a file and a failed write leaves the old file intact.
+// Every file goes to a temporary name in its directory first (OutputTemporary.hpp) and is
+// renamed into place, so a reader never sees half a file. The mesh and field files of a case
+// are renamed together once all are written (Publication), so a write that fails or is killed
+// before leaves the previous case whole.
 #include "tsfsl/converters/OpenFoamWriter.hpp"
 
+#include "tsfsl/formats/OutputTemporary.hpp"
 #include "tsfsl/mesh/FaceOrdering.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <charconv>
@@ -40,13 +42,47 @@ static_assert(std::endian::native == std::endian::little,
     throw std::system_error(err, std::generic_category(), path.string() + ": " + what);
 }
 
-// A file written under a temporary name and renamed over `path` by commit().
+// Renames written files into place together, at publish(); until then the previous files stay,
+// and a Publication destroyed unpublished removes the temporaries. Removals (a file's other
+// spelling, NAME against NAME.gz) wait for publish() too. A kill during publish() itself, a few
+// renames, can still mix the two cases.
+class Publication {
+public:
+    Publication() = default;
+    Publication(const Publication&) = delete;
+    Publication& operator=(const Publication&) = delete;
+    ~Publication() {
+        if (published_) return;
+        for (const auto& [tmp, path] : renames_)
+            ::unlink(tmp.c_str());
+    }
+    void rename(fs::path tmp, fs::path path) {
+        renames_.emplace_back(std::move(tmp), std::move(path));
+    }
+    void remove(fs::path path) { removals_.push_back(std::move(path)); }
+    void publish() {
+        for (const auto& [tmp, path] : renames_)
+            if (::rename(tmp.c_str(), path.c_str()) != 0)
+                throw std::system_error(errno, std::generic_category(),
+                                        path.string() + ": cannot rename into place");
+        published_ = true;
+        std::error_code ec;
+        for (const fs::path& p : removals_)
+            fs::remove(p, ec);
+    }
+
+private:
+    std::vector<std::pair<fs::path, fs::path>> renames_;
+    std::vector<fs::path> removals_;
+    bool published_ = false;
+};
+
+// A file written under a temporary name and renamed over `path` by commit(), or by the
+// Publication it is given.
 class AtomicFile {
 public:
     AtomicFile(fs::path path, bool gz) : path_(std::move(path)), gz_(gz) {
-        static std::atomic<unsigned> counter{0};
-        tmp_ = path_;
-        tmp_ += ".tsfsl-tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+        tmp_ = format::outputTemporary(path_);
         const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
         if (fd < 0) ioError(tmp_, "cannot create", errno);
         if (gz_) {
@@ -86,7 +122,7 @@ public:
         }
     }
 
-    void commit() {
+    void commit(Publication* publication) {
         if (gz_) {
             const int rc = gzclose(gzFile_);
             gzFile_ = nullptr;
@@ -96,9 +132,16 @@ public:
             fd_ = -1;
             if (rc != 0) ioError(tmp_, "close failed", errno);
         }
-        if (::rename(tmp_.c_str(), path_.c_str()) != 0)
-            ioError(path_, "cannot rename into place", errno);
-        committed_ = true;
+        committed_ = true; // the temporary is the publication's, or renamed, from here
+        if (publication) {
+            publication->rename(tmp_, path_);
+            return;
+        }
+        if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+            const int err = errno;
+            ::unlink(tmp_.c_str());
+            ioError(path_, "cannot rename into place", err);
+        }
     }
 
 private:
@@ -112,8 +155,10 @@ private:
 // Buffered text/binary output into an AtomicFile.
 class Out {
 public:
-    Out(const fs::path& path, bool gz, int precision, bool singlePrecision)
-        : file_(path, gz), precision_(precision), single_(singlePrecision) {
+    Out(const fs::path& path, bool gz, int precision, bool singlePrecision,
+        Publication* publication = nullptr)
+        : file_(path, gz), publication_(publication), precision_(precision),
+          single_(singlePrecision) {
         buf_.reserve(kFlushAt + 4096);
     }
 
@@ -161,7 +206,7 @@ public:
     }
     void commit() {
         flush();
-        file_.commit();
+        file_.commit(publication_);
     }
 
 private:
@@ -175,6 +220,7 @@ private:
     }
 
     AtomicFile file_;
+    Publication* publication_;
     std::string buf_;
     int precision_;
     bool single_;
@@ -193,18 +239,19 @@ std::string archString(const Format& f) {
 
 // The path to write `dir/name` to (plus .gz). A stale twin with the other compression is
 // removed, as readers look for the plain name first.
-fs::path target(const fs::path& dir, const std::string& name, const Format& f) {
+fs::path target(const fs::path& dir, const std::string& name, const Format& f,
+                Publication& publication) {
     fs::path plain = dir / name, gz = dir / (name + ".gz");
-    std::error_code ec;
-    fs::remove(f.gz ? plain : gz, ec);
+    publication.remove(f.gz ? plain : gz);
     return f.gz ? gz : plain;
 }
 
 // A FoamFile of `dir/name` with its header written.
 struct FoamOut : Out {
-    FoamOut(const fs::path& dir, const std::string& name, const Format& f,
+    FoamOut(Publication& publication, const fs::path& dir, const std::string& name, const Format& f,
             std::string_view foamClass, std::string_view location, std::string_view note = {})
-        : Out(target(dir, name, f), f.gz, f.precision, f.scalarBits == 32) {
+        : Out(target(dir, name, f, publication), f.gz, f.precision, f.scalarBits == 32,
+              &publication) {
         header(name, f, foamClass, location, note);
     }
 
@@ -428,10 +475,11 @@ void writeEntry(Out& out, std::string_view keyword, std::string_view value, int 
     out << std::string(keyword.size() < 16 ? 16 - keyword.size() : 1, ' ') << value << ";\n";
 }
 
-void writeBoundary(const fs::path& dir, const PolyMesh& mesh, const Format& f) {
+void writeBoundary(Publication& publication, const fs::path& dir, const PolyMesh& mesh,
+                   const Format& f) {
     Format text = f;
     text.binary = false; // like OpenFOAM: the boundary dictionary is text in either format
-    FoamOut out(dir, "boundary", text, "polyBoundaryMesh", "constant/polyMesh");
+    FoamOut out(publication, dir, "boundary", text, "polyBoundaryMesh", "constant/polyMesh");
     out.label(static_cast<std::int64_t>(mesh.patches.size()));
     out << "\n(\n";
     for (const Patch& p : mesh.patches) {
@@ -499,8 +547,8 @@ void writeInternalField(Out& out, const Field& field, const Format& f) {
 // A field read from OpenFOAM is written with its own entries (dimensions, boundary conditions,
 // anything else) in their order and in its own file format, since binary boundary values are
 // kept as the file's bytes. Other fields get dimensionless `calculated` boundaries.
-void writeField(const fs::path& dir, const PolyMesh& mesh, const Field& field, const Format& f,
-                const std::string& time) {
+void writeField(Publication& publication, const fs::path& dir, const PolyMesh& mesh,
+                const Field& field, const Format& f, const std::string& time) {
     const bool vector = field.components == 3;
     const bool asRead = !field.foamEntries.empty();
     Format ff = f;
@@ -509,7 +557,8 @@ void writeField(const fs::path& dir, const PolyMesh& mesh, const Field& field, c
         ff.labelBits = field.foamFormat.labelBits;
         ff.scalarBits = field.foamFormat.scalarBits;
     }
-    FoamOut out(dir, field.name, ff, vector ? "volVectorField" : "volScalarField", time);
+    FoamOut out(publication, dir, field.name, ff, vector ? "volVectorField" : "volScalarField",
+                time);
     if (asRead) {
         for (const DictionaryEntry& e : field.foamEntries) {
             if (e.keyword == "internalField")
@@ -553,8 +602,7 @@ void writeTextFile(const fs::path& path, std::string_view foamClass, std::string
 
 // Copies `from` to `to` (a new file) through a temporary name, so that no half file is left.
 void copyFileAtomically(const fs::path& from, const fs::path& to) {
-    fs::path tmp = to;
-    tmp += ".tsfsl-tmp." + std::to_string(::getpid());
+    const fs::path tmp = format::outputTemporary(to);
     std::error_code ec;
     fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
     if (!ec) fs::rename(tmp, to, ec);
@@ -674,9 +722,10 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
     fs::create_directories(dir);
     const std::size_t nFaces = static_cast<std::size_t>(mesh.nFaces());
     const std::string location = "constant/polyMesh";
+    Publication publication;
 
     {
-        FoamOut out(dir, "points", f, "vectorField", location);
+        FoamOut out(publication, dir, "points", f, "vectorField", location);
         const std::vector<Vec3>& pts = mesh.points;
         writeVectorList(
             out, pts.size(), f, [&pts](std::size_t i) { return pts[i]; }, pts.data());
@@ -685,7 +734,8 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
     }
     {
         const bool compact = o.binary ? o.compactFaces : o.compactAsciiFaces;
-        FoamOut out(dir, "faces", f, compact ? "faceCompactList" : "faceList", location);
+        FoamOut out(publication, dir, "faces", f, compact ? "faceCompactList" : "faceList",
+                    location);
         writeFaces(out, mesh, f, compact);
         out << kFooter;
         out.commit();
@@ -695,19 +745,19 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
                                  "  nCells:" + std::to_string(mesh.nCells) +
                                  "  nFaces:" + std::to_string(nFaces) +
                                  "  nInternalFaces:" + std::to_string(mesh.nInternalFaces);
-        FoamOut out(dir, "owner", f, "labelList", location, note);
+        FoamOut out(publication, dir, "owner", f, "labelList", location, note);
         writeLabelList(out, mesh.owner.data(), nFaces, f);
         out << kFooter;
         out.commit();
     }
     {
-        FoamOut out(dir, "neighbour", f, "labelList", location);
+        FoamOut out(publication, dir, "neighbour", f, "labelList", location);
         writeLabelList(out, mesh.neighbour.data(), static_cast<std::size_t>(mesh.nInternalFaces),
                        f);
         out << kFooter;
         out.commit();
     }
-    writeBoundary(dir, mesh, f);
+    writeBoundary(publication, dir, mesh, f);
     const std::string time = o.time == "none" ? std::string() : fieldTime(mesh, o);
     if (!o.settingsFrom.empty()) {
         copyMissing(o.settingsFrom / "system", caseDir / "system", {});
@@ -720,13 +770,15 @@ void writeOpenFoam(const PolyMesh& input, const fs::path& caseDir, const OpenFoa
         const fs::path timeDir = caseDir / time;
         fs::create_directories(timeDir);
         for (const Field& field : mesh.fields)
-            if (field.centring == FieldCentring::Cell) writeField(timeDir, mesh, field, f, time);
+            if (field.centring == FieldCentring::Cell)
+                writeField(publication, timeDir, mesh, field, f, time);
         // What else the source's time directory holds (surface fields such as phi, uniform/)
         // is valid here only while the faces keep their numbering; with it the solver goes on
         // exactly as it would in the source case, without it phi is recomputed from U.
         if (!o.settingsFrom.empty() && !ordered && time == input.time)
             copyMissing(o.settingsFrom / time, timeDir, o.settingsFrom / time / "polyMesh");
     }
+    publication.publish();
 }
 
 } // namespace tsfsl

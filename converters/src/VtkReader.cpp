@@ -16,6 +16,7 @@
 #include "NumberText.hpp"
 #include "VtkCells.hpp"
 #include "VtkMessages.hpp"
+#include "VtkXmlSizes.hpp"
 #include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/math/HugePages.hpp"
 #include "tsfsl/mesh/CellFaceMatching.hpp"
@@ -170,6 +171,7 @@ vtkSmartPointer<XmlReader> runXmlReader(const fs::path& file, MessageCapture& ca
 }
 
 VtkInput readXml(const fs::path& file) {
+    checkXmlSizes(file);
     MessageCapture capture;
     auto reader = runXmlReader<vtkXMLUnstructuredGridReader>(file, capture);
     if (!capture.messages().empty())
@@ -181,6 +183,7 @@ VtkInput readXml(const fs::path& file) {
 }
 
 VtkInput readMultiblock(const fs::path& file) {
+    checkMultiblockSizes(file);
     MessageCapture capture;
     auto reader = runXmlReader<vtkXMLMultiBlockDataReader>(file, capture);
     const std::string what = "expected a VTK XML multiblock (.vtm) with an unstructured grid";

@@ -7,6 +7,7 @@
 #include "tsfsl/converters/VtuWriter.hpp"
 
 #include "NumberText.hpp"
+#include "tsfsl/formats/OutputTemporary.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
 
 #include <algorithm>
@@ -20,7 +21,6 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 #include <vector>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -662,7 +662,7 @@ void writeVtu(const PolyMesh& mesh, const fs::path& file, const VtuWriteOptions&
     }
 
     // Written next to the target and renamed over it, so that readers never see half a file.
-    const fs::path tmp = dir / (file.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    const fs::path tmp = format::outputTemporary(dir / file.filename());
     writeXml<vtkXMLUnstructuredGridWriter>(grid, tmp, file, options);
     std::error_code ec;
     fs::rename(tmp, file, ec);
@@ -683,11 +683,10 @@ void writeVtm(const PolyMesh& mesh, const fs::path& file, const VtuWriteOptions&
     rep = {};
 
     const std::string stem = file.stem().string();
-    const std::string pid = std::to_string(::getpid());
     const fs::path dataDir = dir / stem;
-    const fs::path tmpDir = dir / (stem + ".tmp-" + pid);
-    const fs::path oldDir = dir / (stem + ".old-" + pid);
-    const fs::path tmpFile = dir / (file.filename().string() + ".tmp-" + pid);
+    const fs::path tmpDir = format::outputTemporary(dataDir);
+    const fs::path oldDir = format::outputTemporary(dataDir); // the old data, while swapping
+    const fs::path tmpFile = format::outputTemporary(dir / file.filename());
     std::error_code ec;
     if (fs::exists(dataDir, ec) && !(fs::is_directory(dataDir, ec) && isEarlierOutput(dataDir)))
         throw std::system_error(std::make_error_code(std::errc::file_exists),

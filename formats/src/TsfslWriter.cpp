@@ -9,6 +9,7 @@
 #include "ByteOrder.hpp"
 #include "KdCheck.hpp"
 #include "Utf8.hpp"
+#include "tsfsl/formats/OutputTemporary.hpp"
 #include "tsfsl/formats/TsfslLayout.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/formats/Xxh64.hpp"
@@ -18,7 +19,6 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <stdexcept>
 #include <system_error>
 
@@ -137,14 +137,10 @@ TsfslWriter::TsfslWriter(std::string path, bool validateBricks) : impl_(std::mak
     Impl& m = *impl_;
     m.path = std::move(path);
     m.validate = validateBricks;
-    // A unique name in the target's directory (the rename must not cross file systems); "x"
-    // (C11 exclusive create) makes sure it is ours.
-    std::random_device rd;
+    // A fresh name beside the target (OutputTemporary.hpp); "x" (C11 exclusive create) makes
+    // sure the file is ours.
     for (int attempt = 0;; ++attempt) {
-        char suffix[17];
-        std::snprintf(suffix, sizeof suffix, "%08x%08x", static_cast<unsigned>(rd()),
-                      static_cast<unsigned>(rd()));
-        m.temp = m.path + ".tmp-" + suffix;
+        m.temp = outputTemporary(m.path).string();
         errno = 0;
         m.file = std::fopen(m.temp.c_str(), "wbx");
         if (m.file) break;

@@ -2,7 +2,8 @@
 // so a message never ends in a stale "Success".
 #include "tsfsl/render/AtomicFileSet.hpp"
 
-#include <atomic>
+#include "tsfsl/formats/OutputTemporary.hpp"
+
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -23,12 +24,11 @@ namespace {
         fmt::format("{}: {}: {}", file.string(), what, err ? std::strerror(err) : "unknown error"));
 }
 
-// Creates a temporary file beside `file`, exclusively (a file that exists is not ours to
-// overwrite; the pid and a counter make the name unique). Returns its descriptor and name.
+// Creates a temporary file beside `file` (OutputTemporary.hpp), exclusively: a file that exists
+// is not ours to overwrite. Returns its descriptor and name.
 std::pair<int, std::string> createTemporary(const fs::path& file) {
-    static std::atomic<unsigned> counter{0};
     for (int attempt = 0;; ++attempt) {
-        std::string name = fmt::format("{}.tmp-{}-{}", file.string(), ::getpid(), counter++);
+        std::string name = format::outputTemporary(file).string();
         const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd >= 0) return {fd, std::move(name)};
         const int err = errno;

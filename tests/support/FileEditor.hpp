@@ -75,12 +75,15 @@ public:
     }
 
     // Recomputes every section checksum (of the sections in range), the table's and the header's.
+    // Recomputes every checksum for the bytes as they are. Safe on any bytes (the fuzz target
+    // reseals mutated files with it): a table or section outside the file is left as it is.
     void rehash() {
+        if (b_.size() < layout::kHeaderSize) return;
         const std::uint64_t t = tableOffset();
         const std::uint64_t n = sectionCount();
-        if (t + n * layout::kEntrySize <= b_.size()) {
+        if (t <= b_.size() && n <= (b_.size() - t) / layout::kEntrySize) {
             for (const Section& s : sections())
-                if (s.offset + s.size <= b_.size() && s.offset + s.size >= s.offset)
+                if (s.offset <= b_.size() && s.size <= b_.size() - s.offset)
                     set<std::uint64_t>(entryAt(s.entry) + layout::kEntryHash,
                                        xxh64(b_.data() + s.offset, s.size));
             set<std::uint64_t>(layout::kTableHash, xxh64(b_.data() + t, n * layout::kEntrySize));

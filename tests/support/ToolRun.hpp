@@ -3,13 +3,17 @@
 #pragma once
 
 #include <array>
+#include <csignal>
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <vector>
 
 namespace tsfsl::test {
 
@@ -54,6 +58,35 @@ inline RunResult runTool(const std::string& exe, const std::string& args,
     r.err = slurp(errFile);
     std::filesystem::remove(errFile);
     return r;
+}
+
+// Starts `exe` with `args` (no shell; stdout and stderr to /dev/null) and kills it with SIGKILL
+// as soon as `now()` is true, polling without a pause. True when it was killed so, false when it
+// exited first.
+inline bool killWhen(const std::string& exe, const std::vector<std::string>& args,
+                     const std::function<bool()>& now) {
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (const std::string& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, 1);
+        ::dup2(null, 2);
+        ::execv(exe.c_str(), argv.data());
+        ::_exit(127);
+    }
+    if (pid < 0) return false;
+    int status = 0;
+    for (;;) {
+        if (now()) {
+            ::kill(pid, SIGKILL);
+            ::waitpid(pid, &status, 0);
+            return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+        }
+        if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    }
 }
 
 } // namespace tsfsl::test

@@ -33,6 +33,7 @@
 #include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/converters/OpenFoamWriter.hpp"
 #include "tsfsl/converters/VtuWriter.hpp"
+#include "tsfsl/formats/OutputTemporary.hpp"
 #include "tsfsl/math/ColorMaps.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
@@ -158,7 +159,7 @@ void showProgress(const char* stage, std::int64_t done, std::int64_t total) {
 
 // The report, as every output: a temporary file renamed into place, nothing left on failure.
 int writeReport(const std::string& reportPath, const nlohmann::json& report) {
-    const std::string tmp = reportPath + ".tmp-" + std::to_string(::getpid());
+    const std::string tmp = tsfsl::format::outputTemporary(reportPath).string();
     std::ofstream out(tmp);
     out << report.dump(2) << '\n';
     out.close();

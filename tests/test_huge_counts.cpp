@@ -86,10 +86,14 @@ TEST(HugeCounts, OpenFoamListSizes) {
         const fs::path c = dir.path() / (binary ? "binary" : "ascii");
         OpenFoamWriteOptions o;
         o.binary = binary;
-        writeOpenFoam(smallBox(), c, o);
-        const fs::path mesh = c / "constant" / "polyMesh";
-        for (const std::string file : {"points", "faces", "owner", "neighbour"}) {
-            const std::string original = slurp(mesh / file);
+        HexBoxOptions box; // 27 cells: a field of more than 10 values, a list on its own lines
+        box.nx = box.ny = box.nz = 3;
+        writeOpenFoam(makeHexBox(box), c, o);
+        // the mesh's lists
+        for (const fs::path& file :
+             {c / "constant" / "polyMesh" / "points", c / "constant" / "polyMesh" / "faces",
+              c / "constant" / "polyMesh" / "owner", c / "constant" / "polyMesh" / "neighbour"}) {
+            const std::string original = slurp(file);
             // the list's size: the first line after the FoamFile header that is a number
             const std::size_t header = original.find('}');
             std::size_t begin = original.find('\n', header);
@@ -100,19 +104,30 @@ TEST(HugeCounts, OpenFoamListSizes) {
             ++begin;
             const std::size_t end = original.find('\n', begin);
             for (const std::string& n : kHuge) {
-                SCOPED_TRACE(c.filename().string() + "/" + file + " " + n);
+                SCOPED_TRACE(file.string() + " " + n);
                 std::string bad = original;
                 bad.replace(begin, end - begin, n);
-                put(mesh / file, bad);
-                const std::string msg = refusal(mesh / file, [&] { (void)readOpenFoam(c); });
+                put(file, bad);
+                const std::string msg = refusal(file, [&] { (void)readOpenFoam(c); });
                 // the count itself, or (past 2^63, where a reader saturates) that it is beyond
                 EXPECT_TRUE(msg.find(n) != std::string::npos ||
                             msg.find("beyond") != std::string::npos)
                     << msg;
             }
-            put(mesh / file, original);
+            put(file, original);
         }
-        EXPECT_EQ(readOpenFoam(c).nCells, 8);
+        // a field's internalField (the box's cellId, in 0/): "List<scalar> 27" and its values
+        const fs::path field = c / "0" / "cellId";
+        const std::string original = slurp(field);
+        for (const std::string& n : kHuge) {
+            SCOPED_TRACE(field.string() + " " + n);
+            put(field, replaced(original, "List<scalar> 27", "List<scalar> " + n));
+            const std::string msg = refusal(field, [&] { (void)readOpenFoam(c); });
+            EXPECT_TRUE(msg.find(n) != std::string::npos || msg.find("beyond") != std::string::npos)
+                << msg;
+        }
+        put(field, original);
+        EXPECT_EQ(readOpenFoam(c).nCells, 27);
     }
 }
 

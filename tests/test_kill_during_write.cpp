@@ -148,8 +148,9 @@ TEST_F(KillDuringWrite, Vtm) {
 }
 
 TEST_F(KillDuringWrite, OpenFoamCase) {
-    // killed while the owner file is written: points and faces are written by then, and must
-    // not be in place yet (the case's files are renamed together at the end)
+    // killed while the faces file is written: points is written by then, and must not be in
+    // place yet (the case's files are renamed together at the end); owner, neighbour, the
+    // boundary and the field are still to come, so the kill lands well before that
     const fs::path out = out_ / "case";
     check(
         gConvert,
@@ -157,7 +158,7 @@ TEST_F(KillDuringWrite, OpenFoamCase) {
             return std::vector<std::string>{in.string(), "-o",          out.string(), "--to",
                                             "openfoam",  "--overwrite", "-q"};
         },
-        ".owner.");
+        ".faces.");
 }
 
 TEST_F(KillDuringWrite, Images) {

@@ -1130,8 +1130,11 @@ TEST(VtkBadInput, PolyhedronStreamInXml) {
     // Streams VTK 9.1's ReadFaceArray would walk past its arrays: checked before it reads.
     expectRefused(vtu("count.vtu", "0 1 2 3 4 5 6 7", 42, "9" + cube.substr(1), "31"),
                   {"byte ", "cell 0's faces run past the cell's stream"});
-    expectRefused(vtu("end.vtu", "0 1 2 3 4 5 6 7", 42, cube, "99"),
-                  {"cell 0's faces end at 99, outside [0, 31]"});
+    expectRefused(
+        vtu("end.vtu", "0 1 2 3 4 5 6 7", 42, cube, "99"),
+        {"cell 0's faces do not fill the cell's stream (they end at 31, the cell at 99)"});
+    expectRefused(vtu("cut.vtu", "0 1 2 3 4 5 6 7", 42, cube.substr(0, cube.rfind(" 4 3")), "31"),
+                  {"cell 0's faces end at 31, past the faces array (26 values)"});
     expectRefused(vtu("short.vtu", "0 1 2 3 4 5 6 7", 42, "5" + cube.substr(1), "31"),
                   {"cell 0's faces do not fill the cell's stream"});
 }

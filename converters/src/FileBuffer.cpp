@@ -3,11 +3,16 @@
 #include "tsfsl/converters/ImportError.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fcntl.h>
+#include <mutex>
 #include <new>
+#include <optional>
 #include <string>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -37,55 +42,95 @@ std::size_t pageSize() {
     return size;
 }
 
+// --- mappings truncated while they are read (FileBuffer.hpp) -------------------------------------
+
+// The live mappings, for the SIGBUS handler: lock-free, as a handler may take no lock.
+struct MappedRange {
+    std::atomic<std::uintptr_t> begin{0}, end{0};
+    std::atomic<bool> truncated{false};
+};
+constexpr int kMaxMappings = 256; // more live at once are read without the guard's help
+MappedRange gMappings[kMaxMappings];
+struct sigaction gPreviousSigbus {};
+
+void onSigbus(int sig, siginfo_t* info, void* context) {
+    const auto at = reinterpret_cast<std::uintptr_t>(info->si_addr);
+    for (MappedRange& m : gMappings) {
+        const std::uintptr_t begin = m.begin.load(std::memory_order_acquire);
+        if (begin == 0 || at < begin || at >= m.end.load(std::memory_order_acquire)) continue;
+        // Past the file's new end: zeros in place of the page, and the file noted.
+        const std::uintptr_t page = at / pageSize() * pageSize();
+        if (::mmap(reinterpret_cast<void*>(page), pageSize(), PROT_READ,
+                   MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1, 0) != MAP_FAILED) {
+            m.truncated.store(true, std::memory_order_release);
+            return; // the read is retried, and finds zeros
+        }
+        break;
+    }
+    // Not ours: whatever was there before (a sanitizer's report, or the default: the end).
+    if ((gPreviousSigbus.sa_flags & SA_SIGINFO) && gPreviousSigbus.sa_sigaction) {
+        gPreviousSigbus.sa_sigaction(sig, info, context);
+        return;
+    }
+    ::sigaction(SIGBUS, &gPreviousSigbus, nullptr);
+    // returning retries the read, which faults again under the previous disposition
+}
+
+// Enters [p, p + len) in the handler's table; the slot, or -1 when the table is full.
+int guardMapping(const void* p, std::size_t len) {
+    static std::once_flag installed;
+    std::call_once(installed, [] {
+        struct sigaction sa {};
+        sa.sa_sigaction = onSigbus;
+        sa.sa_flags = SA_SIGINFO | SA_NODEFER;
+        sigemptyset(&sa.sa_mask);
+        ::sigaction(SIGBUS, &sa, &gPreviousSigbus);
+    });
+    const auto begin = reinterpret_cast<std::uintptr_t>(p);
+    for (int i = 0; i < kMaxMappings; ++i) {
+        std::uintptr_t expected = 0;
+        // (end before begin: the handler reads begin first)
+        if (gMappings[i].begin.load(std::memory_order_relaxed) != 0) continue;
+        gMappings[i].end.store(begin + len, std::memory_order_relaxed);
+        gMappings[i].truncated.store(false, std::memory_order_relaxed);
+        if (gMappings[i].begin.compare_exchange_strong(expected, begin, std::memory_order_acq_rel))
+            return i;
+    }
+    return -1;
+}
+
+thread_local std::optional<std::filesystem::path> tTruncated;
+
+// Leaves the table; notes the file for readWhole() when the handler patched its mapping.
+void unguardMapping(int slot, const std::filesystem::path& path) {
+    if (slot < 0) return;
+    if (gMappings[slot].truncated.load(std::memory_order_acquire)) tTruncated = path;
+    gMappings[slot].begin.store(0, std::memory_order_release);
+}
+
 std::string gib(std::size_t bytes) {
     return std::to_string((bytes + (std::size_t{1} << 29)) >> 30) + " GiB";
 }
 
-// Reads [0, len) of `fd` into `dst`. A file that shrinks meanwhile is an error naming it.
-void readInto(int fd, char* dst, std::size_t len, const std::filesystem::path& path) {
-    std::size_t got = 0;
-    while (got < len) {
-        const ssize_t n = ::pread(fd, dst + got, std::min<std::size_t>(len - got, 1 << 30),
-                                  static_cast<off_t>(got));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0)
-            throw ImportError::atByte(path, static_cast<std::int64_t>(got),
-                                      n == 0 ? "the file shrank while being read (it had " +
-                                                   std::to_string(len) + " bytes)"
-                                             : "read failed: " + errnoText(errno));
-        got += static_cast<std::size_t>(n);
-    }
-}
-
-// Reads [0, len) of `fd` into a fresh malloc'd buffer (header sniffing).
+// Reads [0, len) of `fd` into a fresh malloc'd buffer (for files that cannot be mapped and for
+// header sniffing).
 char* readAll(int fd, std::size_t len, const std::filesystem::path& path) {
     char* buf = static_cast<char*>(std::malloc(std::max<std::size_t>(len, 1)));
     if (!buf) throw ImportError::inFile(path, "cannot allocate " + std::to_string(len) + " bytes");
-    try {
-        readInto(fd, buf, len, path);
-    } catch (...) {
-        std::free(buf);
-        throw;
+    std::size_t got = 0;
+    while (got < len) {
+        const ssize_t n = ::pread(fd, buf + got, std::min<std::size_t>(len - got, 1 << 30),
+                                  static_cast<off_t>(got));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = errno;
+            std::free(buf);
+            throw ImportError::inFile(path, n == 0 ? "file shrank while being read"
+                                                   : "read failed: " + errnoText(err));
+        }
+        got += static_cast<std::size_t>(n);
     }
     return buf;
-}
-
-// Reads [0, len) of `fd` into fresh anonymous memory in huge pages where possible (the whole
-// file: faulting it in 4 KiB pages costs more than the copy). Not a mapping of the file: one
-// that another process truncates while it is parsed ends this process with SIGBUS.
-void* readAnonymous(int fd, std::size_t len, const std::filesystem::path& path) {
-    void* p = ::mmap(nullptr, len, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED)
-        throw ImportError::inFile(path, "cannot allocate " + std::to_string(len) + " bytes");
-    ::madvise(p, len, MADV_HUGEPAGE);
-    ::posix_fadvise(fd, 0, static_cast<off_t>(len), POSIX_FADV_SEQUENTIAL);
-    try {
-        readInto(fd, static_cast<char*>(p), len, path);
-    } catch (...) {
-        ::munmap(p, len);
-        throw;
-    }
-    return p;
 }
 
 } // namespace
@@ -96,22 +141,34 @@ std::size_t physicalMemoryBytes() {
     return static_cast<std::size_t>(pages) * pageSize();
 }
 
+std::optional<std::filesystem::path> takeTruncatedFile() {
+    std::optional<std::filesystem::path> f = std::move(tTruncated);
+    tTruncated.reset();
+    return f;
+}
+
+void throwTruncated(const std::filesystem::path& file) {
+    throw ImportError::inFile(file, "the file was truncated while being read (another process "
+                                    "changed it?); read it again once it is complete");
+}
+
 FileBuffer::FileBuffer(FileBuffer&& o) noexcept
-    : path_(std::move(o.path_)), data_(o.data_), size_(o.size_), pages_(o.pages_),
-      pagesLen_(o.pagesLen_), heap_(o.heap_), released_(o.released_),
-      releasedLines_(o.releasedLines_), compressed_(o.compressed_), truncated_(o.truncated_) {
-    o.data_ = nullptr, o.size_ = 0, o.pages_ = nullptr, o.pagesLen_ = 0, o.heap_ = nullptr;
+    : path_(std::move(o.path_)), data_(o.data_), size_(o.size_), mapped_(o.mapped_),
+      mappedLen_(o.mappedLen_), heap_(o.heap_), released_(o.released_), compressed_(o.compressed_),
+      truncated_(o.truncated_), slot_(o.slot_) {
+    o.data_ = nullptr, o.size_ = 0, o.mapped_ = nullptr, o.mappedLen_ = 0, o.heap_ = nullptr;
+    o.slot_ = -1;
 }
 
 FileBuffer& FileBuffer::operator=(FileBuffer&& o) noexcept {
     if (this != &o) {
         reset();
         path_ = std::move(o.path_);
-        data_ = o.data_, size_ = o.size_, pages_ = o.pages_, pagesLen_ = o.pagesLen_;
-        heap_ = o.heap_, released_ = o.released_, releasedLines_ = o.releasedLines_;
-        compressed_ = o.compressed_;
-        truncated_ = o.truncated_;
-        o.data_ = nullptr, o.size_ = 0, o.pages_ = nullptr, o.pagesLen_ = 0, o.heap_ = nullptr;
+        data_ = o.data_, size_ = o.size_, mapped_ = o.mapped_, mappedLen_ = o.mappedLen_;
+        heap_ = o.heap_, released_ = o.released_, compressed_ = o.compressed_;
+        truncated_ = o.truncated_, slot_ = o.slot_;
+        o.data_ = nullptr, o.size_ = 0, o.mapped_ = nullptr, o.mappedLen_ = 0, o.heap_ = nullptr;
+        o.slot_ = -1;
     }
     return *this;
 }
@@ -121,26 +178,21 @@ FileBuffer::~FileBuffer() {
 }
 
 void FileBuffer::reset() noexcept {
-    if (pages_) ::munmap(pages_, pagesLen_);
+    unguardMapping(slot_, path_);
+    slot_ = -1;
+    if (mapped_) ::munmap(mapped_, mappedLen_);
     std::free(heap_);
-    pages_ = nullptr, heap_ = nullptr, data_ = nullptr, size_ = 0, pagesLen_ = 0;
+    mapped_ = nullptr, heap_ = nullptr, data_ = nullptr, size_ = 0, mappedLen_ = 0;
 }
 
 void FileBuffer::release(std::size_t offset) {
-    if (!pages_) return;
-    const std::size_t end = std::min(offset, pagesLen_) / pageSize() * pageSize();
+    if (!mapped_) return;
+    const std::size_t end = std::min(offset, mappedLen_) / pageSize() * pageSize();
     if (end <= released_) return;
-    // The parser does not come back to these bytes, so their pages can go (anonymous memory:
-    // touched again, they would read as zeros).
-    releasedLines_ += std::count(data_ + released_, data_ + end, '\n');
-    ::madvise(static_cast<char*>(pages_) + released_, end - released_, MADV_DONTNEED);
+    // Dropping pages of a private read-only file mapping is always safe: touching them again
+    // would just fault them back in from the file.
+    ::madvise(static_cast<char*>(mapped_) + released_, end - released_, MADV_DONTNEED);
     released_ = end;
-}
-
-std::int64_t FileBuffer::lineAt(std::size_t offset) const {
-    offset = std::min(offset, size_);
-    return 1 + releasedLines_ +
-           std::count(data_ + std::min(released_, offset), data_ + offset, '\n');
 }
 
 std::optional<FileBuffer> FileBuffer::open(const std::filesystem::path& path,
@@ -180,19 +232,36 @@ std::optional<FileBuffer> FileBuffer::open(const std::filesystem::path& path,
             return buf;
         }
         if (fileSize == 0) return buf;
-        void* p = readAnonymous(fd.fd, fileSize, buf.path_);
-        buf.pages_ = p, buf.pagesLen_ = fileSize;
-        buf.data_ = static_cast<const char*>(p), buf.size_ = fileSize;
+        void* p = ::mmap(nullptr, fileSize, PROT_READ, MAP_PRIVATE, fd.fd, 0);
+        if (p != MAP_FAILED) {
+            // Sequential access: aggressive read-ahead, and pages behind the parser may go.
+            ::madvise(p, fileSize, MADV_SEQUENTIAL);
+            ::madvise(p, fileSize, MADV_WILLNEED);
+            buf.mapped_ = p, buf.mappedLen_ = fileSize;
+            buf.slot_ = guardMapping(p, fileSize);
+            buf.data_ = static_cast<const char*>(p), buf.size_ = fileSize;
+        } else {
+            buf.heap_ = readAll(fd.fd, fileSize, buf.path_);
+            buf.data_ = buf.heap_, buf.size_ = fileSize;
+        }
         return buf;
     }
 
-    // Compressed: read the archive, inflate into a growing heap buffer.
+    // Compressed: map the archive, inflate into a growing heap buffer.
     FileBuffer packed;
     packed.path_ = buf.path_;
     if (fileSize > 0) {
-        void* p = readAnonymous(fd.fd, fileSize, buf.path_);
-        packed.pages_ = p, packed.pagesLen_ = fileSize;
-        packed.data_ = static_cast<const char*>(p), packed.size_ = fileSize;
+        void* p = ::mmap(nullptr, fileSize, PROT_READ, MAP_PRIVATE, fd.fd, 0);
+        if (p != MAP_FAILED) {
+            ::madvise(p, fileSize, MADV_SEQUENTIAL);
+            packed.mapped_ = p, packed.mappedLen_ = fileSize;
+            packed.slot_ = guardMapping(p, fileSize);
+            packed.data_ = static_cast<const char*>(p);
+        } else {
+            packed.heap_ = readAll(fd.fd, fileSize, buf.path_);
+            packed.data_ = packed.heap_;
+        }
+        packed.size_ = fileSize;
     }
     if (fileSize < 18) // gzip header (10) + trailer (8)
         throw ImportError::atByte(buf.path_, static_cast<std::int64_t>(fileSize),

@@ -1,19 +1,23 @@
 // FileBuffer: the whole content of one input file in memory, read in one go.
 //
-// Plain files are read into anonymous memory, not mapped: a mapped file that another process
-// truncates while it is parsed ends this process with SIGBUS, where a read gives an error naming
-// the file (issue 18; the copy's cost is in docs/reliability.md). `NAME.gz` is read, then
-// stream-inflated with zlib into a
+// Plain files are memory-mapped read-only (no copy); `NAME.gz` is stream-inflated with zlib into a
 // heap buffer that grows as needed, bounded by the machine's physical memory so a corrupt or
 // hostile archive fails with an ImportError instead of exhausting memory. isFile, isDir and
 // fileOrGz probe for such files without throwing.
+//
+// A mapped file that another process truncates while it is parsed would end this process with
+// SIGBUS on the first page past the new end. For the mappings of live FileBuffers a SIGBUS
+// handler maps zeros there instead and notes the file, and readWhole() turns that into an
+// ImportError naming it once the reader returns or fails (every parser is bounds-checked and
+// fuzzed on arbitrary bytes, so parsing zeros is safe). Reading the file into memory instead
+// was measured to cost a 1 GB case +1.1 s and +420 MB (docs/reliability.md).
 #pragma once
 
 #include <cstddef>
-#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string_view>
+#include <type_traits>
 
 namespace tsfsl::detail {
 
@@ -45,11 +49,8 @@ public:
     [[nodiscard]] bool truncated() const { return truncated_; }
 
     // Tells the kernel the bytes before `offset` will not be read again, so their pages can leave
-    // this process's resident set while the rest is parsed (plain files only; no-op otherwise).
+    // this process's resident set while the rest is parsed (mapped files only; no-op otherwise).
     void release(std::size_t offset);
-    // The line (from 1) of byte `offset`, counting the lines of released bytes as they went
-    // (released pages read as zeros).
-    [[nodiscard]] std::int64_t lineAt(std::size_t offset) const;
 
     static constexpr std::size_t kAll = static_cast<std::size_t>(-1);
 
@@ -59,14 +60,19 @@ private:
     std::filesystem::path path_;
     const char* data_ = nullptr;
     std::size_t size_ = 0;
-    void* pages_ = nullptr; // the anonymous pages holding a plain file (or an archive)
-    std::size_t pagesLen_ = 0;
-    char* heap_ = nullptr;           // malloc'd buffer, when read or inflated
-    std::size_t released_ = 0;       // bytes already handed back by release()
-    std::int64_t releasedLines_ = 0; // the newlines among them
+    void* mapped_ = nullptr; // mmap base, when mapped
+    std::size_t mappedLen_ = 0;
+    char* heap_ = nullptr;     // malloc'd buffer, when read or inflated
+    std::size_t released_ = 0; // bytes already handed back by release()
     bool compressed_ = false;
     bool truncated_ = false;
+    int slot_ = -1; // its entry in the SIGBUS handler's table of mappings, when mapped
 };
+
+// Runs `read` (a reader over FileBuffers, on this thread) and returns what it returns; but when a
+// file it had mapped was truncated meanwhile, throws an ImportError naming that file instead of
+// whatever `read` returned or threw.
+template <class Read> auto readWhole(Read&& read) -> decltype(read());
 
 // The machine's physical memory in bytes: more than that cannot be held at once, so a file that
 // claims more (a gzip stream, a count in a header) is refused before it drives the process into
@@ -79,5 +85,27 @@ bool isFile(const std::filesystem::path& p);
 bool isDir(const std::filesystem::path& p);
 // Whether `p` or `p.gz` is a regular file: the names FileBuffer::open(p) tries.
 bool fileOrGz(const std::filesystem::path& p);
+
+// The file this thread's last truncated mapping belonged to (cleared); set when a FileBuffer whose
+// mapping the SIGBUS handler patched is destroyed.
+std::optional<std::filesystem::path> takeTruncatedFile();
+[[noreturn]] void throwTruncated(const std::filesystem::path& file);
+
+template <class Read> auto readWhole(Read&& read) -> decltype(read()) {
+    (void)takeTruncatedFile(); // (a stale note of an earlier read)
+    try {
+        if constexpr (std::is_void_v<decltype(read())>) {
+            read();
+            if (auto f = takeTruncatedFile()) throwTruncated(*f);
+        } else {
+            auto result = read();
+            if (auto f = takeTruncatedFile()) throwTruncated(*f);
+            return result;
+        }
+    } catch (const std::exception&) {
+        if (auto f = takeTruncatedFile()) throwTruncated(*f);
+        throw;
+    }
+}
 
 } // namespace tsfsl::detail

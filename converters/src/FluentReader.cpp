@@ -413,7 +413,9 @@ bool looksFluent(std::string_view head) {
 
 } // namespace
 
-PolyMesh readFluent(const fs::path& file, const FluentReadOptions& options, FluentFileInfo* info) {
+namespace {
+PolyMesh readFluentMapped(const fs::path& file, const FluentReadOptions& options,
+                          FluentFileInfo* info) {
     if (options.extrudeDepth &&
         !(std::isfinite(*options.extrudeDepth) && *options.extrudeDepth > 0))
         throw ImportError::inFile(file, "the extrude depth must be a positive number, got " +
@@ -423,7 +425,6 @@ PolyMesh readFluent(const fs::path& file, const FluentReadOptions& options, Flue
     s.b = buf.data();
     s.e = buf.data() + buf.size();
     s.file = buf.path();
-    s.lines = &buf;
     if (buf.size() >= 2 && static_cast<unsigned char>(s.b[0]) == 0x1f &&
         static_cast<unsigned char>(s.b[1]) == 0x8b)
         throw ImportError::inFile(s.file, "the file is gzip-compressed; name it " +
@@ -439,6 +440,12 @@ PolyMesh readFluent(const fs::path& file, const FluentReadOptions& options, Flue
         info->header = r.header;
     }
     return mesh;
+}
+} // namespace
+
+PolyMesh readFluent(const fs::path& file, const FluentReadOptions& options, FluentFileInfo* info) {
+    // (a file truncated while it is mapped and parsed: an error naming it, FileBuffer.hpp)
+    return detail::readWhole([&] { return readFluentMapped(file, options, info); });
 }
 
 bool isFluentPath(const fs::path& path) {

@@ -6,7 +6,6 @@
 // Internal to converters/.
 #pragma once
 
-#include "FileBuffer.hpp"
 #include "TextScanner.hpp"
 
 #include <algorithm>
@@ -52,11 +51,9 @@ struct Src {
     const char* e = nullptr;
     std::filesystem::path file;
     const char* firstBinary = nullptr; // start of the first binary data, if any
-    const FileBuffer* lines = nullptr; // the buffer b..e is, which counts released lines
 
     [[nodiscard]] std::int64_t offset(const char* p) const { return p - b; }
     [[nodiscard]] std::int64_t lineOf(const char* p) const {
-        if (lines) return lines->lineAt(static_cast<std::size_t>(std::min(p, e) - b));
         return 1 + std::count(b, std::min(p, e), '\n');
     }
     // Where p is, for people: a line in text, a byte offset after binary data started (lines

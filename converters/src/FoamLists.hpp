@@ -28,9 +28,8 @@ constexpr std::size_t kReleaseEvery = 1 << 16; // items between FileBuffer::rele
 
 // One input file: its bytes, a tokenizer over them and its parsed header.
 struct Source {
-    explicit Source(FileBuffer b) : buf(std::move(b)), tok(buf), hdr(tok.readHeader()) {}
-    Source(const Source&) = delete; // tok refers to buf
-    Source& operator=(const Source&) = delete;
+    explicit Source(FileBuffer b)
+        : buf(std::move(b)), tok(buf.data(), buf.size(), buf.path()), hdr(tok.readHeader()) {}
 
     FileBuffer buf;
     FoamTokenizer tok;

@@ -91,7 +91,6 @@ void FoamTokenizer::skipComment() {
 
 std::int64_t FoamTokenizer::lineAt(std::size_t offset) const {
     offset = std::min(offset, size());
-    if (lines_) return lines_->lineAt(offset);
     return 1 + std::count(begin_, begin_ + offset, '\n');
 }
 

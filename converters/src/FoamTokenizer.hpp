@@ -10,7 +10,6 @@
 // itself (after the header of a binary file, where raw bytes make line numbers meaningless).
 #pragma once
 
-#include "FileBuffer.hpp"
 #include "TextScanner.hpp"
 #include "tsfsl/converters/ImportError.hpp"
 
@@ -47,11 +46,6 @@ class FoamTokenizer {
 public:
     FoamTokenizer(const char* data, std::size_t size, std::filesystem::path file)
         : begin_(data), p_(data), end_(data + size), file_(std::move(file)) {}
-    // Over a whole file buffer, whose lineAt() counts the lines of released bytes too.
-    explicit FoamTokenizer(const FileBuffer& buf)
-        : FoamTokenizer(buf.data(), buf.size(), buf.path()) {
-        lines_ = &buf;
-    }
 
     // Skips leading comments and parses the FoamFile dictionary. Afterwards error positions are
     // byte offsets if the header says `format binary`.
@@ -233,7 +227,6 @@ private:
                              const FoamHeader& header);
 
     const char* begin_;
-    const FileBuffer* lines_ = nullptr; // counts lines where set
     const char* p_;
     const char* end_;
     std::filesystem::path file_;

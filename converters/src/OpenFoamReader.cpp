@@ -393,8 +393,9 @@ bool isOpenFoamPath(const fs::path& path) {
     return resolvePaths(path).has_value() || looksLikeCase(path);
 }
 
-PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
-                      OpenFoamCaseInfo* info) {
+namespace {
+PolyMesh readOpenFoamMapped(const fs::path& path, const OpenFoamReadOptions& options,
+                            OpenFoamCaseInfo* info) {
     const std::optional<Paths> paths = resolvePaths(path);
     if (!paths) {
         std::error_code ec;
@@ -596,6 +597,13 @@ PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
         info->scalarBits = scalarBits;
     }
     return mesh;
+}
+} // namespace
+
+PolyMesh readOpenFoam(const fs::path& path, const OpenFoamReadOptions& options,
+                      OpenFoamCaseInfo* info) {
+    // (a file truncated while it is mapped and parsed: an error naming it, FileBuffer.hpp)
+    return detail::readWhole([&] { return readOpenFoamMapped(path, options, info); });
 }
 
 } // namespace tsfsl

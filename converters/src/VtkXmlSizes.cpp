@@ -294,22 +294,22 @@ private:
             if (const U64 n = countStrings(blocks, base64, values); n > values) tooManyStrings(n);
     }
 
-    // The values of an integer array (ASCII or binary, any compressor), its sizes already
-    // checked by checkArray; nullopt for a type or format this check does not decode.
-    std::optional<std::vector<std::int64_t>> integers(vtkXMLDataElement* e) {
+    // Calls sink(v) on each value of an integer array (ASCII or binary, any compressor; its
+    // sizes checked by checkArray) in order, until it returns false. False for a type or format
+    // this check does not decode.
+    template <class Sink> bool forEachInteger(vtkXMLDataElement* e, Sink&& sink) {
         const std::string_view type = attribute(e, "type");
         const U64 size = bytesPerValue(type).value_or(0);
         const bool isSigned = type.starts_with("Int");
         if (size == 0 || type.starts_with("Float") || type == "String" || type == "Char")
-            return std::nullopt;
-        std::vector<std::int64_t> out;
+            return false;
         const std::string_view format = attribute(e, "format");
         if (format == "ascii") {
             const auto [begin, end] = inlineSpan(e);
             std::istringstream text(readAt(begin, end - begin));
             for (std::int64_t v = 0; text >> v;)
-                out.push_back(v);
-            return out;
+                if (!sink(v)) break;
+            return true;
         }
         U64 start = 0, end = fileSize_;
         bool base64 = true;
@@ -320,26 +320,52 @@ private:
         } else if (format == "binary") {
             std::tie(start, end) = inlineSpan(e);
         } else {
-            return std::nullopt;
+            return false;
         }
         const U64 room = base64 ? (end - start) / 4 * 3 + 3 : end - start;
         const Blocks blocks = readBlocks(e, start, room, base64);
-        std::string bytes;
-        forEachBlock(blocks, base64, [&](std::string_view block) {
-            bytes += block;
-            return true;
-        });
-        out.reserve(bytes.size() / size);
-        for (std::size_t i = 0; i + size <= bytes.size(); i += size) {
+        unsigned char carry[8] = {}; // a value cut between two pieces
+        std::size_t carried = 0;
+        const auto value = [&](const unsigned char* p) {
             unsigned char b[8] = {};
-            std::memcpy(b, bytes.data() + i, size);
+            std::memcpy(b, p, size);
             if (bigEndian_) std::reverse(b, b + size);
             U64 v = 0;
             for (std::size_t k = size; k-- > 0;)
                 v = (v << 8) | b[k];
             if (isSigned && size < 8 && (v >> (8 * size - 1)) != 0) v |= kMax << (8 * size);
-            out.push_back(static_cast<std::int64_t>(v));
-        }
+            return static_cast<std::int64_t>(v);
+        };
+        forEachBlock(blocks, base64, [&](std::string_view piece) {
+            const auto* p = reinterpret_cast<const unsigned char*>(piece.data());
+            const unsigned char* end = p + piece.size();
+            while (carried > 0 && carried < sizeof carry && p < end) {
+                carry[carried++] = *p++;
+                if (carried == size) {
+                    carried = 0;
+                    if (!sink(value(carry))) return false;
+                }
+            }
+            for (; end - p >= static_cast<std::ptrdiff_t>(size); p += size)
+                if (!sink(value(p))) return false;
+            if (p < end) { // (fewer than `size` bytes left, and nothing carried)
+                carried = std::min(static_cast<std::size_t>(end - p), sizeof carry - 1);
+                std::memcpy(carry, p, carried);
+            }
+            return true;
+        });
+        return true;
+    }
+
+    // The values of an integer array, as forEachInteger gives them (for arrays of a value per
+    // cell: offsets).
+    std::optional<std::vector<std::int64_t>> integers(vtkXMLDataElement* e) {
+        std::vector<std::int64_t> out;
+        if (!forEachInteger(e, [&](std::int64_t v) {
+                out.push_back(v);
+                return true;
+            }))
+            return std::nullopt;
         return out;
     }
 
@@ -401,36 +427,66 @@ private:
         }
         if (!faces || !offsets) return;
         const auto ends = integers(offsets);
-        const auto stream = integers(faces);
-        if (!ends || !stream) return;
-        const auto n = static_cast<std::int64_t>(stream->size());
+        if (!ends) return;
         if (counts.cells != kMax && ends->size() < counts.cells)
             fail(offsets, "faceoffsets holds " + std::to_string(ends->size()) +
                               " values, but the piece has " + std::to_string(counts.cells) +
                               " cells");
-        std::int64_t at = 0; // where the next polyhedron's stream starts
-        for (std::size_t c = 0; c < ends->size(); ++c) {
-            const std::int64_t end = (*ends)[c];
-            if (end < 0) continue; // not a polyhedron
-            const auto where = [&](const std::string& what) {
-                fail(faces, "cell " + std::to_string(c) + "'s faces " + what);
-            };
-            if (end < at || end > n)
-                where("end at " + std::to_string(end) + ", outside [" + std::to_string(at) + ", " +
-                      std::to_string(n) + "] (faces holds " + std::to_string(n) + " values)");
-            if (at == end) where("are empty");
-            const std::int64_t nFaces = (*stream)[static_cast<std::size_t>(at++)];
-            for (std::int64_t f = 0; f < nFaces; ++f) {
-                if (at >= end) where("run past the cell's stream");
-                const std::int64_t nPoints = (*stream)[static_cast<std::size_t>(at++)];
-                if (nPoints < 0 || nPoints > end - at)
-                    where("run past the cell's stream (a face of " + std::to_string(nPoints) +
-                          " points)");
-                at += nPoints;
+        // The stream walked as it is decoded, never held: each polyhedron's face count, then
+        // each face's point count and its points, up to the cell's end offset.
+        std::size_t c = 0;            // the cell whose stream is being walked
+        std::int64_t at = 0;          // the index of the next value in the stream
+        std::int64_t cellEnd = 0;     // where cell c's stream ends
+        std::int64_t facesLeft = 0;   // faces of cell c still to come
+        std::int64_t pointsLeft = -1; // points of the current face still to come; -1: none
+        bool wantFaces = false;       // the next value is cell c's face count
+        const auto where = [&](const std::string& what) {
+            fail(faces, "cell " + std::to_string(c) + "'s faces " + what);
+        };
+        const auto nextCell = [&] { // from `at`, the next polyhedron, or false
+            for (; c < ends->size(); ++c) {
+                const std::int64_t end = (*ends)[c];
+                if (end < 0) continue; // not a polyhedron
+                if (end < at)
+                    where("end at " + std::to_string(end) + ", before they start (" +
+                          std::to_string(at) + ")");
+                if (end == at) where("are empty");
+                cellEnd = end, wantFaces = true;
+                return true;
             }
-            if (nFaces < 0 || at != end)
-                where("do not fill the cell's stream (" + std::to_string(nFaces) + " faces)");
-        }
+            return false;
+        };
+        bool more = nextCell();
+        if (!forEachInteger(faces, [&](std::int64_t v) {
+                if (!more) return false; // VTK walks no further either
+                if (wantFaces) {
+                    if (v < 0) where("have a count of " + std::to_string(v));
+                    facesLeft = v, wantFaces = false;
+                } else if (pointsLeft < 0) {
+                    if (v < 0 || v > cellEnd - at - 1)
+                        where("run past the cell's stream (a face of " + std::to_string(v) +
+                              " points)");
+                    pointsLeft = v;
+                } else {
+                    --pointsLeft;
+                }
+                ++at;
+                if (pointsLeft == 0) pointsLeft = -1, --facesLeft;
+                if (!wantFaces && facesLeft == 0 && pointsLeft < 0) {
+                    if (at != cellEnd)
+                        where("do not fill the cell's stream (they end at " + std::to_string(at) +
+                              ", the cell at " + std::to_string(cellEnd) + ")");
+                    ++c;
+                    more = nextCell();
+                } else if (at == cellEnd) {
+                    where("run past the cell's stream");
+                }
+                return true;
+            }))
+            return;
+        if (more)
+            where("end at " + std::to_string(cellEnd) + ", past the faces array (" +
+                  std::to_string(at) + " values)");
     }
 
     // Reads `words` header words at `pos`, base64-decoded if `base64`.
@@ -536,17 +592,21 @@ private:
     }
 
     // Bytes [at, at + n) of a data run starting at `run` in the file, base64-decoded if
-    // `base64` (the caller keeps n small: a block at most).
-    std::string dataAt(U64 run, U64 at, U64 n, bool base64) {
-        if (!base64) return readAt(plus(run, at), n);
+    // `base64` (the caller keeps n small: a block at most), in `raw` (`text`: scratch).
+    std::string_view dataAt(U64 run, U64 at, U64 n, bool base64, std::string& raw,
+                            std::string& text) {
+        if (!base64) {
+            readInto(plus(run, at), n, raw);
+            return raw;
+        }
         const U64 skip = at % 3;
-        const std::string text = readAt(plus(run, at / 3 * 4), (skip + n + 2) / 3 * 4);
-        std::string raw(text.size() / 4 * 3 + 3, '\0');
+        readInto(plus(run, at / 3 * 4), (skip + n + 2) / 3 * 4, text);
+        raw.resize(text.size() / 4 * 3 + 3);
         const std::size_t got = vtkBase64Utilities::DecodeSafely(
             reinterpret_cast<const unsigned char*>(text.data()), text.size(),
             reinterpret_cast<unsigned char*>(raw.data()), raw.size());
-        raw.resize(got);
-        return raw.size() <= skip ? std::string() : raw.substr(skip, n);
+        if (got <= skip) return {};
+        return std::string_view(raw).substr(skip, std::min<U64>(n, got - skip));
     }
 
     // Calls `sink` on each block of an array's binary data, unpacked (uncompressed data in
@@ -559,11 +619,13 @@ private:
         if (compressor_ == Compressor::Lzma)
             unpacker = vtkSmartPointer<vtkLZMADataCompressor>::New();
         constexpr U64 kPiece = U64{1} << 20;
+        std::string raw, text, bytes; // reused from piece to piece
         U64 at = blocks.skip;
         for (std::size_t b = 0; b < blocks.packed.size(); at += blocks.packed[b++]) {
             if (unpacker) {
-                const std::string packed = dataAt(blocks.dataStart, at, blocks.packed[b], base64);
-                std::string bytes(blocks.unpacked[b], '\0');
+                const std::string_view packed =
+                    dataAt(blocks.dataStart, at, blocks.packed[b], base64, raw, text);
+                bytes.resize(blocks.unpacked[b]);
                 bytes.resize(unpacker->Uncompress(
                     reinterpret_cast<const unsigned char*>(packed.data()), packed.size(),
                     reinterpret_cast<unsigned char*>(bytes.data()), bytes.size()));
@@ -571,9 +633,8 @@ private:
                 continue;
             }
             for (U64 done = 0; done < blocks.packed[b]; done += kPiece)
-                if (!sink(std::string_view(dataAt(blocks.dataStart, at + done,
-                                                  std::min(kPiece, blocks.packed[b] - done),
-                                                  base64))))
+                if (!sink(dataAt(blocks.dataStart, at + done,
+                                 std::min(kPiece, blocks.packed[b] - done), base64, raw, text)))
                     return;
         }
     }
@@ -599,15 +660,20 @@ private:
         return strings;
     }
 
-    std::string readAt(U64 pos, U64 n) {
-        std::string out;
-        if (pos >= fileSize_) return out;
+    // Bytes [pos, pos + n) of the file (fewer at its end) into `out`.
+    void readInto(U64 pos, U64 n, std::string& out) {
+        out.clear();
+        if (pos >= fileSize_) return;
         n = std::min(n, fileSize_ - pos);
         out.resize(n);
         in_.clear();
         in_.seekg(static_cast<std::streamoff>(pos));
         in_.read(out.data(), static_cast<std::streamsize>(n));
         out.resize(static_cast<std::size_t>(std::max<std::streamsize>(in_.gcount(), 0)));
+    }
+    std::string readAt(U64 pos, U64 n) {
+        std::string out;
+        readInto(pos, n, out);
         return out;
     }
 

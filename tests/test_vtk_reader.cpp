@@ -1066,6 +1066,9 @@ TEST(VtkBadInput, AbsurdCountsInLegacy) {
                                            "CELLS 3 14\n8 0 1 2 3 4 5 6 7\n4 4 5 6 7\n"
                                            "CELL_TYPES 2\n12\n10\n");
     expectRefused(dir.path() / "room.vtk", {"cell 1 in CELLS claims 4 values", "leave room"});
+    // points of a type that is no number: VTK decodes "variant" values past their buffer
+    writeText(dir.path() / "variant.vtk", head + "POINTS 1 variant\n0 0 0\n");
+    expectRefused(dir.path() / "variant.vtk", {"POINTS has type 'variant'"});
     writeText(dir.path() / "types.vtk",
               head + cube + "CELLS 1 9\n8 0 1 2 3 4 5 6 7\nCELL_TYPES 99999999999\n12\n");
     expectRefused(dir.path() / "types.vtk", {"CELL_TYPES claims 99999999999 types"});

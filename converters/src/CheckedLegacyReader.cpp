@@ -6,6 +6,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <string>
+#include <string_view>
 #include <vtkByteSwap.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -18,6 +20,39 @@
 namespace tsfsl::detail::vtk {
 
 namespace fs = std::filesystem;
+
+namespace {
+// The legacy format's number types, as VTK's reader names them (lowercased).
+bool isNumberType(std::string_view type) {
+    for (const std::string_view t : {"bit",
+                                     "unsigned_char",
+                                     "char",
+                                     "signed_char",
+                                     "unsigned_short",
+                                     "short",
+                                     "unsigned_int",
+                                     "int",
+                                     "unsigned_long",
+                                     "long",
+                                     "unsigned_long_long",
+                                     "long_long",
+                                     "float",
+                                     "double",
+                                     "vtkidtype",
+                                     "vtktypeint64",
+                                     "vtktypeuint64",
+                                     "vtktypeint32",
+                                     "vtktypeuint32",
+                                     "vtktypeint16",
+                                     "vtktypeuint16",
+                                     "vtktypeint8",
+                                     "vtktypeuint8",
+                                     "vtktypefloat32",
+                                     "vtktypefloat64"})
+        if (type == t) return true;
+    return false;
+}
+} // namespace
 
 vtkStandardNewMacro(CheckedLegacyReader);
 
@@ -63,6 +98,15 @@ int CheckedLegacyReader::ReadMeshSimple(const std::string& fname, vtkDataObject*
                 !fits(3 * nPoints, binary ? 4 : 2))
                 return stop("POINTS claims " + str(nPoints) +
                             " points, more than the rest of the file holds");
+            // VTK 9.1 reads points of any array type, "variant" and "string" too, whose values
+            // it decodes past their buffer (found by fuzzing): numbers only.
+            const std::streampos typeAt = GetIStream()->tellg();
+            char type[256];
+            if (!ReadString(type)) return stop("the file ends after POINTS " + str(nPoints));
+            if (!isNumberType(LowerCase(type)))
+                return stop(std::string("POINTS has type '") + type +
+                            "', expected a number type (float, double, int, ...)");
+            GetIStream()->seekg(typeAt);
             if (!ReadPointCoordinates(grid, nPoints)) return stop("cannot read the POINTS");
         } else if (std::strcmp(word, "cells") == 0) {
             if (!readLegacyCells(cells)) return 1;
@@ -131,11 +175,12 @@ bool CheckedLegacyReader::readLegacyCells(vtkSmartPointer<vtkCellArray>& cells) 
     std::vector<int> raw(static_cast<std::size_t>(size));
     if (!ReadCellsLegacy(size, raw.data()))
         return fail("cannot read the " + str(size) + " values of CELLS");
+    // (before sizing anything by nCells, which only `size` bounds: found by fuzzing)
+    if (size < nCells)
+        return fail("CELLS has " + str(size) + " values for " + str(nCells) + " cells");
     auto offsets = vtkSmartPointer<vtkIdTypeArray>::New();
     auto conn = vtkSmartPointer<vtkIdTypeArray>::New();
     offsets->SetNumberOfValues(nCells + 1);
-    if (size < nCells)
-        return fail("CELLS has " + str(size) + " values for " + str(nCells) + " cells");
     conn->SetNumberOfValues(size - nCells);
     vtkIdType* off = offsets->GetPointer(0);
     vtkIdType* ids = conn->GetPointer(0);

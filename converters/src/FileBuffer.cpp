@@ -50,6 +50,7 @@ struct MappedRange {
     std::atomic<bool> truncated{false};
 };
 constexpr int kMaxMappings = 256; // more live at once are read without the guard's help
+constexpr std::uintptr_t kClaimed = ~std::uintptr_t{0}; // a slot being filled
 MappedRange gMappings[kMaxMappings];
 struct sigaction gPreviousSigbus {};
 
@@ -86,15 +87,18 @@ int guardMapping(const void* p, std::size_t len) {
         sigemptyset(&sa.sa_mask);
         ::sigaction(SIGBUS, &sa, &gPreviousSigbus);
     });
+    // A slot is claimed (its begin kClaimed, above every address, so the handler passes it by),
+    // filled, then opened by its begin.
     const auto begin = reinterpret_cast<std::uintptr_t>(p);
     for (int i = 0; i < kMaxMappings; ++i) {
         std::uintptr_t expected = 0;
-        // (end before begin: the handler reads begin first)
-        if (gMappings[i].begin.load(std::memory_order_relaxed) != 0) continue;
+        if (!gMappings[i].begin.compare_exchange_strong(expected, kClaimed,
+                                                        std::memory_order_acquire))
+            continue;
         gMappings[i].end.store(begin + len, std::memory_order_relaxed);
         gMappings[i].truncated.store(false, std::memory_order_relaxed);
-        if (gMappings[i].begin.compare_exchange_strong(expected, begin, std::memory_order_acq_rel))
-            return i;
+        gMappings[i].begin.store(begin, std::memory_order_release);
+        return i;
     }
     return -1;
 }
@@ -104,7 +108,12 @@ thread_local std::optional<std::filesystem::path> tTruncated;
 // Leaves the table; notes the file for readWhole() when the handler patched its mapping.
 void unguardMapping(int slot, const std::filesystem::path& path) {
     if (slot < 0) return;
-    if (gMappings[slot].truncated.load(std::memory_order_acquire)) tTruncated = path;
+    if (gMappings[slot].truncated.load(std::memory_order_acquire)) {
+        try {
+            tTruncated = path;
+        } catch (...) { // (out of memory for a path: the truncation goes unnamed)
+        }
+    }
     gMappings[slot].begin.store(0, std::memory_order_release);
 }
 

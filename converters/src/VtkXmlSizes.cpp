@@ -392,12 +392,12 @@ private:
 
     // The cells' connectivity, which VTK 9.1 sizes by the last offset before reading it.
     void checkCellOffsets(vtkXMLDataElement* section) {
-        vtkXMLDataElement* connectivity = nullptr;
+        vtkXMLDataElement* connectivity = nullptr; // (the first of each name, as VTK takes it)
         vtkXMLDataElement* offsets = nullptr;
         for (int i = 0; i < section->GetNumberOfNestedElements(); ++i) {
             vtkXMLDataElement* a = section->GetNestedElement(i);
-            if (attribute(a, "Name") == "connectivity") connectivity = a;
-            if (attribute(a, "Name") == "offsets") offsets = a;
+            if (!connectivity && attribute(a, "Name") == "connectivity") connectivity = a;
+            if (!offsets && attribute(a, "Name") == "offsets") offsets = a;
         }
         if (!connectivity || !offsets) return;
         const auto ends = integers(offsets);
@@ -418,12 +418,12 @@ private:
     // the last face offset and walks each polyhedron's stream (its face count, then each face's
     // point count and points) without checking either against the arrays.
     void checkFaceStream(vtkXMLDataElement* cells, const Counts& counts) {
-        vtkXMLDataElement* faces = nullptr;
+        vtkXMLDataElement* faces = nullptr; // (the first of each name, as VTK takes it)
         vtkXMLDataElement* offsets = nullptr;
         for (int i = 0; i < cells->GetNumberOfNestedElements(); ++i) {
             vtkXMLDataElement* a = cells->GetNestedElement(i);
-            if (attribute(a, "Name") == "faces") faces = a;
-            if (attribute(a, "Name") == "faceoffsets") offsets = a;
+            if (!faces && attribute(a, "Name") == "faces") faces = a;
+            if (!offsets && attribute(a, "Name") == "faceoffsets") offsets = a;
         }
         if (!faces || !offsets) return;
         const auto ends = integers(offsets);

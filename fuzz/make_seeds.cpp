@@ -2,6 +2,7 @@
 // generated meshes, into OUT_DIR/<target>/: valid inputs of every kind each target reads, so that
 // the fuzzer starts deep in the parsers and the replay test (ctest) runs each target on them.
 #include "FuzzCase.hpp"
+#include "support/FluentSample.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
@@ -62,30 +63,6 @@ LOOKUP_TABLE default
 POINT_DATA 9
 VECTORS U float
 0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1 0 0 1
-)";
-
-constexpr const char* kFluentTet = R"((0 "fuzz seed: one tetrahedron")
-(2 3)
-(10 (0 1 4 0 3))
-(12 (0 1 1 0))
-(13 (0 1 4 0))
-(10 (1 1 4 1 3)
-(
-0 0 0
-1 0 0
-0 1 0
-0 0 1
-))
-(12 (2 1 1 1 2))
-(13 (3 1 4 3 0)
-(
-3 1 3 2 1 0
-3 1 2 4 1 0
-3 1 4 3 1 0
-3 2 3 4 1 0
-))
-(45 (2 fluid fluid)())
-(45 (3 wall wall)())
 )";
 
 constexpr const char* kScene = R"({
@@ -153,7 +130,7 @@ int main(int argc, char** argv) {
     }
 
     // Fluent: one tetrahedron, ASCII
-    put(out / "fluent" / "tet.msh", kFluentTet);
+    put(out / "fluent" / "tet.msh", test::kFluentTetrahedron);
 
     // JSON: a transfer function (even first byte), a scene (odd)
     putChoice(out / "json" / "transfer.json", 0,

@@ -3,6 +3,7 @@
 // size is allocated. ctest runs this under ASan with max_allocation_size_mb=1024
 // (tests/CMakeLists.txt), so an attempt to allocate what a count claims ends the test there.
 // (.tsfsl files: test_format_corruption.cpp, HugeCountsInEveryField.)
+#include "support/FluentSample.hpp"
 #include "support/MeshGenerators.hpp"
 #include "support/TestSupport.hpp"
 #include "tsfsl/converters/FluentReader.hpp"
@@ -131,34 +132,10 @@ TEST(HugeCounts, OpenFoamListSizes) {
     }
 }
 
-constexpr const char* kFluentTet = R"((0 "one tetrahedron")
-(2 3)
-(10 (0 1 4 0 3))
-(12 (0 1 1 0))
-(13 (0 1 4 0))
-(10 (1 1 4 1 3)
-(
-0 0 0
-1 0 0
-0 1 0
-0 0 1
-))
-(12 (2 1 1 1 2))
-(13 (3 1 4 3 0)
-(
-3 1 3 2 1 0
-3 1 2 4 1 0
-3 1 4 3 1 0
-3 2 3 4 1 0
-))
-(45 (2 fluid fluid)())
-(45 (3 wall wall)())
-)";
-
 TEST(HugeCounts, FluentSectionRanges) {
     ScratchDir dir("tmp-huge");
     const fs::path f = dir.path() / "tet.msh";
-    put(f, kFluentTet);
+    put(f, test::kFluentTetrahedron);
     EXPECT_EQ(readFluent(f).nCells, 1);
     // the declarations' and the sections' last indices ('%' stands for the count)
     for (const auto& [from, pattern] :
@@ -171,7 +148,7 @@ TEST(HugeCounts, FluentSectionRanges) {
         for (const std::string& n : kHugeHex) {
             const std::string to = replaced(pattern, "%", n);
             SCOPED_TRACE(to);
-            put(f, replaced(kFluentTet, from, to));
+            put(f, replaced(test::kFluentTetrahedron, from, to));
             (void)refusal(f, [&] { (void)readFluent(f); });
         }
 }

@@ -90,6 +90,14 @@ std::string_view attribute(vtkXMLDataElement* e, const char* name) {
     return v ? std::string_view(v) : std::string_view();
 }
 
+// The first array of `section` with this Name, as VTK takes it (of two, the second is ignored).
+vtkXMLDataElement* firstNamed(vtkXMLDataElement* section, std::string_view name) {
+    for (int i = 0; i < section->GetNumberOfNestedElements(); ++i)
+        if (attribute(section->GetNestedElement(i), "Name") == name)
+            return section->GetNestedElement(i);
+    return nullptr;
+}
+
 class SizeCheck {
 public:
     explicit SizeCheck(const fs::path& file) : file_(file), in_(file, std::ios::binary) {
@@ -264,34 +272,22 @@ private:
                 if (const U64 n = countAsciiStrings(begin, end); n > values) tooManyStrings(n);
             return;
         }
-        U64 dataStart = 0;
-        U64 dataEnd = fileSize_;
-        bool base64 = true;
-        if (format == "appended") {
-            if (appended_ <= 0) fail(e, "the array is appended but the file has no AppendedData");
-            const U64 offset = countAttribute(e, "offset");
-            dataStart = plus(static_cast<U64>(appended_), offset == kMax ? 0 : offset);
-            base64 = appendedBase64_;
-        } else if (format == "binary") {
-            std::tie(dataStart, dataEnd) = inlineSpan(e);
-        } else {
-            // VTK 9.1 reads an array of any other format as ASCII, sized as declared but
-            // unchecked against what it then reads.
+        if (format == "appended" && appended_ <= 0)
+            fail(e, "the array is appended but the file has no AppendedData");
+        const std::optional<Blocks> found = binaryBlocks(e);
+        // VTK 9.1 reads an array of any other format as ASCII, sized as declared but unchecked
+        // against what it then reads.
+        if (!found)
             fail(e, "the array '" + arrayName + "' has format '" + std::string(format) +
                         "', expected ascii, binary or appended");
-        }
-        if (dataStart >= dataEnd)
-            fail(e, "the array's data starts at byte " + std::to_string(dataStart) +
-                        ", past the end (" + std::to_string(dataEnd) + ")");
-        const U64 room = base64 ? (dataEnd - dataStart) / 4 * 3 + 3 : dataEnd - dataStart;
-        const Blocks blocks = readBlocks(e, dataStart, room, base64);
+        const Blocks& blocks = *found;
         if (claimed > blocks.total)
             fail(e,
                  "the array '" + arrayName + "' declares " + declared + " (" +
                      (claimed == kMax ? std::string("more than 2^64") : std::to_string(claimed)) +
                      " bytes), but its data holds " + std::to_string(blocks.total) + " bytes");
         if (strings)
-            if (const U64 n = countStrings(blocks, base64, values); n > values) tooManyStrings(n);
+            if (const U64 n = countStrings(blocks, values); n > values) tooManyStrings(n);
     }
 
     // Calls sink(v) on each value of an integer array (ASCII or binary, any compressor; its
@@ -311,19 +307,8 @@ private:
                 if (!sink(v)) break;
             return true;
         }
-        U64 start = 0, end = fileSize_;
-        bool base64 = true;
-        if (format == "appended") {
-            const U64 offset = countAttribute(e, "offset");
-            start = plus(static_cast<U64>(appended_), offset == kMax ? 0 : offset);
-            base64 = appendedBase64_;
-        } else if (format == "binary") {
-            std::tie(start, end) = inlineSpan(e);
-        } else {
-            return false;
-        }
-        const U64 room = base64 ? (end - start) / 4 * 3 + 3 : end - start;
-        const Blocks blocks = readBlocks(e, start, room, base64);
+        const std::optional<Blocks> blocks = binaryBlocks(e);
+        if (!blocks) return false;
         unsigned char carry[8] = {}; // a value cut between two pieces
         std::size_t carried = 0;
         const auto value = [&](const unsigned char* p) {
@@ -336,7 +321,7 @@ private:
             if (isSigned && size < 8 && (v >> (8 * size - 1)) != 0) v |= kMax << (8 * size);
             return static_cast<std::int64_t>(v);
         };
-        forEachBlock(blocks, base64, [&](std::string_view piece) {
+        forEachBlock(*blocks, [&](std::string_view piece) {
             const auto* p = reinterpret_cast<const unsigned char*>(piece.data());
             const unsigned char* end = p + piece.size();
             while (carried > 0 && carried < sizeof carry && p < end) {
@@ -377,28 +362,14 @@ private:
             const auto [begin, end] = inlineSpan(e);
             return (end - begin + 1) / 2;
         }
-        U64 start = 0, end = fileSize_;
-        bool base64 = true;
-        if (format == "appended") {
-            const U64 offset = countAttribute(e, "offset");
-            start = plus(static_cast<U64>(appended_), offset == kMax ? 0 : offset);
-            base64 = appendedBase64_;
-        } else {
-            std::tie(start, end) = inlineSpan(e);
-        }
-        const U64 room = base64 ? (end - start) / 4 * 3 + 3 : end - start;
-        return readBlocks(e, start, room, base64).total / size;
+        const std::optional<Blocks> blocks = binaryBlocks(e);
+        return blocks ? blocks->total / size : kMax;
     }
 
     // The cells' connectivity, which VTK 9.1 sizes by the last offset before reading it.
     void checkCellOffsets(vtkXMLDataElement* section) {
-        vtkXMLDataElement* connectivity = nullptr; // (the first of each name, as VTK takes it)
-        vtkXMLDataElement* offsets = nullptr;
-        for (int i = 0; i < section->GetNumberOfNestedElements(); ++i) {
-            vtkXMLDataElement* a = section->GetNestedElement(i);
-            if (!connectivity && attribute(a, "Name") == "connectivity") connectivity = a;
-            if (!offsets && attribute(a, "Name") == "offsets") offsets = a;
-        }
+        vtkXMLDataElement* connectivity = firstNamed(section, "connectivity");
+        vtkXMLDataElement* offsets = firstNamed(section, "offsets");
         if (!connectivity || !offsets) return;
         const auto ends = integers(offsets);
         if (!ends || ends->empty()) return;
@@ -418,13 +389,8 @@ private:
     // the last face offset and walks each polyhedron's stream (its face count, then each face's
     // point count and points) without checking either against the arrays.
     void checkFaceStream(vtkXMLDataElement* cells, const Counts& counts) {
-        vtkXMLDataElement* faces = nullptr; // (the first of each name, as VTK takes it)
-        vtkXMLDataElement* offsets = nullptr;
-        for (int i = 0; i < cells->GetNumberOfNestedElements(); ++i) {
-            vtkXMLDataElement* a = cells->GetNestedElement(i);
-            if (!faces && attribute(a, "Name") == "faces") faces = a;
-            if (!offsets && attribute(a, "Name") == "faceoffsets") offsets = a;
-        }
+        vtkXMLDataElement* faces = firstNamed(cells, "faces");
+        vtkXMLDataElement* offsets = firstNamed(cells, "faceoffsets");
         if (!faces || !offsets) return;
         const auto ends = integers(offsets);
         if (!ends) return;
@@ -523,7 +489,32 @@ private:
         std::vector<U64> packed;   // each block's bytes in the file
         std::vector<U64> unpacked; // and unpacked
         U64 total = 0;             // the unpacked bytes, all blocks
+        bool base64 = false;       // the run is base64 text
     };
+
+    // An array's binary data (format binary or appended): where it lies and its block table;
+    // nullopt for another format.
+    std::optional<Blocks> binaryBlocks(vtkXMLDataElement* e) {
+        const std::string_view format = attribute(e, "format");
+        U64 start = 0, end = fileSize_;
+        bool base64 = true;
+        if (format == "appended") {
+            const U64 offset = countAttribute(e, "offset");
+            start = plus(static_cast<U64>(appended_), offset == kMax ? 0 : offset);
+            base64 = appendedBase64_;
+        } else if (format == "binary") {
+            std::tie(start, end) = inlineSpan(e);
+        } else {
+            return std::nullopt;
+        }
+        if (start >= end)
+            fail(e, "the array's data starts at byte " + std::to_string(start) +
+                        ", past the end (" + std::to_string(end) + ")");
+        const U64 room = base64 ? (end - start) / 4 * 3 + 3 : end - start;
+        Blocks blocks = readBlocks(e, start, room, base64);
+        blocks.base64 = base64;
+        return blocks;
+    }
 
     // Reads the block header at `pos` (room: the bytes the file has for header and data).
     // Fails when the header claims more than the room, or more than its compressor can give.
@@ -611,7 +602,8 @@ private:
 
     // Calls `sink` on each block of an array's binary data, unpacked (uncompressed data in
     // pieces of 1 MiB), until it returns false.
-    template <class Sink> void forEachBlock(const Blocks& blocks, bool base64, Sink&& sink) {
+    template <class Sink> void forEachBlock(const Blocks& blocks, Sink&& sink) {
+        const bool base64 = blocks.base64;
         vtkSmartPointer<vtkDataCompressor> unpacker;
         if (compressor_ == Compressor::Zlib)
             unpacker = vtkSmartPointer<vtkZLibDataCompressor>::New();
@@ -641,9 +633,9 @@ private:
 
     // The strings in a String array's binary data (their terminators); stops counting past
     // `limit`.
-    U64 countStrings(const Blocks& blocks, bool base64, U64 limit) {
+    U64 countStrings(const Blocks& blocks, U64 limit) {
         U64 strings = 0;
-        forEachBlock(blocks, base64, [&](std::string_view bytes) {
+        forEachBlock(blocks, [&](std::string_view bytes) {
             strings += static_cast<U64>(std::count(bytes.begin(), bytes.end(), '\0'));
             return strings <= limit;
         });

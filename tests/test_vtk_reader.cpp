@@ -1,14 +1,14 @@
-// VTK importer and VTU writer: meshes written by VTK's own writers (legacy 4.2 / 5.1, ASCII and
-// binary; XML ASCII, inline binary, appended, compressed; multiblock with patch polydata) and by
-// writeVtu, read back and compared with their source; then bad input, each refused with an
-// ImportError that names the file, and without VTK printing anything.
+// VTK importer: meshes written by VTK's own writers (legacy 4.2 / 5.1, ASCII and binary; XML
+// ASCII, inline binary, appended, compressed; multiblock with patch polydata), read back and
+// compared with their source; then bad input, each refused with an ImportError that names the
+// file, and without VTK printing anything. (writeVtu's round trips: test_vtu_writer.cpp.)
+#include "support/MeshExpectations.hpp"
 #include "support/MeshGenerators.hpp"
 #include "support/TestSupport.hpp"
 #include "tsfsl/converters/ImportError.hpp"
 #include "tsfsl/converters/VtkReader.hpp"
 #include "tsfsl/converters/VtuWriter.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
-#include "tsfsl/mesh/MeshCheck.hpp"
 
 #if !__has_include(<vtkUnstructuredGrid.h>)
 #error                                                                                             \
@@ -59,6 +59,8 @@ namespace {
 
 using namespace tsfsl;
 namespace fs = std::filesystem;
+using test::expectClean;
+using test::expectSameCells;
 using test::ScratchDir;
 
 // --- building grids ---------------------------------------------------------------------------
@@ -412,12 +414,6 @@ std::string readText(const fs::path& path) {
 
 // --- comparing ----------------------------------------------------------------------------------
 
-void expectClean(const PolyMesh& m) {
-    const MeshCheckReport r = checkMesh(m);
-    for (const CheckFinding& f : r.findings)
-        EXPECT_EQ(f.count, 0) << f.name << ": " << f.description;
-}
-
 double boundaryArea(const PolyMesh&, const MeshGeometry& g, const Patch& p) {
     double a = 0;
     for (Label f = p.start; f < p.start + p.size; ++f)
@@ -457,20 +453,6 @@ void expectFieldsFromBuilder(const PolyMesh& m, const GridBuilder& b,
         EXPECT_NEAR(pos->values[3 * i], b.points[i].x, tol);
         EXPECT_NEAR(pos->values[3 * i + 1], b.points[i].y, tol);
         EXPECT_NEAR(pos->values[3 * i + 2], b.points[i].z, tol);
-    }
-}
-
-// Same cells in the same order: compares volumes and centres cell by cell.
-void expectSameCells(const PolyMesh& read, const PolyMesh& source, double tol) {
-    ASSERT_EQ(read.nCells, source.nCells);
-    const MeshGeometry a = computeMeshGeometry(read);
-    const MeshGeometry b = computeMeshGeometry(source);
-    for (Label c = 0; c < read.nCells; ++c) {
-        const auto i = static_cast<std::size_t>(c);
-        EXPECT_NEAR(a.cells[i].volume, b.cells[i].volume, tol) << "cell " << c;
-        EXPECT_NEAR(a.cells[i].centre.x, b.cells[i].centre.x, tol) << "cell " << c;
-        EXPECT_NEAR(a.cells[i].centre.y, b.cells[i].centre.y, tol) << "cell " << c;
-        EXPECT_NEAR(a.cells[i].centre.z, b.cells[i].centre.z, tol) << "cell " << c;
     }
 }
 
@@ -894,111 +876,6 @@ TEST(VtkReader, MultiblockWithMissingPiece) {
     expectRefused(vtm, {"multiblock"});
 }
 
-// --- writeVtu round trips ---------------------------------------------------------------------
-
-// Two hexahedra whose shared face is split into two triangles: polyhedra of 7 faces each.
-PolyMesh splitFacePair() {
-    PolyMesh m;
-    for (int k = 0; k < 2; ++k)
-        for (int j = 0; j < 2; ++j)
-            for (int i = 0; i < 3; ++i)
-                m.points.push_back({0.5 * i, 1.0 * j, 1.0 * k});
-    const auto p = [](int i, int j, int k) { return static_cast<Label>(i + 3 * (j + 2 * k)); };
-    // shared face x = 0.5, out of cell 0, split along its diagonal
-    test::addFace(m, {p(1, 0, 0), p(1, 1, 0), p(1, 1, 1)}, 0, 1);
-    test::addFace(m, {p(1, 0, 0), p(1, 1, 1), p(1, 0, 1)}, 0, 1);
-    for (int c = 0; c < 2; ++c) {
-        const int i = c;
-        test::addFace(m, {p(i, 0, 0), p(i + 1, 0, 0), p(i + 1, 0, 1), p(i, 0, 1)}, c, kNoCell);
-        test::addFace(m, {p(i, 1, 0), p(i, 1, 1), p(i + 1, 1, 1), p(i + 1, 1, 0)}, c, kNoCell);
-        test::addFace(m, {p(i, 0, 0), p(i, 1, 0), p(i + 1, 1, 0), p(i + 1, 0, 0)}, c, kNoCell);
-        test::addFace(m, {p(i, 0, 1), p(i + 1, 0, 1), p(i + 1, 1, 1), p(i, 1, 1)}, c, kNoCell);
-    }
-    test::addFace(m, {p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)}, 0, kNoCell);
-    test::addFace(m, {p(2, 0, 0), p(2, 1, 0), p(2, 1, 1), p(2, 0, 1)}, 1, kNoCell);
-    m.nInternalFaces = 2;
-    m.nCells = 2;
-    m.patches.push_back({"walls", "wall", 2, 10});
-    m.fields.push_back({"T", FieldCentring::Cell, 1, {1.5, -2.25}});
-    return m;
-}
-
-class WriteVtu : public testing::TestWithParam<VtuWriteOptions> {};
-
-TEST_P(WriteVtu, RoundTrip) {
-    HexBoxOptions o;
-    o.nx = 4, o.ny = 3, o.nz = 2, o.jitter = 0.2;
-    for (const PolyMesh& source : {makeHexBox(o), splitFacePair()}) {
-        ScratchDir dir("tmp-vtu");
-        const fs::path path = dir.path() / "mesh.vtu";
-        writeVtu(source, path, GetParam());
-        // Atomic: nothing but the file is left.
-        EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
-        VtkFileInfo info;
-        const PolyMesh m = readVtk(path, {}, &info);
-        EXPECT_EQ(info.kind, "xml");
-        EXPECT_EQ(info.reorientedCells, 0) << "faces are written out of each cell";
-        EXPECT_EQ(m.nPoints(), source.nPoints());
-        EXPECT_EQ(m.nFaces(), source.nFaces());
-        EXPECT_EQ(m.nInternalFaces, source.nInternalFaces);
-        expectClean(m);
-        expectSameCells(m, source, GetParam().ascii ? 1e-9 : 1e-14);
-        const MeshGeometry gm = computeMeshGeometry(m);
-        const MeshGeometry gs = computeMeshGeometry(source);
-        EXPECT_NEAR(totalBoundaryArea(m, gm), totalBoundaryArea(source, gs), 1e-9);
-        ASSERT_EQ(m.fields.size(), source.fields.size());
-        for (const Field& f : source.fields) {
-            const Field* r = m.findField(f.name);
-            ASSERT_NE(r, nullptr) << f.name;
-            EXPECT_EQ(r->centring, f.centring);
-            EXPECT_EQ(r->components, f.components);
-            ASSERT_EQ(r->values.size(), f.values.size());
-            for (std::size_t i = 0; i < f.values.size(); ++i)
-                EXPECT_NEAR(r->values[i], f.values[i], GetParam().ascii ? 1e-9 : 0);
-        }
-        // Overwriting an existing file works the same way.
-        writeVtu(source, path, GetParam());
-        EXPECT_EQ(readVtk(path).nCells, source.nCells);
-    }
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Modes, WriteVtu,
-    testing::Values(VtuWriteOptions{}, VtuWriteOptions{false, false}, VtuWriteOptions{true, false}),
-    [](const auto& info) {
-        return std::string(info.param.ascii ? "ascii" : info.param.compress ? "compressed" : "raw");
-    });
-
-TEST(WriteVtuErrors, MissingDirectoryAndInconsistentMesh) {
-    ScratchDir dir("tmp-vtu");
-    const PolyMesh box = makeHexBox({});
-    try {
-        writeVtu(box, dir.path() / "no" / "such" / "dir" / "mesh.vtu");
-        ADD_FAILURE() << "no error";
-    } catch (const std::system_error& e) {
-        EXPECT_NE(std::string(e.what()).find("mesh.vtu"), std::string::npos) << e.what();
-    }
-    // VTK's writer cannot open its temporary file (no file can be made in /proc, even by
-    // root): an error naming the file, nothing on stderr, nothing left behind.
-    const fs::path blocked = "/proc/tsfsl-blocked.vtu";
-    testing::internal::CaptureStderr();
-    try {
-        writeVtu(box, blocked);
-        ADD_FAILURE() << "no error";
-    } catch (const std::system_error& e) {
-        EXPECT_NE(std::string(e.what()).find("blocked.vtu"), std::string::npos) << e.what();
-    }
-    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
-    EXPECT_FALSE(fs::exists(blocked));
-    PolyMesh bad = box;
-    bad.faceVertices[3] = 100000;
-    EXPECT_THROW(writeVtu(bad, dir.path() / "bad.vtu"), std::invalid_argument);
-    bad = box;
-    bad.fields[0].values.pop_back();
-    EXPECT_THROW(writeVtu(bad, dir.path() / "bad.vtu"), std::invalid_argument);
-    EXPECT_FALSE(fs::exists(dir.path() / "bad.vtu"));
-}
-
 // --- bad input --------------------------------------------------------------------------------
 
 const char* kCubePoints = "POINTS 8 float\n"
@@ -1131,15 +1008,17 @@ TEST(VtkBadInput, PolyhedronStreamInXml) {
     expectRefused(vtu("hexsize.vtu", "0 1 2 3 4 5 6 7", 10, "", ""),
                   {"cell 0", "VTK_TETRA (10)", "8 points, not 4"});
     // Streams VTK 9.1's ReadFaceArray would walk past its arrays: checked before it reads.
-    expectRefused(vtu("count.vtu", "0 1 2 3 4 5 6 7", 42, "9" + cube.substr(1), "31"),
-                  {"byte ", "cell 0's faces run past the cell's stream"});
+    expectRefused(
+        vtu("count.vtu", "0 1 2 3 4 5 6 7", 42, std::string(cube).replace(0, 1, "9"), "31"),
+        {"byte ", "cell 0's faces run past the cell's stream"});
     expectRefused(
         vtu("end.vtu", "0 1 2 3 4 5 6 7", 42, cube, "99"),
         {"cell 0's faces do not fill the cell's stream (they end at 31, the cell at 99)"});
     expectRefused(vtu("cut.vtu", "0 1 2 3 4 5 6 7", 42, cube.substr(0, cube.rfind(" 4 3")), "31"),
                   {"cell 0's faces end at 31, past the faces array (26 values)"});
-    expectRefused(vtu("short.vtu", "0 1 2 3 4 5 6 7", 42, "5" + cube.substr(1), "31"),
-                  {"cell 0's faces do not fill the cell's stream"});
+    expectRefused(
+        vtu("short.vtu", "0 1 2 3 4 5 6 7", 42, std::string(cube).replace(0, 1, "5"), "31"),
+        {"cell 0's faces do not fill the cell's stream"});
 }
 
 // A String array holding more strings than it declares: VTK 9.1 writes the extra ones past the

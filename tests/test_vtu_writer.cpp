@@ -5,8 +5,10 @@
 // of it (vtkMeshQuality, which gives 0 for polyhedra and a negative or wrong volume for a
 // misordered cell; and the faces VTK defines for the cell) is positive and equals the mesh's; the
 // .vtm holds one block per patch with the patch's faces, readVtk gives names and types back, and
-// the patch entries a .vtm drops are reported. A .tsfsl file read back gives the source's cells,
-// volumes and fields within the file's float32 grid; a damaged one an error naming the file.
+// the patch entries a .vtm drops are reported. A .vtu written in each mode (compressed, raw,
+// ASCII) and read back by readVtk keeps the mesh's cells, fields and boundary; bad meshes and
+// paths are errors. A .tsfsl file read back gives the source's cells, volumes and fields within
+// the file's float32 grid; a damaged one an error naming the file.
 //
 // With OpenFOAM (registered per import case by tests/CMakeLists.txt):
 //   test_vtu_writer foam CASE   CASE as written by us and by foamToVTK (CASE/VTK/CASE_0.vtm,
@@ -14,6 +16,8 @@
 //                               volumes per cell and in total, patch blocks and their faces.
 #include "support/CheckMeshLog.hpp"
 #include "support/HardCaseMeshes.hpp"
+#include "support/MeshExpectations.hpp"
+#include "support/MeshGenerators.hpp"
 #include "support/TestSupport.hpp"
 #include "support/VtkCellVolumes.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
@@ -35,6 +39,7 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <system_error>
 #include <vector>
 #include <vtkCellArray.h>
 #include <vtkCompositeDataSet.h>
@@ -318,6 +323,115 @@ TEST(Vtm, PatchesOutsideTheBoundaryAreRefused) {
     m.patches[0].start = 0; // internal faces
     EXPECT_THROW(writeVtm(m, dir.path() / "bad.vtm"), std::invalid_argument);
     EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+// --- writeVtu round trips through readVtk ------------------------------------------------------
+
+// Two hexahedra whose shared face is split into two triangles: polyhedra of 7 faces each.
+PolyMesh splitFacePair() {
+    PolyMesh m;
+    for (int k = 0; k < 2; ++k)
+        for (int j = 0; j < 2; ++j)
+            for (int i = 0; i < 3; ++i)
+                m.points.push_back({0.5 * i, 1.0 * j, 1.0 * k});
+    const auto p = [](int i, int j, int k) { return static_cast<Label>(i + 3 * (j + 2 * k)); };
+    // shared face x = 0.5, out of cell 0, split along its diagonal
+    test::addFace(m, {p(1, 0, 0), p(1, 1, 0), p(1, 1, 1)}, 0, 1);
+    test::addFace(m, {p(1, 0, 0), p(1, 1, 1), p(1, 0, 1)}, 0, 1);
+    for (int c = 0; c < 2; ++c) {
+        const int i = c;
+        test::addFace(m, {p(i, 0, 0), p(i + 1, 0, 0), p(i + 1, 0, 1), p(i, 0, 1)}, c, kNoCell);
+        test::addFace(m, {p(i, 1, 0), p(i, 1, 1), p(i + 1, 1, 1), p(i + 1, 1, 0)}, c, kNoCell);
+        test::addFace(m, {p(i, 0, 0), p(i, 1, 0), p(i + 1, 1, 0), p(i + 1, 0, 0)}, c, kNoCell);
+        test::addFace(m, {p(i, 0, 1), p(i + 1, 0, 1), p(i + 1, 1, 1), p(i, 1, 1)}, c, kNoCell);
+    }
+    test::addFace(m, {p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)}, 0, kNoCell);
+    test::addFace(m, {p(2, 0, 0), p(2, 1, 0), p(2, 1, 1), p(2, 0, 1)}, 1, kNoCell);
+    m.nInternalFaces = 2;
+    m.nCells = 2;
+    m.patches.push_back({"walls", "wall", 2, 10});
+    m.fields.push_back({"T", FieldCentring::Cell, 1, {1.5, -2.25}});
+    return m;
+}
+
+class WriteVtu : public testing::TestWithParam<VtuWriteOptions> {};
+
+TEST_P(WriteVtu, RoundTrip) {
+    HexBoxOptions o;
+    o.nx = 4, o.ny = 3, o.nz = 2, o.jitter = 0.2;
+    for (const PolyMesh& source : {makeHexBox(o), splitFacePair()}) {
+        ScratchDir dir("tmp-vtu");
+        const fs::path path = dir.path() / "mesh.vtu";
+        writeVtu(source, path, GetParam());
+        // Atomic: nothing but the file is left.
+        EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+        VtkFileInfo info;
+        const PolyMesh m = readVtk(path, {}, &info);
+        EXPECT_EQ(info.kind, "xml");
+        EXPECT_EQ(info.reorientedCells, 0) << "faces are written out of each cell";
+        EXPECT_EQ(m.nPoints(), source.nPoints());
+        EXPECT_EQ(m.nFaces(), source.nFaces());
+        EXPECT_EQ(m.nInternalFaces, source.nInternalFaces);
+        test::expectClean(m);
+        test::expectSameCells(m, source, GetParam().ascii ? 1e-9 : 1e-14);
+        const auto boundaryArea = [](const PolyMesh& mesh) {
+            double a = 0;
+            for (const Patch& p : mesh.patches)
+                a += test::patchArea(mesh, p);
+            return a;
+        };
+        EXPECT_NEAR(boundaryArea(m), boundaryArea(source), 1e-9);
+        ASSERT_EQ(m.fields.size(), source.fields.size());
+        for (const Field& f : source.fields) {
+            const Field* r = m.findField(f.name);
+            ASSERT_NE(r, nullptr) << f.name;
+            EXPECT_EQ(r->centring, f.centring);
+            EXPECT_EQ(r->components, f.components);
+            ASSERT_EQ(r->values.size(), f.values.size());
+            for (std::size_t i = 0; i < f.values.size(); ++i)
+                EXPECT_NEAR(r->values[i], f.values[i], GetParam().ascii ? 1e-9 : 0);
+        }
+        // Overwriting an existing file works the same way.
+        writeVtu(source, path, GetParam());
+        EXPECT_EQ(readVtk(path).nCells, source.nCells);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, WriteVtu,
+    testing::Values(VtuWriteOptions{}, VtuWriteOptions{false, false}, VtuWriteOptions{true, false}),
+    [](const auto& info) {
+        return std::string(info.param.ascii ? "ascii" : info.param.compress ? "compressed" : "raw");
+    });
+
+TEST(WriteVtuErrors, MissingDirectoryAndInconsistentMesh) {
+    ScratchDir dir("tmp-vtu");
+    const PolyMesh box = makeHexBox({});
+    try {
+        writeVtu(box, dir.path() / "no" / "such" / "dir" / "mesh.vtu");
+        ADD_FAILURE() << "no error";
+    } catch (const std::system_error& e) {
+        EXPECT_NE(std::string(e.what()).find("mesh.vtu"), std::string::npos) << e.what();
+    }
+    // VTK's writer cannot open its temporary file (no file can be made in /proc, even by
+    // root): an error naming the file, nothing on stderr, nothing left behind.
+    const fs::path blocked = "/proc/tsfsl-blocked.vtu";
+    testing::internal::CaptureStderr();
+    try {
+        writeVtu(box, blocked);
+        ADD_FAILURE() << "no error";
+    } catch (const std::system_error& e) {
+        EXPECT_NE(std::string(e.what()).find("blocked.vtu"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+    EXPECT_FALSE(fs::exists(blocked));
+    PolyMesh bad = box;
+    bad.faceVertices[3] = 100000;
+    EXPECT_THROW(writeVtu(bad, dir.path() / "bad.vtu"), std::invalid_argument);
+    bad = box;
+    bad.fields[0].values.pop_back();
+    EXPECT_THROW(writeVtu(bad, dir.path() / "bad.vtu"), std::invalid_argument);
+    EXPECT_FALSE(fs::exists(dir.path() / "bad.vtu"));
 }
 
 // --- .tsfsl read back ---------------------------------------------------------------------------

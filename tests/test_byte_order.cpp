@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -93,6 +94,23 @@ TEST(ByteOrder, TheWrongOrderGivesTheSwappedValue) {
     EXPECT_EQ(loadInt(buf, 4, !swapFor(true)), 0x04030201);
     store(buf, 1, 8, false);
     EXPECT_EQ(loadInt(buf, 8, !swapFor(false)), std::int64_t{1} << 56);
+}
+
+// VTK XML arrays: integers of 1, 2, 4 and 8 bytes, signed or not, widened to 64 bits.
+TEST(ByteOrder, AnyIntegerWidthSignedOrNot) {
+    char buf[8];
+    for (const bool big : {false, true}) {
+        for (const std::size_t width : {1u, 2u, 4u, 8u}) {
+            SCOPED_TRACE(std::to_string(width) + (big ? " big" : " little"));
+            store(buf, ~std::uint64_t{0}, width, big); // every bit set: -1, or the largest
+            EXPECT_EQ(loadAnyInt(buf, width, true, swapFor(big)), -1);
+            const std::int64_t largest =
+                width == 8 ? -1 : static_cast<std::int64_t>((std::uint64_t{1} << (8 * width)) - 1);
+            EXPECT_EQ(loadAnyInt(buf, width, false, swapFor(big)), largest);
+            store(buf, 0x41, width, big);
+            EXPECT_EQ(loadAnyInt(buf, width, true, swapFor(big)), 0x41);
+        }
+    }
 }
 
 } // namespace

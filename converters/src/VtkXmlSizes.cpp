@@ -1,5 +1,6 @@
 #include "VtkXmlSizes.hpp"
 
+#include "ByteOrder.hpp"
 #include "FileBuffer.hpp"
 #include "VtkMessages.hpp"
 #include "tsfsl/converters/ImportError.hpp"
@@ -123,7 +124,7 @@ public:
 
         const std::string_view header = attribute(root, "header_type");
         word_ = header == "UInt64" ? 8 : 4;
-        bigEndian_ = attribute(root, "byte_order") == "BigEndian";
+        swap_ = (attribute(root, "byte_order") == "BigEndian") != kBigEndianHost;
         const std::string_view c = attribute(root, "compressor");
         compressor_ = c.empty()                                  ? Compressor::None
                       : c.find("ZLib") != std::string_view::npos ? Compressor::Zlib
@@ -264,7 +265,7 @@ private:
 
         if (format == "ascii") {
             const auto [begin, end] = inlineSpan(e);
-            const U64 room = (end - begin + 1) / 2;
+            const U64 room = asciiRoom(begin, end);
             if (values > room)
                 fail(e, "the array '" + arrayName + "' declares " + declared +
                             ", but its text holds at most " + std::to_string(room) + " values");
@@ -302,9 +303,7 @@ private:
         const std::string_view format = attribute(e, "format");
         if (format == "ascii") {
             const auto [begin, end] = inlineSpan(e);
-            std::istringstream text(readAt(begin, end - begin));
-            for (std::int64_t v = 0; text >> v;)
-                if (!sink(v)) break;
+            forEachAsciiInteger(begin, end, sink);
             return true;
         }
         const std::optional<Blocks> blocks = binaryBlocks(e);
@@ -312,14 +311,7 @@ private:
         unsigned char carry[8] = {}; // a value cut between two pieces
         std::size_t carried = 0;
         const auto value = [&](const unsigned char* p) {
-            unsigned char b[8] = {};
-            std::memcpy(b, p, size);
-            if (bigEndian_) std::reverse(b, b + size);
-            U64 v = 0;
-            for (std::size_t k = size; k-- > 0;)
-                v = (v << 8) | b[k];
-            if (isSigned && size < 8 && (v >> (8 * size - 1)) != 0) v |= kMax << (8 * size);
-            return static_cast<std::int64_t>(v);
+            return loadAnyInt(reinterpret_cast<const char*>(p), size, isSigned, swap_);
         };
         forEachBlock(*blocks, [&](std::string_view piece) {
             const auto* p = reinterpret_cast<const unsigned char*>(piece.data());
@@ -360,7 +352,7 @@ private:
         const std::string_view format = attribute(e, "format");
         if (format == "ascii") {
             const auto [begin, end] = inlineSpan(e);
-            return (end - begin + 1) / 2;
+            return asciiRoom(begin, end);
         }
         const std::optional<Blocks> blocks = binaryBlocks(e);
         return blocks ? blocks->total / size : kMax;
@@ -457,28 +449,11 @@ private:
 
     // Reads `words` header words at `pos`, base64-decoded if `base64`.
     std::vector<U64> headerWords(U64 pos, U64 words, bool base64) {
-        const U64 bytes = words * word_;
-        std::string raw;
-        if (base64) {
-            const std::string text = readAt(pos, (bytes + 2) / 3 * 4);
-            raw.resize(bytes + 3);
-            const std::size_t got = vtkBase64Utilities::DecodeSafely(
-                reinterpret_cast<const unsigned char*>(text.data()), text.size(),
-                reinterpret_cast<unsigned char*>(raw.data()), raw.size());
-            raw.resize(got);
-        } else {
-            raw = readAt(pos, bytes);
-        }
+        std::string raw, text;
+        const std::string_view bytes = dataAt(pos, 0, words * word_, base64, raw, text);
         std::vector<U64> out;
-        for (std::size_t i = 0; i + word_ <= raw.size() && out.size() < words; i += word_) {
-            unsigned char b[8] = {};
-            std::memcpy(b, raw.data() + i, word_);
-            if (bigEndian_) std::reverse(b, b + word_);
-            U64 v = 0;
-            for (std::size_t k = word_; k-- > 0;)
-                v = (v << 8) | b[k];
-            out.push_back(v);
-        }
+        for (std::size_t i = 0; i + word_ <= bytes.size() && out.size() < words; i += word_)
+            out.push_back(static_cast<U64>(loadAnyInt(bytes.data() + i, word_, false, swap_)));
         return out;
     }
 
@@ -645,11 +620,23 @@ private:
     // The strings in a String array's ASCII data: character codes read as VTK reads them (as
     // integers, until one does not parse), each code 0 modulo 256 ending a string.
     U64 countAsciiStrings(U64 begin, U64 end) {
-        std::istringstream text(readAt(begin, end - begin));
         U64 strings = 0;
-        for (long long v = 0; text >> v;)
+        forEachAsciiInteger(begin, end, [&](std::int64_t v) {
             strings += static_cast<unsigned char>(v) == 0;
+            return true;
+        });
         return strings;
+    }
+
+    // The most values ASCII text in [begin, end) holds: a digit and a separator each.
+    static U64 asciiRoom(U64 begin, U64 end) { return (end - begin + 1) / 2; }
+
+    // Calls sink(v) on each integer of the text in [begin, end), read as VTK reads ASCII data
+    // (until one does not parse), until it returns false.
+    template <class Sink> void forEachAsciiInteger(U64 begin, U64 end, Sink&& sink) {
+        std::istringstream text(readAt(begin, end - begin));
+        for (std::int64_t v = 0; text >> v;)
+            if (!sink(v)) return;
     }
 
     // Bytes [pos, pos + n) of the file (fewer at its end) into `out`.
@@ -677,7 +664,7 @@ private:
     std::vector<U64> starts_;
     bool appendedBase64_ = false; // AppendedData encoding="base64" (VTK's default is raw)
     std::size_t word_ = 4;
-    bool bigEndian_ = false;
+    bool swap_ = false; // the file's byte order is not this machine's
     Compressor compressor_ = Compressor::None;
 };
 

@@ -1,4 +1,4 @@
-// kill -9 during a write (issue 18): for each kind of output (.tsfsl, .vtu, an OpenFOAM case,
+// kill -9 during a write (issue 18): for each kind of output (.tsfsl, .vtu, .vtm, an OpenFOAM case,
 // tsfsl-render's images), a tool killed while its temporary is being written leaves the previous
 // output byte for byte, and the next run of the same output leaves no temporary behind (it
 // removes what the killed run left: formats/OutputTemporary.hpp).
@@ -26,6 +26,13 @@ bool isTemporary(const fs::path& p) {
     return p.filename().string().find(".tsfsl-tmp.") != std::string::npos;
 }
 
+// A temporary, or inside one (a .vtm's data directory is written as a temporary directory).
+bool inTemporary(const fs::path& p) {
+    for (const fs::path& part : p)
+        if (isTemporary(part)) return true;
+    return false;
+}
+
 // Every file under `dir` (or `dir` itself, a file) with its bytes.
 std::map<std::string, std::string> contents(const fs::path& dir) {
     std::map<std::string, std::string> out;
@@ -45,16 +52,14 @@ std::vector<std::string> temporaries(const fs::path& dir) {
     return out;
 }
 
-// True once a temporary in `dir` whose name holds `of` holds bytes (a directory counts as soon
-// as it is there).
+// True once a file being written in `dir` (a temporary, or a file inside a temporary directory)
+// whose path holds `of` holds bytes.
 bool writing(const fs::path& dir, const std::string& of) {
     std::error_code ec;
     for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-        if (!isTemporary(it->path()) ||
-            it->path().filename().string().find(of) == std::string::npos)
-            continue;
+        if (!inTemporary(it->path()) || it->path().string().find(of) == std::string::npos) continue;
         std::error_code gone; // a temporary may go between listing and looking
-        if (fs::is_directory(it->path(), gone)) return true;
+        if (!fs::is_regular_file(it->path(), gone)) continue;
         const std::uintmax_t size = fs::file_size(it->path(), gone);
         if (!gone && size > 0) return true;
     }
@@ -108,7 +113,7 @@ protected:
         ASSERT_TRUE(killed) << "no write was caught in progress";
 
         std::map<std::string, std::string> after = contents(out_);
-        std::erase_if(after, [](const auto& kv) { return isTemporary(kv.first); });
+        std::erase_if(after, [](const auto& kv) { return inTemporary(kv.first); });
         EXPECT_EQ(after.size(), before.size());
         for (const auto& [file, bytes] : before) {
             ASSERT_TRUE(after.count(file)) << file << " is gone";

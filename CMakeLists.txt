@@ -46,6 +46,8 @@ find_package(draco REQUIRED)
 # GLFW and libepoxy: the viewer's OpenGL 4.3 core context (a window, hidden when headless) and GL
 # loader; its tests run under xvfb-run on Mesa's llvmpipe.
 find_package(glfw3 3.3 REQUIRED)
+# OpenMPI: the distributed build (parallel/, mpirun -np N tsfsl-convert --parallel)
+find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # VTK 9: the VTK importer and the VTU writer go through VTK's own readers and writers; only the
@@ -76,13 +78,15 @@ set(tsfsl_layers
   "converters:converters:mesh,math,formats"
   "render:render:formats,math"
   "viewer:viewer:formats,math"
-  "assets:assets:tetra,builder,mesh,math,formats")
+  "assets:assets:tetra,builder,mesh,math,formats"
+  "parallel:parallel:converters,builder,mesh,math,formats")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)
 add_subdirectory(render)
 add_subdirectory(viewer)
 add_subdirectory(assets)
+add_subdirectory(parallel)
 add_subdirectory(tools)
 
 foreach(layer IN LISTS tsfsl_layers)

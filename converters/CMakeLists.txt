@@ -6,6 +6,7 @@ add_library(tsfsl_converters
   src/FoamTokenizer.cpp
   src/FoamLists.cpp
   src/OpenFoamReader.cpp
+  src/OpenFoamDecomposedCase.cpp
   src/OpenFoamFields.cpp
   src/FoamDimensions.cpp
   src/OpenFoamWriter.cpp

@@ -12,6 +12,8 @@ packages=(
     # assets for other renderers (assets/): OpenMesh for surfaces and their OBJ/PLY/STL/OFF,
     # tinygltf for glTF, Draco for its compression
     libopenmesh-dev libtinygltf-dev libdraco-dev
+    # the distributed build (parallel/, tsfsl-convert --parallel) and its tests under mpirun
+    libopenmpi-dev openmpi-bin
     # the viewer (viewer/): its OpenGL 4.3 core context (GLFW) and GL loader (libepoxy); its tests
     # run headless under xvfb-run (xvfb, xauth) on Mesa's software renderer llvmpipe
     # (libgl1-mesa-dri); xdotool drives tsfsl-view's window with real X mouse and key events

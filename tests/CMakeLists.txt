@@ -47,6 +47,7 @@ tsfsl_add_test(test_face_record test_face_record.cpp LIBS tsfsl::formats)
 tsfsl_add_test(test_face_triangulation test_face_triangulation.cpp LIBS tsfsl::builder tsfsl_test_support)
 tsfsl_add_test(test_face_sequences test_face_sequences.cpp LIBS tsfsl::builder tsfsl_test_support)
 tsfsl_add_test(test_kd_bricking test_kd_bricking.cpp LIBS tsfsl::builder tsfsl_test_support)
+tsfsl_add_test(test_region_tree test_region_tree.cpp LIBS tsfsl::parallel)
 tsfsl_add_test(test_tsfsl_builder test_tsfsl_builder.cpp LIBS tsfsl::builder tsfsl_test_support)
 
 # render (the reference ray caster)
@@ -230,6 +231,18 @@ if(TSFSL_OPENFOAM_TESTS)
                    $<TARGET_FILE:tsfsl-convert> $<TARGET_FILE:tsfsl-render>
                    ${CMAKE_CURRENT_BINARY_DIR}/solver-roundtrip)
   set_tests_properties(tools.openfoam-solver-roundtrip PROPERTIES TIMEOUT 300)
+
+  # the distributed build under mpirun -np 2 and 4 against the serial one, on the generated
+  # polyhedral case decomposed by decomposePar (tests/parallel-convert.sh)
+  add_executable(test_parallel_convert test_parallel_convert.cpp)
+  target_link_libraries(test_parallel_convert PRIVATE tsfsl::converters tsfsl::formats GTest::gtest
+                        nlohmann_json::nlohmann_json tsfsl_warnings)
+  target_include_directories(test_parallel_convert PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME tools.parallel-convert
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel-convert.sh $<TARGET_FILE:tsfsl-convert>
+                   $<TARGET_FILE:test_parallel_convert> ${case_root}/poly-ascii
+                   ${CMAKE_CURRENT_BINARY_DIR}/parallel-convert)
+  set_tests_properties(tools.parallel-convert PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED foam_poly-ascii)
 
   # tetra on OpenFOAM's meshes: the three schemes proved exact, and tsfsl-convert
   # --tetrahedralize judged by VTK's reader and checkMesh's volume (OpenFOAM's writeCellCentres

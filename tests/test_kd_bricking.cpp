@@ -628,5 +628,44 @@ TEST(KdBricking, DISABLED_OverheadTable) {
     }
 }
 
+// A given root (one MPI rank's region, TsfslPart): the leaves tile that box, not the cells'
+// union, and still hold every cell their box overlaps; cells reaching beyond it are refused.
+TEST(KdBricking, GivenRootIsTiled) {
+    const MeshCase m = hexCase(12, 0.2, 3);
+    BoundingBox cells;
+    for (const BoundingBox& b : m.boxes)
+        cells.add(b.lo), cells.add(b.hi);
+    BoundingBox root = cells;
+    root.lo = root.lo - Vec3{0.5, 0.25, 0.125};
+    root.hi = root.hi + Vec3{0.125, 0.5, 0.25};
+    BrickingOptions o;
+    o.maxCells = 200;
+    o.root = root;
+    const KdBricks kd = m.build(o);
+    EXPECT_EQ(kd.bounds.lo, root.lo);
+    EXPECT_EQ(kd.bounds.hi, root.hi);
+    ASSERT_GT(kd.nBricks(), 4u);
+    double tiled = 0;
+    std::vector<int> held(m.boxes.size(), 0);
+    for (std::size_t b = 0; b < kd.nBricks(); ++b) {
+        const BoundingBox& box = kd.boxes[b];
+        tiled += volume(box);
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(at(box.lo, a), at(root.lo, a));
+            EXPECT_LE(at(box.hi, a), at(root.hi, a));
+        }
+        for (const Label c : kd.cellsOf(b))
+            ++held[static_cast<std::size_t>(c)];
+    }
+    EXPECT_NEAR(tiled, volume(root), 1e-9 * volume(root));
+    for (std::size_t c = 0; c < held.size(); ++c)
+        EXPECT_GE(held[c], 1) << "cell " << c << " is in no brick";
+
+    BoundingBox tooSmall = cells;
+    tooSmall.hi.x -= 0.25;
+    o.root = tooSmall;
+    EXPECT_THROW(m.build(o), std::invalid_argument);
+}
+
 } // namespace
 } // namespace tsfsl

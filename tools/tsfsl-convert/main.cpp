@@ -21,6 +21,7 @@
 #include "CommandLine.hpp"
 #include "InputOptions.hpp"
 #include "OutputTarget.hpp"
+#include "ParallelConvert.hpp"
 #include "Stopwatch.hpp"
 #include "TetStep.hpp"
 #include "Version.hpp"
@@ -37,6 +38,7 @@
 #include "tsfsl/math/ColorMaps.hpp"
 #include "tsfsl/mesh/FieldInterpolation.hpp"
 #include "tsfsl/mesh/MeshCheck.hpp"
+#include "tsfsl/parallel/MpiSession.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -51,6 +53,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <unistd.h>
 #include <vector>
@@ -239,6 +242,10 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
 int main(int argc, char** argv) {
     using namespace tsfsl;
     using tools::secondsSince;
+    // --parallel: MPI for the whole run, started before anything else (mpirun -np N ...)
+    std::optional<parallel::MpiSession> mpi;
+    for (int i = 1; i < argc; ++i)
+        if (std::string_view(argv[i]) == "--parallel") mpi.emplace(argc, argv);
     CLI::App app{"Convert a CFD mesh between formats (OpenFOAM, VTK, Fluent, TSFSL in; TSFSL, "
                  "VTU, VTM, OpenFOAM, and the boundary as OBJ, PLY, STL, OFF or glTF out)."};
     tools::addVersionFlag(app, "tsfsl-convert");
@@ -331,6 +338,10 @@ int main(int argc, char** argv) {
     app.add_flag("--binary", foam.binary, "OpenFOAM output: binary instead of ASCII");
     app.add_flag("--ascii", ascii, "VTU output: ASCII data arrays instead of compressed binary");
     app.add_flag("-q,--quiet", quiet, "print nothing on success");
+    bool parallelBuild = false;
+    app.add_flag("--parallel", parallelBuild,
+                 "under mpirun: read a case decomposed by decomposePar (CASE/processor*/) on all "
+                 "ranks, brick each rank's region there, and write one .tsfsl (docs/parallel.md)");
     app.footer("An existing output (file, .vtm block directory, non-empty case) is never replaced "
                "without --overwrite; a case's own system/ files are never replaced.\nExit codes: "
                "0 written; 2 bad input or options, or an existing output without --overwrite "
@@ -427,6 +438,22 @@ int main(int argc, char** argv) {
                            "--tetrahedralize (the report is of the TSFSL creation and of the "
                            "tetrahedralisation)\n");
         return tools::kExitBadInput;
+    }
+
+    if (parallelBuild) {
+        if (kind != tools::OutputKind::Tsfsl || !tetScheme.empty() || cellToPoint) {
+            if (mpi->rank() == 0)
+                fmt::print(stderr, "tsfsl-convert: error: --parallel writes .tsfsl output only, "
+                                   "without --tetrahedralize or --cell-to-point\n");
+            return tools::kExitBadInput;
+        }
+        if (!quiet && mpi->rank() == 0 && ::isatty(2)) tsfsl.progress = showProgress;
+        return tools::convertInParallel(
+            input, output, tsfsl, readOptions,
+            [&](const nlohmann::json& r) {
+                return reportPath.empty() ? tools::kExitOk : writeReport(reportPath, r);
+            },
+            quiet, mpi->rank());
     }
 
     PolyMesh mesh;

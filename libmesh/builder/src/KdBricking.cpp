@@ -1095,6 +1095,14 @@ KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const d
         if (!blockBox[blk].empty()) ctx.root.add(blockBox[blk].lo), ctx.root.add(blockBox[blk].hi);
         root->stats.weight += blockWeight[blk];
     }
+    if (options.root) {
+        const BoundingBox& r = *options.root;
+        if (!ctx.root.empty() &&
+            !(r.lo.x <= ctx.root.lo.x && r.lo.y <= ctx.root.lo.y && r.lo.z <= ctx.root.lo.z &&
+              ctx.root.hi.x <= r.hi.x && ctx.root.hi.y <= r.hi.y && ctx.root.hi.z <= r.hi.z))
+            throw std::invalid_argument("kD bricking: the cell boxes reach beyond the given root");
+        ctx.root = r;
+    }
     root->stats.cells = static_cast<std::int64_t>(n);
     root->box = ctx.root;
 

@@ -67,6 +67,39 @@ KdBricks splitIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
     return buildKdBricks(cellSizes.boxes, cellSizes.vertexWeight, bo, measure);
 }
 
+// The same for a part of a larger mesh (TsfslPart): only the region's cells, their boxes clipped
+// to the region, which is the root. Within the region, a plane splits a clipped box as it splits
+// the whole one, so the bricks are those the whole mesh's tree would have below that node.
+KdBricks splitRegionIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
+                               std::span<const std::uint8_t> inRegion, const BoundingBox& region,
+                               const TsfslBuildOptions& options, BrickScratches& scratch) {
+    std::vector<Label> regionCells; // ascending, so their bricks' lists stay sorted when mapped
+    std::vector<BoundingBox> boxes;
+    std::vector<double> weight;
+    for (std::size_t c = 0; c < inRegion.size(); ++c) {
+        if (!inRegion[c]) continue;
+        regionCells.push_back(static_cast<Label>(c));
+        const BoundingBox& b = cellSizes.boxes[c];
+        boxes.push_back({max(b.lo, region.lo), min(b.hi, region.hi)});
+        weight.push_back(cellSizes.vertexWeight[c]);
+    }
+    BrickingOptions bo;
+    bo.maxCells = options.maxBrickCells;
+    bo.maxVertices = options.indexBits == 16 ? 65536 : 0;
+    bo.maxWords = format::kMaxBrickWords - 1;
+    bo.root = region;
+    const BrickMeasure measure = [&](std::span<const Label> cells) {
+        std::vector<Label> mapped(cells.size());
+        for (std::size_t i = 0; i < cells.size(); ++i)
+            mapped[i] = regionCells[static_cast<std::size_t>(cells[i])];
+        return measureBrick(t, mapped, scratch.local());
+    };
+    KdBricks kd = buildKdBricks(boxes, weight, bo, measure);
+    for (Label& c : kd.cells)
+        c = regionCells[static_cast<std::size_t>(c)];
+    return kd;
+}
+
 // The kD tree as the file stores it: split planes on the position grid, like brick boxes.
 std::vector<format::KdNode> fileNodes(const KdBricks& kd, const PositionGrid& grid) {
     std::vector<format::KdNode> nodes;
@@ -194,6 +227,11 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink) {
     const auto tStart = Clock::now();
     checkOptions(input, options);
+    if (const TsfslPart* p = options.part;
+        p && (p->inRegion.size() != static_cast<std::size_t>(input.nCells) ||
+              p->globalCell.size() != static_cast<std::size_t>(input.nCells)))
+        throw std::invalid_argument("the part's cell lists do not match its mesh's " +
+                                    std::to_string(input.nCells) + " cells");
     TsfslBuild out;
     TsfslBuildReport& rep = out.report;
     const std::vector<TsfslFieldSource> fields = selectTsfslFields(input, options);
@@ -228,24 +266,43 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     const FaceRecordSizes records = measureFaceRecords(mesh, tri, options.indexBits);
     rep.equivalentTetrahedra = records.equivalentTetrahedra;
     rep.standardBytes = standardBytes(rep, fields, records.faceVertexRefs);
+    // A part's cells are stored by their ids in the whole mesh, and bricked only in its region.
+    const TsfslPart* part = options.part;
+    std::vector<Label> globalCell;
+    std::vector<std::uint8_t> inRegion;
+    if (part) {
+        globalCell.resize(static_cast<std::size_t>(mesh.nCells));
+        inRegion.resize(static_cast<std::size_t>(mesh.nCells));
+        for (std::size_t c = 0; c < globalCell.size(); ++c) {
+            const std::size_t old =
+                options.renumber ? static_cast<std::size_t>(renumbering.oldCell[c]) : c;
+            globalCell[c] = part->globalCell[old];
+            inRegion[c] = part->inRegion[old];
+        }
+    }
     const BrickTables t{mesh,
                         cellFaces,
                         tri,
                         records.words,
                         fields,
                         options.indexBits,
-                        options.renumber ? &renumbering.oldCell : nullptr,
-                        tsfslPositionGrid(mesh)};
+                        part               ? &globalCell
+                        : options.renumber ? &renumbering.oldCell
+                                           : nullptr,
+                        part ? part->grid : tsfslPositionGrid(mesh)};
     BrickScratches scratch;
     const KdBricks kd = [&] {
         const CellSizes cellSizes = measureCells(mesh, cellFaces, tri);
         reportProgress(options, "bricking", 0, 1);
-        return splitIntoBricks(t, cellSizes, options, scratch);
+        return part ? splitRegionIntoBricks(t, cellSizes, inRegion, part->region, options, scratch)
+                    : splitIntoBricks(t, cellSizes, options, scratch);
     }();
     rep.brickingSeconds = secondsSince(t0);
     rep.bricks = static_cast<std::int64_t>(kd.nBricks());
     rep.brickCells = static_cast<std::int64_t>(kd.cells.size());
-    rep.cellOverhead = kd.cellOverhead(mesh.nCells);
+    const auto bricked =
+        part ? static_cast<Label>(std::count(inRegion.begin(), inRegion.end(), 1)) : mesh.nCells;
+    rep.cellOverhead = kd.cellOverhead(bricked);
     rep.kdDepth = kd.depth;
     out.nodes = fileNodes(kd, t.grid);
 
@@ -261,6 +318,10 @@ PositionGrid tsfslPositionGrid(const PolyMesh& mesh) {
     Vec3 lo = mesh.points.empty() ? Vec3{} : mesh.points[0], hi = lo;
     for (const Vec3& p : mesh.points)
         lo = min(lo, p), hi = max(hi, p);
+    return tsfslPositionGrid(lo, hi);
+}
+
+PositionGrid tsfslPositionGrid(const Vec3& lo, const Vec3& hi) {
     const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-300});
     PositionGrid g;
     g.spacing = std::ldexp(1.0, std::ilogb(extent) + 1 - 23); // 2^-23 of a power of 2 > extent

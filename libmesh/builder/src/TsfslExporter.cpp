@@ -86,6 +86,16 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& sourc
     result.creationSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+    result.metadata = tsfslMetadata(result, source, mesh, options);
+    writer.finish(build.nodes, result.metadata);
+    result.fileBytes = writer.bytesWritten();
+    result.creationSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+}
+
+std::string tsfslMetadata(const TsfslExportResult& result, const TsfslSourceInfo& source,
+                          const PolyMesh& mesh, const TsfslBuildOptions& options) {
     Json meta{
         {"format", "tsfsl"},
         {"formatVersion",
@@ -96,7 +106,7 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& sourc
         {"fields", Json::array()},
         {"indexBits", options.indexBits},
         {"maxBrickCells", options.maxBrickCells}};
-    for (const TsfslFieldSource& f : fields) {
+    for (const TsfslFieldSource& f : selectTsfslFields(mesh, options)) {
         const Field& mf = mesh.fields[f.meshField];
         Json entry{{"name", f.info.name},
                    {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
@@ -107,12 +117,7 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& sourc
         meta["fields"].push_back(std::move(entry));
     }
     meta["creation"] = creationJson(result);
-    result.metadata = meta.dump(2);
-    writer.finish(build.nodes, result.metadata);
-    result.fileBytes = writer.bytesWritten();
-    result.creationSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return result;
+    return meta.dump(2);
 }
 
 std::string tsfslReportJson(const TsfslExportResult& result) {

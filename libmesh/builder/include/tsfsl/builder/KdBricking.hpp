@@ -49,6 +49,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct BrickingOptions {
     std::int64_t maxCells = 65536;    // >= 1
     std::int64_t maxVertices = 65536; // 0: no limit
     std::int64_t maxWords = 0;        // 0: no limit
+    // The root box: a node of a larger tree (one MPI rank's region, TsfslBuilder.hpp's
+    // TsfslPart), which every cell box must lie in. Empty: the union of the cell boxes.
+    std::optional<BoundingBox> root;
 };
 
 // The exact size of a candidate brick holding `cells` (sorted global cell ids).

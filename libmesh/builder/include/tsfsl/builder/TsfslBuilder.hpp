@@ -18,6 +18,7 @@
 #include "tsfsl/builder/FaceTriangulation.hpp"
 #include "tsfsl/formats/TsfslFormat.hpp"
 #include "tsfsl/mesh/CellShape.hpp"
+#include "tsfsl/mesh/Geometry.hpp"
 #include "tsfsl/mesh/PolyMesh.hpp"
 
 #include <array>
@@ -28,6 +29,36 @@
 #include <vector>
 
 namespace tsfsl {
+
+// The grid every stored position is snapped to: spacing 2^-23 of the mesh's extent rounded up to
+// a power of two, about an anchor on the grid near the mesh's centre; brick origins lie on it
+// too. Every stored float32 offset is then exact, so a vertex shared by bricks is the same point
+// in each of them (no cracks between bricks), at a precision of 2^-24 of the mesh's extent.
+struct PositionGrid {
+    double spacing = 1;
+    Vec3 anchor;
+    [[nodiscard]] double snap(double x, int axis) const {
+        return anchor[axis] + spacing * std::round((x - anchor[axis]) / spacing);
+    }
+    [[nodiscard]] Vec3 snap(const Vec3& p) const {
+        return {snap(p.x, 0), snap(p.y, 1), snap(p.z, 2)};
+    }
+};
+[[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);
+// The same from the bounds of the mesh's points (a mesh spread over MPI ranks).
+[[nodiscard]] PositionGrid tsfslPositionGrid(const Vec3& lo, const Vec3& hi);
+
+// The mesh given to buildTsfsl is one part of a larger mesh: the cells one MPI rank bricks
+// (parallel/DistributedBuild.hpp). Its bricks fill `region`, a node of the whole mesh's kD tree,
+// and hold the cells marked in `inRegion`; the other cells of the part (the halo) are there only
+// as the neighbours of those, so that a face between a brick's cell and a cell of another rank
+// is a face to another brick, not a boundary face.
+struct TsfslPart {
+    BoundingBox region;
+    std::vector<std::uint8_t> inRegion; // per cell of the part: 1 if bricked here
+    std::vector<Label> globalCell;      // per cell of the part: its id in the whole mesh
+    PositionGrid grid;                  // the whole mesh's (tsfslPositionGrid of all its points)
+};
 
 struct TsfslBuildOptions {
     std::int64_t maxBrickCells = 65536;
@@ -42,6 +73,9 @@ struct TsfslBuildOptions {
     bool renumber = true;
     // Progress: stage name, work done, work total (called from one thread at a time).
     std::function<void(const char* stage, std::int64_t done, std::int64_t total)> progress;
+    // Not null: the mesh is this part of a larger one (TsfslPart). The report's mesh figures
+    // are then the part's, halo included; its brick figures are the region's.
+    const TsfslPart* part = nullptr;
 };
 
 // A field of the output and where it comes from.
@@ -96,22 +130,6 @@ struct TsfslBuild {
 // 65,536 vertices and 16-bit indices), std::invalid_argument for bad options.
 TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink);
-
-// The grid every stored position is snapped to: spacing 2^-23 of the mesh's extent rounded up to
-// a power of two, about an anchor on the grid near the mesh's centre; brick origins lie on it
-// too. Every stored float32 offset is then exact, so a vertex shared by bricks is the same point
-// in each of them (no cracks between bricks), at a precision of 2^-24 of the mesh's extent.
-struct PositionGrid {
-    double spacing = 1;
-    Vec3 anchor;
-    [[nodiscard]] double snap(double x, int axis) const {
-        return anchor[axis] + spacing * std::round((x - anchor[axis]) / spacing);
-    }
-    [[nodiscard]] Vec3 snap(const Vec3& p) const {
-        return {snap(p.x, 0), snap(p.y, 1), snap(p.z, 2)};
-    }
-};
-[[nodiscard]] PositionGrid tsfslPositionGrid(const PolyMesh& mesh);
 
 // The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
 format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,

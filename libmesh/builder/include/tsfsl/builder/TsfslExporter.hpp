@@ -32,6 +32,11 @@ struct TsfslExportResult {
 TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& source,
                               const std::filesystem::path& path, const TsfslBuildOptions& options);
 
+// The metadata text of a file made from `mesh` by `options` (formats/tsfsl-format.md,
+// "Metadata"), with `result`'s creation report in it.
+std::string tsfslMetadata(const TsfslExportResult& result, const TsfslSourceInfo& source,
+                          const PolyMesh& mesh, const TsfslBuildOptions& options);
+
 // The creation report as JSON (tsfsl-convert --report; the keys are in docs/tsfsl-report.md).
 std::string tsfslReportJson(const TsfslExportResult& result);
 

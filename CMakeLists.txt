@@ -79,7 +79,7 @@ set(tsfsl_layers
   "render:render:formats,math"
   "viewer:viewer:formats,math"
   "assets:assets:tetra,builder,mesh,math,formats"
-  "parallel:parallel:converters,builder,mesh,math,formats")
+  "parallel:parallel:converters,builder,mesh,math,formats,render")
 add_subdirectory(formats)
 add_subdirectory(libmesh)
 add_subdirectory(converters)

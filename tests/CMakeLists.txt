@@ -232,17 +232,22 @@ if(TSFSL_OPENFOAM_TESTS)
                    ${CMAKE_CURRENT_BINARY_DIR}/solver-roundtrip)
   set_tests_properties(tools.openfoam-solver-roundtrip PROPERTIES TIMEOUT 300)
 
-  # the distributed build under mpirun -np 2 and 4 against the serial one, on the generated
-  # polyhedral case decomposed by decomposePar (tests/parallel-convert.sh)
+  # the distributed build and the sort-last render under mpirun -np 2, 3 and 4 against the
+  # serial ones, on the generated polyhedral case decomposed by decomposePar
+  # (tests/parallel-tools.sh)
   add_executable(test_parallel_convert test_parallel_convert.cpp)
   target_link_libraries(test_parallel_convert PRIVATE tsfsl::converters tsfsl::formats GTest::gtest
                         nlohmann_json::nlohmann_json tsfsl_warnings)
   target_include_directories(test_parallel_convert PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_test(NAME tools.parallel-convert
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel-convert.sh $<TARGET_FILE:tsfsl-convert>
-                   $<TARGET_FILE:test_parallel_convert> ${case_root}/poly-ascii
-                   ${CMAKE_CURRENT_BINARY_DIR}/parallel-convert)
-  set_tests_properties(tools.parallel-convert PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED foam_poly-ascii)
+  add_executable(test_image_match test_image_match.cpp)
+  target_link_libraries(test_image_match PRIVATE tsfsl::render GTest::gtest
+                        nlohmann_json::nlohmann_json tsfsl_warnings)
+  add_test(NAME tools.parallel
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel-tools.sh $<TARGET_FILE:tsfsl-convert>
+                   $<TARGET_FILE:tsfsl-render> $<TARGET_FILE:test_parallel_convert>
+                   $<TARGET_FILE:test_image_match> ${case_root}/poly-ascii
+                   ${CMAKE_CURRENT_BINARY_DIR}/parallel-tools)
+  set_tests_properties(tools.parallel PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED foam_poly-ascii)
 
   # tetra on OpenFOAM's meshes: the three schemes proved exact, and tsfsl-convert
   # --tetrahedralize judged by VTK's reader and checkMesh's volume (OpenFOAM's writeCellCentres

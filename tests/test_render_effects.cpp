@@ -5,6 +5,7 @@
 // skipped and resampled bricks keep the picture; the default density's mean thickness.
 #include "support/BrickedFile.hpp"
 #include "support/FieldIndex.hpp"
+#include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "tsfsl/render/BrickPlan.hpp"
 #include "tsfsl/render/CellSampling.hpp"
@@ -450,6 +451,32 @@ TEST(RenderEffects, MeanThicknessOfABox) {
     const double projected =
         std::fabs(d.x) * 1 * 1.5 + std::fabs(d.y) * 2 * 1.5 + std::fabs(d.z) * 2;
     EXPECT_NEAR(meanThickness(file, d), 3.0 / projected, 1e-9);
+}
+
+// The default density does not depend on the bricking: on an L-shaped domain, whose inner walls
+// lie on split planes of small bricks (a rule by position counted no face there), and with cells
+// stored in several bricks.
+TEST(RenderEffects, DefaultDensityIgnoresTheBricks) {
+    PolyMesh mesh = test::hard::concaveBox(8, 0, 1);
+    Field f;
+    f.name = "f";
+    for (Label c = 0; c < mesh.nCells; ++c)
+        f.values.push_back(0.01 * (c % 37));
+    mesh.fields.push_back(f);
+    const format::TsfslFile one = brickedFile(mesh, 1 << 20);
+    ASSERT_EQ(one.bricks.size(), 1u);
+    // an L of volume 3/4: along z every ray crosses the whole depth
+    EXPECT_NEAR(meanThickness(one, {0, 0, -1}), 1.0, 1e-12);
+    const TransferFunction tf = grayRamp(0, 0.36, 1);
+    for (const std::int64_t cells : {8, 16, 24, 48, 96, 192}) {
+        const format::TsfslFile many = brickedFile(mesh, cells);
+        ASSERT_GT(many.bricks.size(), 1u);
+        for (const Vec3& d :
+             {Vec3{0, 0, -1}, Vec3{-1, 0, 0}, Vec3{0, -1, 0}, normalized(Vec3{1, 2, -3})})
+            EXPECT_NEAR(meanThickness(many, d), meanThickness(one, d), 1e-12)
+                << cells << " cells a brick, along " << d.x << " " << d.y << " " << d.z;
+        EXPECT_NEAR(meanOpacity(tf, many, 0), meanOpacity(tf, one, 0), 1e-12) << cells;
+    }
 }
 
 // What the effects cannot do is refused, naming it.

@@ -120,6 +120,12 @@ std::int64_t maxOf(std::int64_t v) {
     return s;
 }
 
+double maxOf(double v) {
+    double s = 0;
+    MPI_Allreduce(&v, &s, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return s;
+}
+
 void minMaxOf(double lo[3], double hi[3]) {
     MPI_Allreduce(MPI_IN_PLACE, lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
     MPI_Allreduce(MPI_IN_PLACE, hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);

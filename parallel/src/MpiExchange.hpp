@@ -29,6 +29,7 @@ Bytes receive(int from);
 double sumOf(double v);
 std::int64_t sumOf(std::int64_t v);
 std::int64_t maxOf(std::int64_t v);
+double maxOf(double v);
 void minMaxOf(double lo[3], double hi[3]); // in place: the minimum of lo, the maximum of hi
 
 // Called by every rank after a stage: if any rank failed (`error` not null), every rank throws

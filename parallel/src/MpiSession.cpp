@@ -1,7 +1,9 @@
 #include "tsfsl/parallel/MpiSession.hpp"
 
+#include <cstdio>
 #include <mpi.h>
 #include <stdexcept>
+#include <string>
 
 namespace tsfsl::parallel {
 
@@ -11,6 +13,10 @@ MpiSession::MpiSession(int& argc, char**& argv) {
         throw std::runtime_error("MPI_Init_thread failed");
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    if (rank_ != 0) {
+        if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr))
+            throw std::runtime_error("cannot quieten rank " + std::to_string(rank_));
+    }
 }
 
 MpiSession::~MpiSession() {

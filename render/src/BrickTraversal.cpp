@@ -412,6 +412,7 @@ bool traceBrick(const Scene& scene, const Ray& ray, std::uint32_t i, const Segme
     const PreparedBrick& pb = scene.brick(i);
     const BoundaryVisitor* onBoundary = extras.onBoundary;
     const std::uint8_t kind = extras.skipVolume.empty() ? 0 : extras.skipVolume[i];
+    if (kind == kBrickElsewhere) return true;
     const bool structured = kind == 2 && extras.onStructured;
     const bool skip = kind != 0 && !structured;
     if (skip && !onBoundary) return true;

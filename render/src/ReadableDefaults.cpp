@@ -14,9 +14,13 @@ namespace tsfsl::render {
 double meanThickness(const format::TsfslFile& file, const Vec3& direction) {
     const auto [blo, bhi] = format::meshBounds(file);
     const Vec3 centre{0.5 * (blo[0] + bhi[0]), 0.5 * (blo[1] + bhi[1]), 0.5 * (blo[2] + bhi[2])};
-    const auto top = format::treeBoxTop(file);
     double sixVolume = 0, projected = 0;
     std::vector<std::array<std::uint32_t, 3>> tris;
+    std::vector<format::FaceSide> faces;
+    // A cell straddling a split is in several bricks, each with all its faces: its boundary
+    // faces count in the first brick holding it, so the sums do not depend on the bricking (a
+    // rule by position missed the faces lying on a split plane).
+    std::vector<std::uint8_t> counted;
     for (const format::Brick& b : file.bricks) {
         const format::BrickWalker walker(b);
         // relative to the mesh centre, to keep the volume sums free of cancellation
@@ -24,21 +28,22 @@ double meanThickness(const format::TsfslFile& file, const Vec3& direction) {
         auto at = [&](std::uint32_t v) {
             return Vec3{b.positions[3 * v], b.positions[3 * v + 1], b.positions[3 * v + 2]} + shift;
         };
-        for (std::uint32_t face : b.boundaryFaces) {
-            if (walker.backLinkRaw(face) != format::kLinkOutsideMesh) continue;
-            walker.triangles(face, tris);
-            // a straddling cell's face is in several bricks: counted in the one holding its
-            // first triangle's centre (half-open boxes, closed at the root's top)
-            const Vec3 c = (at(tris[0][0]) + at(tris[0][1]) + at(tris[0][2])) / 3 + centre;
-            bool inside = true;
-            for (int a = 0; a < 3; ++a)
-                inside = inside && c[a] >= b.lo[a] && (c[a] < b.hi[a] || b.hi[a] >= top[a]);
-            if (!inside) continue;
-            for (const auto& t : tris) {
-                const Vec3 p = at(t[0]), q = at(t[1]), r = at(t[2]);
-                const Vec3 n = cross(q - p, r - p); // twice the area, into the mesh
-                sixVolume += dot(p, cross(q, r));
-                projected += 0.5 * std::max(0.0, dot(n, direction)); // faces the ray enters by
+        for (std::uint32_t cell = 0; cell < b.nCells; ++cell) {
+            const std::uint32_t id = b.cellIds[cell];
+            if (counted.size() <= id) counted.resize(std::size_t(id) + 1, 0);
+            if (counted[id]) continue;
+            counted[id] = 1;
+            walker.facesOfCell(walker.firstFace(cell), faces);
+            for (const format::FaceSide& side : faces) {
+                if (!side.cellInFront || walker.backLinkRaw(side.face) != format::kLinkOutsideMesh)
+                    continue;
+                walker.triangles(side.face, tris);
+                for (const auto& t : tris) {
+                    const Vec3 p = at(t[0]), q = at(t[1]), r = at(t[2]);
+                    const Vec3 n = cross(q - p, r - p); // twice the area, into the mesh
+                    sixVolume += dot(p, cross(q, r));
+                    projected += 0.5 * std::max(0.0, dot(n, direction)); // faces rays enter by
+                }
             }
         }
     }
@@ -47,14 +52,26 @@ double meanThickness(const format::TsfslFile& file, const Vec3& direction) {
 }
 
 double meanOpacity(const TransferFunction& tf, const format::TsfslFile& file, std::size_t field) {
+    // a cell field's value once per cell (cells in several bricks are stored in each)
+    const bool perCell = file.fields.at(field).centring == format::Centring::Cell;
+    std::vector<std::uint8_t> counted;
     double sum = 0;
     std::size_t n = 0;
-    for (const format::Brick& b : file.bricks)
-        for (float v : b.fields[field]) {
-            const double x = std::clamp((double(v) - tf.lo()) / (tf.hi() - tf.lo()), 0.0, 1.0);
+    for (const format::Brick& b : file.bricks) {
+        const std::vector<float>& values = b.fields[field];
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            if (perCell) {
+                const std::uint32_t id = b.cellIds[i];
+                if (counted.size() <= id) counted.resize(std::size_t(id) + 1, 0);
+                if (counted[id]) continue;
+                counted[id] = 1;
+            }
+            const double x =
+                std::clamp((double(values[i]) - tf.lo()) / (tf.hi() - tf.lo()), 0.0, 1.0);
             sum += tf.table()[std::size_t(std::lround(x * (tf.table().size() - 1)))][3];
             ++n;
         }
+    }
     return n ? sum / double(n) : 0;
 }
 

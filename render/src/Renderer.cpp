@@ -186,7 +186,7 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
     FloatImage& img = result.image;
     img.width = camera.width;
     img.height = camera.height;
-    img.channels = options.mode == RenderMode::Color ? 3 : 1;
+    img.channels = options.mode == RenderMode::Color ? (options.partial ? 4 : 3) : 1;
     img.pixels.assign(std::size_t(img.width) * img.height * img.channels, 0.0f);
     if (options.depth)
         result.depth.assign(std::size_t(img.width) * img.height,
@@ -227,6 +227,13 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
                                 (std::size_t(py) * img.width + px) * img.channels;
                             switch (options.mode) {
                             case RenderMode::Color: {
+                                if (options.partial) {
+                                    img.pixels[at] = float(acc.r);
+                                    img.pixels[at + 1] = float(acc.g);
+                                    img.pixels[at + 2] = float(acc.b);
+                                    img.pixels[at + 3] = float(acc.a);
+                                    break;
+                                }
                                 const Rgb& bg = options.background;
                                 img.pixels[at] = float(acc.r + (1 - acc.a) * bg.r);
                                 img.pixels[at + 1] = float(acc.g + (1 - acc.a) * bg.g);
@@ -292,10 +299,19 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
     }
     const double classifySeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - tClassify).count();
+    if (!options.bricks.empty()) {
+        if (options.bricks.size() != scene.brickCount())
+            throw std::invalid_argument(
+                "RenderOptions::bricks names " + std::to_string(options.bricks.size()) +
+                " bricks, the scene has " + std::to_string(scene.brickCount()));
+        skip.resize(scene.brickCount(), 0);
+        for (std::size_t i = 0; i < skip.size(); ++i)
+            if (!options.bricks[i]) skip[i] = kBrickElsewhere;
+    }
     const auto emptyCount = std::uint64_t(std::count(skip.begin(), skip.end(), 1));
     const auto structuredCount = std::uint64_t(std::count(skip.begin(), skip.end(), 2));
     TraceExtras extras;
-    if (emptyCount + structuredCount > 0) extras.skipVolume = skip;
+    if (!skip.empty()) extras.skipVolume = skip;
 
     tbb::enumerable_thread_specific<CellBoundaryCache> cells;
     RenderResult result;

@@ -15,6 +15,8 @@
 #include "TetEngine.hpp"
 #include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
+#include "tsfsl/parallel/MpiSession.hpp"
+#include "tsfsl/parallel/SortLastCompositing.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
@@ -30,6 +32,8 @@
 #include <nlohmann/json.hpp>
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
+#include <optional>
+#include <string_view>
 #include <unistd.h>
 
 namespace {
@@ -44,6 +48,11 @@ using tools::BadInput;
 } // namespace
 
 int main(int argc, char** argv) {
+    // --parallel: MPI for the whole run, started before anything else (mpirun -np N ...)
+    std::optional<parallel::MpiSession> mpi;
+    for (int i = 1; i < argc; ++i)
+        if (std::string_view(argv[i]) == "--parallel") mpi.emplace(argc, argv);
+    const int rank = mpi ? mpi->rank() : 0;
     CLI::App app{"tsfsl-render: ray cast a .tsfsl file (paper §4) to an image"};
     tools::addVersionFlag(app, "tsfsl-render");
     std::string input;
@@ -69,6 +78,11 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "worker threads (default: all cores)")
         ->check(CLI::Range(0, 1024));
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+    bool parallelRender = false;
+    app.add_flag("--parallel", parallelRender,
+                 "under mpirun: each rank ray casts the bricks of one kD subtree, the images are "
+                 "composited front to back (sort-last, direct send); rank 0 writes "
+                 "(docs/parallel.md)");
     app.footer("Writes OUT.json beside the image: camera, options, field, transfer function, the "
                "scale of thickness and cell images (scale.max is the PNG's white), the legend's "
                "place, warnings (a constant field, an empty image, a window outside the field), "
@@ -86,6 +100,8 @@ int main(int argc, char** argv) {
         commandLine.check();
         if (tetSchemeOpt->count() && engine != "tets")
             throw BadInput("--tet-scheme applies to --engine tets only");
+        if (parallelRender && engine != "tsfsl")
+            throw BadInput("--parallel renders with --engine tsfsl only");
     } catch (const BadInput& e) {
         fmt::print(stderr, "tsfsl-render: {}\n", e.what());
         return tools::kExitBadInput;
@@ -147,7 +163,7 @@ int main(int argc, char** argv) {
     std::vector<std::string>& warnings = setup.warnings;
     if (!tets.warning.empty()) warnings.push_back(tets.warning);
 
-    const bool tty = !quiet && ::isatty(2);
+    const bool tty = !quiet && rank == 0 && ::isatty(2);
     if (tty)
         options.progress = [](std::size_t done, std::size_t total) {
             if (done == total || done % std::max<std::size_t>(1, total / 100) == 0) {
@@ -167,9 +183,18 @@ int main(int argc, char** argv) {
             plan = planBricks(*scene, options, *setup.brickPlan);
             options.plan = &plan;
         }
+        // --parallel: each rank's bricks, a kD subtree of about equal cells
+        std::vector<int> rankOfBrick;
+        if (mpi) {
+            std::vector<double> cost;
+            for (const format::Brick& b : file.bricks)
+                cost.push_back(b.nCells);
+            rankOfBrick = parallel::shareBricks(file.nodes, cost, mpi->size());
+        }
         for (int f = 0; f < frames; ++f) {
-            result = scene ? renderFrame(*scene, camera, options, storage)
-                           : renderTetFrame(*tets.scene, camera, options);
+            result = mpi ? parallel::renderSortLast(*scene, camera, options, rankOfBrick, storage)
+                     : scene ? renderFrame(*scene, camera, options, storage)
+                             : renderTetFrame(*tets.scene, camera, options);
             frameSeconds.push_back(result.stats.seconds);
             if (tty) std::fputc('\n', stderr);
         }
@@ -198,6 +223,9 @@ int main(int argc, char** argv) {
     report["engine"] = {{"name", engine}};
 
     if (!scene) report["engine"]["tets"] = tets.report;
+    if (mpi)
+        report["parallel"] = {{"ranks", mpi->size()}, {"compositing", "sort-last, direct send"}};
+    if (rank != 0) return st.raysLost > 0 ? tools::kExitRaysLost : tools::kExitOk;
     try {
         tools::writeRenderOutputs(input, args, commandLine, setup, result.image, report);
     } catch (const tools::RenderOutputFailure& e) {

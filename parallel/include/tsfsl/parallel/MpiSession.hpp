@@ -8,6 +8,8 @@ namespace tsfsl::parallel {
 class MpiSession {
 public:
     // Initialises MPI (funnelled threads: only the main thread calls MPI; oneTBB's workers do not).
+    // Every rank but 0 then sends its standard output and error to /dev/null: the ranks decide
+    // alike (errors are agreed on), so rank 0 speaks for all of them.
     MpiSession(int& argc, char**& argv);
     ~MpiSession();
     MpiSession(const MpiSession&) = delete;

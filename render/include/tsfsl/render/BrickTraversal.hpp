@@ -58,11 +58,15 @@ using BoundaryVisitor = std::function<bool(const BoundaryCrossing&)>;
 using BrickVisitor = std::function<bool(std::uint32_t brick, double tb0, double tb1)>;
 
 // What a trace does beyond handing segments on (brick classification, docs/scene.md).
+// TraceExtras::skipVolume's value for a brick another renderer draws (RenderOptions::bricks).
+inline constexpr std::uint8_t kBrickElsewhere = 3;
+
 struct TraceExtras {
     const BoundaryVisitor* onBoundary = nullptr;
     // Per brick, a BrickClass: 0 walked; 1 (empty) no volume walk, its boundary crossings still
     // found (through the ray setup's BVH) when onBoundary is set; 2 (structured) handed to
-    // onStructured instead of the walk.
+    // onStructured instead of the walk; kBrickElsewhere: another renderer's (sort-last), passed
+    // over entirely.
     std::span<const std::uint8_t> skipVolume;
     const BrickVisitor* onStructured = nullptr;
 };

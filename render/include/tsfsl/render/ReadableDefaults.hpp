@@ -18,8 +18,8 @@ namespace tsfsl::render {
 // of its boundary (so for a non-convex mesh per layer); 0 for a file with no boundary.
 [[nodiscard]] double meanThickness(const format::TsfslFile& file, const Vec3& direction);
 
-// The mean of tf's opacity curve (not scaled by its density) over the values of `field` in all
-// bricks.
+// The mean of tf's opacity curve (not scaled by its density) over the values of `field`: a cell
+// field's value once per cell, a point field's once per brick vertex.
 [[nodiscard]] double meanOpacity(const TransferFunction& tf, const format::TsfslFile& file,
                                  std::size_t field);
 

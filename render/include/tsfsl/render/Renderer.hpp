@@ -54,6 +54,12 @@ struct RenderOptions {
     // The brick classes and grids planBricks made for this scene and these options (kept
     // across frames); without one the frame classifies empty bricks itself, and resamples none.
     const BrickPlan* plan = nullptr;
+    // Sort-last rendering (parallel/SortLastCompositing.hpp): not empty, per brick 1 where this
+    // renderer draws it; the other bricks add nothing to the image (no volume, no boundary).
+    std::span<const std::uint8_t> bricks;
+    // Color mode: the image holds 4 channels, premultiplied RGB and opacity, without the
+    // background, so that partial images of disjoint brick sets composite front to back.
+    bool partial = false;
     double terminationOpacity = 0.99; // early ray termination
     int tileSize = 16;
     // Called after each finished tile with (tiles done, tiles total), from worker threads but

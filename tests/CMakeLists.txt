@@ -136,7 +136,7 @@ set(tsfsl_gl_draw_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 if(TSFSL_OPENFOAM_TESTS)
   set(foam_tools blockMesh postProcess polyDualMesh tetgenToFoam topoSet refineMesh checkMesh foamToVTK
-                 foamMeshToFluent fluentMeshToFoam tetgen)
+                 foamMeshToFluent fluentMeshToFoam decomposePar tetgen mpirun)
   set(missing_tools "")
   foreach(tool IN LISTS foam_tools)
     find_program(TSFSL_TOOL_${tool} ${tool})
@@ -247,7 +247,10 @@ if(TSFSL_OPENFOAM_TESTS)
                    $<TARGET_FILE:tsfsl-render> $<TARGET_FILE:test_parallel_convert>
                    $<TARGET_FILE:test_image_match> ${case_root}/poly-ascii
                    ${CMAKE_CURRENT_BINARY_DIR}/parallel-tools)
-  set_tests_properties(tools.parallel PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED foam_poly-ascii)
+  # (leak detection stays on: Open MPI's own leaks are suppressed by library, tests/lsan-openmpi.supp,
+  # with full stacks and its plugins kept loaded so that each leak names its library)
+  set_tests_properties(tools.parallel PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED foam_poly-ascii
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-openmpi.supp:fast_unwind_on_malloc=0;OMPI_MCA_mca_base_component_disable_dlclose=1")
 
   # tetra on OpenFOAM's meshes: the three schemes proved exact, and tsfsl-convert
   # --tetrahedralize judged by VTK's reader and checkMesh's volume (OpenFOAM's writeCellCentres

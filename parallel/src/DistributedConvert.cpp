@@ -148,13 +148,8 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
                 shapes[k] += counts[k];
             // a processor face is in two subdomains: count it on its owner's side
             internalFaces += m.nInternalFaces;
-            for (Label f = m.nInternalFaces; f < m.nFaces(); ++f) {
-                const Label a = s.read.faceAddressing[static_cast<std::size_t>(f)];
+            for (const Label a : s.read.faceAddressing)
                 maxFace = std::max<std::int64_t>(maxFace, std::abs(a) - 1);
-            }
-            for (Label f = 0; f < m.nInternalFaces; ++f)
-                maxFace = std::max<std::int64_t>(
-                    maxFace, std::abs(s.read.faceAddressing[static_cast<std::size_t>(f)]) - 1);
             for (const Patch& p : m.patches)
                 if (isProcessorPatch(p))
                     for (Label f = p.start; f < p.start + p.size; ++f)

@@ -55,12 +55,17 @@ std::int64_t standardBytes(const TsfslBuildReport& rep, const std::vector<TsfslF
 // The kD split (§4.1) on the cell boxes and vertex weights. A node it would make a leaf is
 // measured exactly by measureBrick: the faces and points its cells share count once, so the
 // exact size is no sum of per-cell figures, and only it can say that a brick fits.
-KdBricks splitIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
-                         const TsfslBuildOptions& options, BrickScratches& scratch) {
+BrickingOptions brickingOptions(const TsfslBuildOptions& options) {
     BrickingOptions bo;
     bo.maxCells = options.maxBrickCells;
     bo.maxVertices = options.indexBits == 16 ? 65536 : 0;
     bo.maxWords = format::kMaxBrickWords - 1;
+    return bo;
+}
+
+KdBricks splitIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
+                         const TsfslBuildOptions& options, BrickScratches& scratch) {
+    const BrickingOptions bo = brickingOptions(options);
     const BrickMeasure measure = [&](std::span<const Label> cells) {
         return measureBrick(t, cells, scratch.local());
     };
@@ -83,10 +88,7 @@ KdBricks splitRegionIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
         boxes.push_back({max(b.lo, region.lo), min(b.hi, region.hi)});
         weight.push_back(cellSizes.vertexWeight[c]);
     }
-    BrickingOptions bo;
-    bo.maxCells = options.maxBrickCells;
-    bo.maxVertices = options.indexBits == 16 ? 65536 : 0;
-    bo.maxWords = format::kMaxBrickWords - 1;
+    BrickingOptions bo = brickingOptions(options);
     bo.root = region;
     const BrickMeasure measure = [&](std::span<const Label> cells) {
         std::vector<Label> mapped(cells.size());

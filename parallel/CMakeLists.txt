@@ -8,4 +8,4 @@ target_include_directories(tsfsl_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_features(tsfsl_parallel PUBLIC cxx_std_20)
 target_link_libraries(tsfsl_parallel PUBLIC tsfsl::builder tsfsl::converters tsfsl::mesh
                                             tsfsl::math tsfsl::formats tsfsl::render
-                                     PRIVATE MPI::MPI_CXX tsfsl_warnings)
+                                     PRIVATE MPI::MPI_CXX TBB::tbb tsfsl_warnings)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <tbb/parallel_sort.h>
 
 namespace tsfsl::parallel::detail {
 namespace {
@@ -35,6 +36,19 @@ struct FaceHeader {
     Label face, owner, neighbour, patch;
     std::uint32_t nPoints;
 };
+
+// The indices 0..n-1 in order of key(i), ties by index: sorted as (key, index) pairs, which
+// reads each key once instead of at every comparison.
+template <class Key> std::vector<std::size_t> orderBy(std::size_t n, Key&& key) {
+    std::vector<std::pair<Label, std::uint32_t>> pairs(n);
+    for (std::size_t i = 0; i < n; ++i)
+        pairs[i] = {key(i), static_cast<std::uint32_t>(i)};
+    tbb::parallel_sort(pairs.begin(), pairs.end());
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i)
+        order[i] = pairs[i].second;
+    return order;
+}
 
 } // namespace
 
@@ -191,22 +205,26 @@ void joinProcessorFaces(std::vector<Subdomain>& subs) {
 std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const RegionTree& tree,
                                 const CaseLayout& layout) {
     const std::size_t nRanks = tree.regions.size();
-    std::vector<Bytes> cellsOut(nRanks), pointsOut(nRanks);
-    std::vector<std::uint64_t> cellCount(nRanks, 0);
-    // per rank: the points its cells use, as (whole-mesh id, subdomain, local id)
-    struct PointRef {
-        Label global;
-        std::uint32_t sub;
-        Label local;
+    std::size_t cellValues = 0, pointValues = 0; // doubles per cell and per point
+    for (const CaseLayout::FieldLayout& f : layout.fields)
+        (f.centring == FieldCentring::Cell ? cellValues : pointValues) +=
+            static_cast<std::size_t>(f.components);
+    // Per rank: the cell count, its cells, then the points they use (each once per subdomain).
+    // Pass 1 finds each cell's ranks and the bytes each rank gets, so that pass 2 writes every
+    // message into a buffer of its final size.
+    struct Plan {
+        std::vector<std::uint32_t> offsets{0};
+        std::vector<std::int32_t> targets; // per cell, its ranks; negative: -(rank + 1) as halo
     };
-    std::vector<std::vector<PointRef>> pointRefs(nRanks);
+    std::vector<Plan> plans(subs.size());
+    std::vector<std::uint64_t> bytes(nRanks, 0), cellCount(nRanks, 0), pointCount(nRanks, 0);
     std::vector<int> regions, targets, scratch;
-    std::vector<Label> facePoints;
+    std::vector<std::vector<std::uint8_t>> pointSent(nRanks), faceSent(nRanks);
+    // [sub * nRanks + rank]: the points and faces that rank gets from that subdomain
+    std::vector<std::vector<Label>> pointsOf(nRanks * subs.size()), facesOf(nRanks * subs.size());
     for (std::size_t si = 0; si < subs.size(); ++si) {
         const Subdomain& s = subs[si];
-        const ProcessorMesh& pm = s.read;
-        const PolyMesh& m = pm.mesh;
-        const std::size_t nOwnPatches = layout.patches.size();
+        const PolyMesh& m = s.read.mesh;
         // the regions of each cell, once (CSR)
         std::vector<std::uint32_t> regOff{0};
         std::vector<int> reg;
@@ -219,11 +237,11 @@ std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const Region
             return std::span<const int>(reg.data() + regOff[static_cast<std::size_t>(c)],
                                         reg.data() + regOff[static_cast<std::size_t>(c) + 1]);
         };
-        std::vector<int> patchOf(static_cast<std::size_t>(m.nFaces()), -1);
-        for (std::size_t p = 0; p < m.patches.size(); ++p)
-            for (Label f = m.patches[p].start; f < m.patches[p].start + m.patches[p].size; ++f)
-                patchOf[static_cast<std::size_t>(f)] =
-                    isProcessorPatch(m.patches[p]) ? -2 : static_cast<int>(p);
+        for (std::vector<std::uint8_t>& sent : pointSent)
+            sent.assign(m.points.size(), 0);
+        for (std::vector<std::uint8_t>& sent : faceSent)
+            sent.assign(static_cast<std::size_t>(m.nFaces()), 0);
+        Plan& plan = plans[si];
         for (Label c = 0; c < m.nCells; ++c) {
             // where the cell goes: its regions, and those of its neighbours (as halo)
             const std::span<const int> own = regionsOfCell(c);
@@ -234,91 +252,133 @@ std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const Region
                     const Label o = m.owner[fi] == c ? m.neighbour[fi] : m.owner[fi];
                     const std::span<const int> r = regionsOfCell(o);
                     targets.insert(targets.end(), r.begin(), r.end());
-                } else if (patchOf[fi] == -2) {
+                } else if (s.otherCell[fi] != kNoCell) { // a processor face
                     regionsOf(tree, s.otherBox[fi], scratch);
                     targets.insert(targets.end(), scratch.begin(), scratch.end());
                 }
             }
             std::sort(targets.begin(), targets.end());
             targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
-            const Label gCell = pm.cellAddressing[static_cast<std::size_t>(c)];
             for (const int t : targets) {
-                Bytes& b = cellsOut[static_cast<std::size_t>(t)];
-                ++cellCount[static_cast<std::size_t>(t)];
-                put(b, gCell);
-                put<std::uint8_t>(b, std::binary_search(own.begin(), own.end(), t) ? 1 : 0);
-                put<std::uint32_t>(b, static_cast<std::uint32_t>(s.cellFaces.count(c)));
+                const auto tu = static_cast<std::size_t>(t);
+                plan.targets.push_back(std::binary_search(own.begin(), own.end(), t) ? t : -t - 1);
+                ++cellCount[tu];
+                std::vector<std::uint8_t>& fSent = faceSent[tu];
+                std::vector<std::uint8_t>& pSent = pointSent[tu];
+                std::vector<Label>& fList = facesOf[si * nRanks + tu];
+                std::vector<Label>& pList = pointsOf[si * nRanks + tu];
                 for (const Label f : s.cellFaces.of(c)) {
-                    const auto fi = static_cast<std::size_t>(f);
-                    const Label a = pm.faceAddressing[fi];
-                    const bool flipped = a < 0;
-                    const Label here = pm.cellAddressing[static_cast<std::size_t>(m.owner[fi])];
-                    const Label there =
-                        m.neighbour[fi] != kNoCell
-                            ? pm.cellAddressing[static_cast<std::size_t>(m.neighbour[fi])]
-                            : s.otherCell[fi];
-                    const std::span<const Label> pts = m.face(f);
-                    put(b,
-                        FaceHeader{std::abs(a) - 1, flipped ? there : here, flipped ? here : there,
-                                   patchOf[fi] >= 0 &&
-                                           static_cast<std::size_t>(patchOf[fi]) < nOwnPatches
-                                       ? patchOf[fi]
-                                       : -1,
-                                   static_cast<std::uint32_t>(pts.size())});
-                    // reversed as OpenFOAM reverses a face (face::reverseFace): first point kept
-                    facePoints.clear();
-                    facePoints.push_back(pts[0]);
-                    if (flipped)
-                        facePoints.insert(facePoints.end(), pts.rbegin(), pts.rend() - 1);
-                    else
-                        facePoints.insert(facePoints.end(), pts.begin() + 1, pts.end());
-                    for (const Label p : facePoints) {
-                        const Label gp = pm.pointAddressing[static_cast<std::size_t>(p)];
-                        put(b, gp);
-                        pointRefs[static_cast<std::size_t>(t)].push_back(
-                            {gp, static_cast<std::uint32_t>(si), p});
-                    }
+                    if (fSent[static_cast<std::size_t>(f)]) continue;
+                    fSent[static_cast<std::size_t>(f)] = 1;
+                    fList.push_back(f);
+                    bytes[tu] += sizeof(FaceHeader) +
+                                 sizeof(Label) * static_cast<std::size_t>(m.faceSize(f));
+                    for (const Label p : m.face(f))
+                        if (!pSent[static_cast<std::size_t>(p)]) {
+                            pSent[static_cast<std::size_t>(p)] = 1;
+                            pList.push_back(p);
+                        }
                 }
+            }
+            plan.offsets.push_back(static_cast<std::uint32_t>(plan.targets.size()));
+        }
+        for (std::size_t t = 0; t < nRanks; ++t)
+            pointCount[t] += pointsOf[si * nRanks + t].size();
+    }
+    std::vector<Bytes> out(nRanks);
+    std::vector<std::uint64_t> faceCount(nRanks, 0);
+    for (std::size_t si = 0; si < subs.size(); ++si)
+        for (std::size_t t = 0; t < nRanks; ++t)
+            faceCount[t] += facesOf[si * nRanks + t].size();
+    for (std::size_t t = 0; t < nRanks; ++t) {
+        out[t].reserve(3 * sizeof(std::uint64_t) + bytes[t] +
+                       cellCount[t] * (sizeof(Label) + 1 + cellValues * sizeof(double)) +
+                       pointCount[t] * (sizeof(Label) + sizeof(Vec3) + pointValues * sizeof(double)));
+        put<std::uint64_t>(out[t], cellCount[t]);
+    }
+
+    // pass 2: the cells, then the faces, then the points
+    for (std::size_t si = 0; si < subs.size(); ++si) {
+        const ProcessorMesh& pm = subs[si].read;
+        const PolyMesh& m = pm.mesh;
+        const Plan& plan = plans[si];
+        for (Label c = 0; c < m.nCells; ++c) {
+            const Label gCell = pm.cellAddressing[static_cast<std::size_t>(c)];
+            for (std::uint32_t k = plan.offsets[static_cast<std::size_t>(c)];
+                 k < plan.offsets[static_cast<std::size_t>(c) + 1]; ++k) {
+                const std::int32_t t = plan.targets[k];
+                Bytes& b = out[static_cast<std::size_t>(t >= 0 ? t : -t - 1)];
+                put(b, gCell);
+                put<std::uint8_t>(b, t >= 0 ? 1 : 0);
                 for (const Field& fl : m.fields)
                     if (fl.centring == FieldCentring::Cell)
-                        for (int k = 0; k < fl.components; ++k)
+                        for (int k2 = 0; k2 < fl.components; ++k2)
                             put(b, fl.values[static_cast<std::size_t>(c) *
                                                  static_cast<std::size_t>(fl.components) +
-                                             static_cast<std::size_t>(k)]);
+                                             static_cast<std::size_t>(k2)]);
             }
         }
     }
-    std::vector<Bytes> out(nRanks);
-    for (std::size_t t = 0; t < nRanks; ++t) {
-        std::vector<PointRef>& refs = pointRefs[t];
-        std::sort(refs.begin(), refs.end(),
-                  [](const PointRef& a, const PointRef& b) { return a.global < b.global; });
-        refs.erase(
-            std::unique(refs.begin(), refs.end(),
-                        [](const PointRef& a, const PointRef& b) { return a.global == b.global; }),
-            refs.end());
-        Bytes& b = out[t];
-        put<std::uint64_t>(b, cellCount[t]);
-        b.insert(b.end(), cellsOut[t].begin(), cellsOut[t].end());
-        Bytes().swap(cellsOut[t]);
-        put<std::uint64_t>(b, refs.size());
-        for (const PointRef& r : refs) {
-            const PolyMesh& m = subs[r.sub].read.mesh;
-            put(b, r.global);
-            put(b, m.points[static_cast<std::size_t>(r.local)]);
-            for (const Field& fl : m.fields)
-                if (fl.centring == FieldCentring::Point)
-                    for (int k = 0; k < fl.components; ++k)
-                        put(b, fl.values[static_cast<std::size_t>(r.local) *
-                                             static_cast<std::size_t>(fl.components) +
-                                         static_cast<std::size_t>(k)]);
+    for (std::size_t t = 0; t < nRanks; ++t)
+        put<std::uint64_t>(out[t], faceCount[t]);
+    std::vector<Label> facePoints;
+    for (std::size_t si = 0; si < subs.size(); ++si) {
+        const Subdomain& s = subs[si];
+        const ProcessorMesh& pm = s.read;
+        const PolyMesh& m = pm.mesh;
+        std::vector<int> patchOf(static_cast<std::size_t>(m.nFaces()), -1);
+        for (std::size_t p = 0; p < m.patches.size() && p < layout.patches.size(); ++p)
+            for (Label f = m.patches[p].start; f < m.patches[p].start + m.patches[p].size; ++f)
+                patchOf[static_cast<std::size_t>(f)] = static_cast<int>(p);
+        for (std::size_t t = 0; t < nRanks; ++t) {
+            Bytes& b = out[t];
+            for (const Label f : facesOf[si * nRanks + t]) {
+                const auto fi = static_cast<std::size_t>(f);
+                const Label a = pm.faceAddressing[fi];
+                const bool flipped = a < 0;
+                const Label here = pm.cellAddressing[static_cast<std::size_t>(m.owner[fi])];
+                const Label there =
+                    m.neighbour[fi] != kNoCell
+                        ? pm.cellAddressing[static_cast<std::size_t>(m.neighbour[fi])]
+                        : s.otherCell[fi];
+                const std::span<const Label> pts = m.face(f);
+                put(b, FaceHeader{std::abs(a) - 1, flipped ? there : here, flipped ? here : there,
+                                  patchOf[fi], static_cast<std::uint32_t>(pts.size())});
+                // reversed as OpenFOAM reverses a face (face::reverseFace): first point kept
+                facePoints.clear();
+                facePoints.push_back(pts[0]);
+                if (flipped)
+                    facePoints.insert(facePoints.end(), pts.rbegin(), pts.rend() - 1);
+                else
+                    facePoints.insert(facePoints.end(), pts.begin() + 1, pts.end());
+                for (const Label p : facePoints)
+                    put(b, pm.pointAddressing[static_cast<std::size_t>(p)]);
+            }
+            std::vector<Label>().swap(facesOf[si * nRanks + t]);
         }
-        std::vector<PointRef>().swap(refs);
+    }
+    for (std::size_t t = 0; t < nRanks; ++t) {
+        Bytes& b = out[t];
+        put<std::uint64_t>(b, pointCount[t]);
+        for (std::size_t si = 0; si < subs.size(); ++si) {
+            const ProcessorMesh& pm = subs[si].read;
+            for (const Label p : pointsOf[si * nRanks + t]) {
+                put(b, pm.pointAddressing[static_cast<std::size_t>(p)]);
+                put(b, pm.mesh.points[static_cast<std::size_t>(p)]);
+                for (const Field& fl : pm.mesh.fields)
+                    if (fl.centring == FieldCentring::Point)
+                        for (int k = 0; k < fl.components; ++k)
+                            put(b, fl.values[static_cast<std::size_t>(p) *
+                                                 static_cast<std::size_t>(fl.components) +
+                                             static_cast<std::size_t>(k)]);
+            }
+            std::vector<Label>().swap(pointsOf[si * nRanks + t]);
+        }
     }
     return out;
 }
 
-AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout& layout,
+AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layout,
                            const BoundingBox& region, const PositionGrid& grid) {
     std::size_t cellComponents = 0, pointComponents = 0;
     for (const CaseLayout::FieldLayout& f : layout.fields)
@@ -327,7 +387,6 @@ AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout&
     struct CellIn {
         Label global;
         std::uint8_t inRegion;
-        std::uint32_t firstFace, nFaces;
         std::size_t values; // first of its cellComponents values
     };
     struct FaceIn {
@@ -339,27 +398,37 @@ AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout&
     std::vector<Label> labels;
     std::vector<double> cellValues, pointValues;
     std::vector<std::pair<Label, Vec3>> points;
-    for (const Bytes& msg : messages) {
+    // Reserved from the bytes that came, as bounds: a face takes at least 32 bytes, a label 4
+    // (pages reserved and never written cost no memory).
+    std::size_t total = 0;
+    for (const Bytes& msg : messages)
+        total += msg.size();
+    faces.reserve(total / (sizeof(FaceHeader) + 3 * sizeof(Label)));
+    labels.reserve(total / sizeof(Label));
+    for (Bytes& msg : messages) {
         ByteReader r(msg);
         const auto nc = r.get<std::uint64_t>();
+        cells.reserve(cells.size() + nc);
+        cellValues.reserve(cellValues.size() + nc * cellComponents);
         for (std::uint64_t i = 0; i < nc; ++i) {
             CellIn c{};
             c.global = r.get<Label>();
             c.inRegion = r.get<std::uint8_t>();
-            c.nFaces = r.get<std::uint32_t>();
-            c.firstFace = static_cast<std::uint32_t>(faces.size());
-            for (std::uint32_t k = 0; k < c.nFaces; ++k) {
-                FaceIn f{r.get<FaceHeader>(), labels.size()};
-                for (std::uint32_t v = 0; v < f.h.nPoints; ++v)
-                    labels.push_back(r.get<Label>());
-                faces.push_back(f);
-            }
             c.values = cellValues.size();
             for (std::size_t k = 0; k < cellComponents; ++k)
                 cellValues.push_back(r.get<double>());
             cells.push_back(c);
         }
+        const auto nf = r.get<std::uint64_t>();
+        for (std::uint64_t i = 0; i < nf; ++i) {
+            FaceIn f{r.get<FaceHeader>(), labels.size()};
+            for (std::uint32_t v = 0; v < f.h.nPoints; ++v)
+                labels.push_back(r.get<Label>());
+            faces.push_back(f);
+        }
         const auto np = r.get<std::uint64_t>();
+        points.reserve(points.size() + np);
+        pointValues.reserve(pointValues.size() + np * pointComponents);
         for (std::uint64_t i = 0; i < np; ++i) {
             const auto g = r.get<Label>();
             points.emplace_back(g, r.get<Vec3>());
@@ -367,53 +436,65 @@ AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout&
                 pointValues.push_back(r.get<double>());
         }
         if (!r.done()) throw std::runtime_error("a cell message has bytes left over");
+        Bytes().swap(msg);
     }
 
     AssembledPart out;
     PolyMesh& mesh = out.mesh;
     // cells in the whole mesh's order (so owner < neighbour stays true)
-    std::vector<std::size_t> cellOrder(cells.size());
-    std::iota(cellOrder.begin(), cellOrder.end(), std::size_t{0});
-    std::sort(cellOrder.begin(), cellOrder.end(),
-              [&](std::size_t a, std::size_t b) { return cells[a].global < cells[b].global; });
+    std::vector<std::size_t> cellOrder = orderBy(cells.size(), [&](std::size_t i) {
+        return cells[i].global;
+    });
+    // The whole mesh's ids to this part's: dense tables up to the largest id that arrived (4
+    // bytes per cell and per point of the whole mesh; a hash table would take less on many ranks)
     std::vector<Label> globalCells(cells.size());
+    Label maxCell = -1;
     for (std::size_t i = 0; i < cellOrder.size(); ++i) {
         globalCells[i] = cells[cellOrder[i]].global;
         if (i > 0 && globalCells[i] == globalCells[i - 1])
             throw std::runtime_error("cell " + std::to_string(globalCells[i]) +
                                      " arrived twice (two subdomains hold it)");
+        maxCell = std::max(maxCell, globalCells[i]);
     }
+    for (const FaceIn& f : faces)
+        maxCell = std::max({maxCell, f.h.owner, f.h.neighbour});
+    std::vector<Label> cellHere(static_cast<std::size_t>(maxCell) + 1, kNoCell);
+    for (std::size_t i = 0; i < globalCells.size(); ++i)
+        cellHere[static_cast<std::size_t>(globalCells[i])] = static_cast<Label>(i);
     const auto localCell = [&](Label g) -> Label {
-        if (g == kNoCell) return kNoCell;
-        const auto it = std::lower_bound(globalCells.begin(), globalCells.end(), g);
-        return it != globalCells.end() && *it == g ? static_cast<Label>(it - globalCells.begin())
-                                                   : kNoCell;
+        return g == kNoCell ? kNoCell : cellHere[static_cast<std::size_t>(g)];
     };
     // points in the whole mesh's order
-    std::vector<std::size_t> pointOrder(points.size());
-    std::iota(pointOrder.begin(), pointOrder.end(), std::size_t{0});
-    std::sort(pointOrder.begin(), pointOrder.end(),
-              [&](std::size_t a, std::size_t b) { return points[a].first < points[b].first; });
+    const std::vector<std::size_t> pointOrder = orderBy(points.size(), [&](std::size_t i) {
+        return points[i].first;
+    });
     std::vector<Label> globalPoints;
     std::vector<std::size_t> pointSource;
+    globalPoints.reserve(points.size()), pointSource.reserve(points.size());
+    mesh.points.reserve(points.size());
     for (const std::size_t i : pointOrder)
         if (globalPoints.empty() || globalPoints.back() != points[i].first) {
             globalPoints.push_back(points[i].first);
             pointSource.push_back(i);
             mesh.points.push_back(points[i].second);
         }
+    Label maxPoint = globalPoints.empty() ? -1 : globalPoints.back();
+    for (const Label g : labels)
+        maxPoint = std::max(maxPoint, g);
+    std::vector<Label> pointHere(static_cast<std::size_t>(maxPoint) + 1, -1);
+    for (std::size_t i = 0; i < globalPoints.size(); ++i)
+        pointHere[static_cast<std::size_t>(globalPoints[i])] = static_cast<Label>(i);
     const auto localPoint = [&](Label g) -> Label {
-        const auto it = std::lower_bound(globalPoints.begin(), globalPoints.end(), g);
-        if (it == globalPoints.end() || *it != g)
+        const Label l = g >= 0 ? pointHere[static_cast<std::size_t>(g)] : -1;
+        if (l < 0)
             throw std::runtime_error("point " + std::to_string(g) + " of a face did not arrive");
-        return static_cast<Label>(it - globalPoints.begin());
+        return l;
     };
 
     // faces once each, internal ones first (by owner, neighbour), then by patch (the halo's last)
-    std::vector<std::size_t> faceOrder(faces.size());
-    std::iota(faceOrder.begin(), faceOrder.end(), std::size_t{0});
-    std::sort(faceOrder.begin(), faceOrder.end(),
-              [&](std::size_t a, std::size_t b) { return faces[a].h.face < faces[b].h.face; });
+    std::vector<std::size_t> faceOrder = orderBy(faces.size(), [&](std::size_t i) {
+        return faces[i].h.face;
+    });
     faceOrder.erase(std::unique(faceOrder.begin(), faceOrder.end(),
                                 [&](std::size_t a, std::size_t b) {
                                     return faces[a].h.face == faces[b].h.face;
@@ -447,6 +528,9 @@ AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout&
         if (ai) return a.owner != b.owner ? a.owner < b.owner : a.neighbour < b.neighbour;
         return a.patch < b.patch;
     });
+    mesh.faceOffsets.reserve(placed.size() + 1);
+    mesh.owner.reserve(placed.size()), mesh.neighbour.reserve(placed.size());
+    mesh.faceVertices.reserve(labels.size());
     for (const Placed& p : placed) {
         const FaceIn& f = faces[p.face];
         const Label* pts = labels.data() + f.points;
@@ -463,13 +547,15 @@ AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout&
         mesh.nInternalFaces += p.patch < 0;
     }
     mesh.nCells = static_cast<Label>(cells.size());
+    std::vector<Label> patchSize(static_cast<std::size_t>(haloPatch) + 1, 0);
+    for (const Placed& q : placed)
+        if (q.patch >= 0) ++patchSize[static_cast<std::size_t>(q.patch)];
     Label start = mesh.nInternalFaces;
     for (int p = 0; p <= haloPatch; ++p) {
         Patch patch = p < haloPatch ? layout.patches[static_cast<std::size_t>(p)]
                                     : Patch{"tsfslHalo", "processor", 0, 0, {}};
         patch.start = start;
-        for (const Placed& q : placed)
-            patch.size += q.patch == p;
+        patch.size = patchSize[static_cast<std::size_t>(p)];
         start += patch.size;
         mesh.patches.push_back(std::move(patch));
     }

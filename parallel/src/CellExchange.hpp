@@ -62,7 +62,8 @@ struct AssembledPart {
 };
 // The part of this rank from the messages every rank sent it. Throws std::runtime_error for
 // messages that do not make a mesh (a cell twice, a face or point missing).
-AssembledPart assemblePart(const std::vector<Bytes>& messages, const CaseLayout& layout,
+// (Each message is freed once read.)
+AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layout,
                            const BoundingBox& region, const PositionGrid& grid);
 
 } // namespace tsfsl::parallel::detail

@@ -224,7 +224,8 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
     messages = exchange(std::move(messages));
     AssembledPart part;
     collectively([&] {
-        part = assemblePart(messages, layout, tree.regions[static_cast<std::size_t>(me)], grid);
+        part = assemblePart(std::move(messages), layout,
+                            tree.regions[static_cast<std::size_t>(me)], grid);
         if (part.regionCells == 0)
             throw std::runtime_error("region " + std::to_string(me) +
                                      " of the kD tree holds no cells: run on fewer ranks");
@@ -241,8 +242,12 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
     if (me != 0) options.progress = nullptr;
     std::vector<Bytes> bricks;
     TsfslBuild built;
+    std::vector<TsfslFieldSource> fields;
     collectively([&] {
-        built = buildTsfsl(part.mesh, options, [&](std::uint32_t index, format::Brick&& brick) {
+        fields = selectTsfslFields(part.mesh, options);
+        // (consumed: its renumbered copy replaces it; its field names stay for the metadata)
+        built = buildTsfsl(std::move(part.mesh), options,
+                           [&](std::uint32_t index, format::Brick&& brick) {
             if (bricks.size() <= index) bricks.resize(index + 1);
             putBrick(bricks[index], brick);
         });
@@ -310,7 +315,7 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
         attempt([&] {
             writer = std::make_unique<format::TsfslWriter>(output.string(), !options.validate);
             std::vector<format::FieldInfo> infos;
-            for (const TsfslFieldSource& f : selectTsfslFields(part.mesh, options)) {
+            for (const TsfslFieldSource& f : fields) {
                 infos.push_back(f.info);
                 result.file.fieldNames.push_back(f.info.name);
             }
@@ -335,7 +340,8 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
             result.file.creationSeconds = secondsSince(tStart) - rr.readSeconds;
             const TsfslSourceInfo source{caseDir.string(), "OpenFOAM",
                                          "decomposed, " + std::to_string(nRanks) + " ranks"};
-            result.file.metadata = tsfslMetadata(result.file, source, part.mesh, options);
+            result.file.metadata =
+                tsfslMetadata(result.file, source, fields, part.mesh.fields, options);
             writer->finish(nodes, result.file.metadata);
             result.file.fileBytes = writer->bytesWritten();
         });

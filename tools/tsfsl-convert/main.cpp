@@ -177,7 +177,7 @@ int writeReport(const std::string& reportPath, const nlohmann::json& report) {
     return tsfsl::tools::kExitOk;
 }
 
-int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& source,
+int writeTsfslOutput(tsfsl::PolyMesh&& mesh, const tsfsl::MeshSource& source,
                      const std::string& output, tsfsl::TsfslBuildOptions options,
                      const tsfsl::MeshReadOptions& read, const std::vector<std::string>& withPoint,
                      const std::string& reportPath, nlohmann::json report, bool quiet,
@@ -198,7 +198,8 @@ int writeTsfslOutput(const tsfsl::PolyMesh& mesh, const tsfsl::MeshSource& sourc
         [&] {
             const TsfslSourceInfo info{source.path.string(), std::string(formatName(source.format)),
                                        source.detail};
-            r = exportTsfsl(mesh, info, output, options);
+            // (consumed: the build's renumbered copy replaces it instead of standing beside it)
+            r = exportTsfsl(std::move(mesh), info, output, options);
         },
         progress);
     if (rc != tools::kExitOk) return rc;
@@ -498,7 +499,8 @@ int main(int argc, char** argv) {
     t0 = std::chrono::steady_clock::now();
     if (kind == tools::OutputKind::Tsfsl) {
         if (!quiet) fmt::print("{}", tetSummary);
-        return writeTsfslOutput(mesh, source, output, tsfsl, readOptions, withPoint, reportPath,
+        return writeTsfslOutput(std::move(mesh), source, output, tsfsl, readOptions, withPoint,
+                                reportPath,
                                 std::move(report), quiet, readSeconds);
     }
     // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.

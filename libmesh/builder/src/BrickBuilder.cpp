@@ -18,12 +18,12 @@ namespace tsfsl {
 void BrickScratch::begin(const PolyMesh& mesh) {
     if (cells.empty()) {
         cells = hugeVector<Mark>(static_cast<std::size_t>(mesh.nCells));
-        faces = hugeVector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces()), 0);
+        faces = hugeVector<std::uint16_t>(static_cast<std::size_t>(mesh.nFaces()), 0);
         points = hugeVector<Mark>(static_cast<std::size_t>(mesh.nPoints()));
     }
     if (++epoch == 0) {
         std::fill(cells.begin(), cells.end(), Mark{});
-        std::fill(faces.begin(), faces.end(), 0u);
+        std::fill(faces.begin(), faces.end(), std::uint16_t{0});
         std::fill(points.begin(), points.end(), Mark{});
         epoch = 1;
     }
@@ -31,7 +31,7 @@ void BrickScratch::begin(const PolyMesh& mesh) {
 
 BrickSize measureBrick(const BrickTables& t, std::span<const Label> cells, BrickScratch& s) {
     s.begin(t.mesh);
-    const std::uint32_t epoch = s.epoch;
+    const std::uint16_t epoch = s.epoch;
     BrickSize size;
     for (const Label c : cells) {
         for (const Label f : t.cellFaces.of(c)) {
@@ -76,7 +76,7 @@ struct BrickLayout {
 [[gnu::always_inline]] inline BrickLayout layOutBrick(const BrickTables& t, const BrickSubmesh& sub,
                                                       const SequenceOrder& o, Label nLocalCells,
                                                       BrickScratch& s) {
-    const std::uint32_t epoch = s.epoch;
+    const std::uint16_t epoch = s.epoch;
     // (locals, moved into the result: no reloads of members after each store)
     std::vector<std::uint32_t> address(sub.faceGlobal.size());
     std::vector<Label> vertexGlobal;
@@ -95,7 +95,7 @@ struct BrickLayout {
             for (const Label p : t.mesh.face(f)) {
                 const auto pi = static_cast<std::size_t>(p);
                 if (s.points[pi].stamp == epoch) continue;
-                s.points[pi] = {epoch, static_cast<Label>(vertexGlobal.size())};
+                s.points[pi] = {static_cast<Label>(vertexGlobal.size()), epoch};
                 vertexGlobal.push_back(p);
             }
         }

@@ -6,10 +6,10 @@ BrickSubmesh gatherBrickSubmesh(const PolyMesh& mesh, const CellFaces& cellFaces
                                 std::span<const Label> cells, BrickScratch& s) {
     const Label nLocalCells = static_cast<Label>(cells.size());
     s.begin(mesh);
-    const std::uint32_t epoch = s.epoch;
+    const std::uint16_t epoch = s.epoch;
     for (Label i = 0; i < nLocalCells; ++i) {
         const auto c = static_cast<std::size_t>(cells[static_cast<std::size_t>(i)]);
-        s.cells[c] = {epoch, i};
+        s.cells[c] = {i, epoch};
     }
     auto localCell = [&](Label c) {
         return c != kNoCell && s.cells[static_cast<std::size_t>(c)].stamp == epoch

@@ -1039,8 +1039,13 @@ std::uint32_t flatten(const Node& n, KdBricks& out) {
 
 } // namespace
 
-KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const double> vertexWeight,
-                       const BrickingOptions& options, const BrickMeasure& measure) {
+namespace {
+
+// buildKdBricks; `releaseInput` is called once the boxes and weights are copied in the tree's
+// own order (after it they are not read).
+KdBricks build(std::span<const BoundingBox> cellBoxes, std::span<const double> vertexWeight,
+               const BrickingOptions& options, const BrickMeasure& measure,
+               const std::function<void()>& releaseInput) {
     if (vertexWeight.size() != cellBoxes.size())
         throw std::invalid_argument("kD bricking: " + std::to_string(vertexWeight.size()) +
                                     " vertex weights for " + std::to_string(cellBoxes.size()) +
@@ -1125,6 +1130,7 @@ KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const d
                               weight[i] = vertexWeight[id];
                           }
                       });
+    if (releaseInput) releaseInput();
     ctx.boxes = boxes;
     ctx.weight = weight;
     ctx.original = original;
@@ -1144,6 +1150,22 @@ KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const d
     out.cells.reserve(n + n / 4);
     flatten(*root, out);
     return out;
+}
+
+} // namespace
+
+KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const double> vertexWeight,
+                       const BrickingOptions& options, const BrickMeasure& measure) {
+    return build(cellBoxes, vertexWeight, options, measure, {});
+}
+
+KdBricks buildKdBricksConsuming(std::vector<BoundingBox>&& cellBoxes,
+                                std::vector<double>&& vertexWeight, const BrickingOptions& options,
+                                const BrickMeasure& measure) {
+    return build(cellBoxes, vertexWeight, options, measure, [&] {
+        std::vector<BoundingBox>().swap(cellBoxes);
+        std::vector<double>().swap(vertexWeight);
+    });
 }
 
 } // namespace tsfsl

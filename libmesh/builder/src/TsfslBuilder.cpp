@@ -63,13 +63,14 @@ BrickingOptions brickingOptions(const TsfslBuildOptions& options) {
     return bo;
 }
 
-KdBricks splitIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
+KdBricks splitIntoBricks(const BrickTables& t, CellSizes&& cellSizes,
                          const TsfslBuildOptions& options, BrickScratches& scratch) {
     const BrickingOptions bo = brickingOptions(options);
     const BrickMeasure measure = [&](std::span<const Label> cells) {
         return measureBrick(t, cells, scratch.local());
     };
-    return buildKdBricks(cellSizes.boxes, cellSizes.vertexWeight, bo, measure);
+    return buildKdBricksConsuming(std::move(cellSizes.boxes), std::move(cellSizes.vertexWeight), bo,
+                                  measure);
 }
 
 // The same for a part of a larger mesh (TsfslPart): only the region's cells, their boxes clipped
@@ -96,7 +97,7 @@ KdBricks splitRegionIntoBricks(const BrickTables& t, const CellSizes& cellSizes,
             mapped[i] = regionCells[static_cast<std::size_t>(cells[i])];
         return measureBrick(t, mapped, scratch.local());
     };
-    KdBricks kd = buildKdBricks(boxes, weight, bo, measure);
+    KdBricks kd = buildKdBricksConsuming(std::move(boxes), std::move(weight), bo, measure);
     for (Label& c : kd.cells)
         c = regionCells[static_cast<std::size_t>(c)];
     return kd;
@@ -225,8 +226,11 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
     return out;
 }
 
-TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
-                      const TsfslBrickSink& sink) {
+namespace {
+
+// buildTsfsl; with `consumed` (the same mesh), renumbering frees the input as it goes.
+TsfslBuild build(const PolyMesh& input, PolyMesh* consumed, const TsfslBuildOptions& options,
+                 const TsfslBrickSink& sink) {
     const auto tStart = Clock::now();
     checkOptions(input, options);
     if (const TsfslPart* p = options.part;
@@ -243,7 +247,10 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     auto t0 = Clock::now();
     MeshRenumbering renumbering;
     PolyMesh renumbered;
-    if (options.renumber) renumbered = renumberForLocality(input, &renumbering);
+    if (options.renumber)
+        renumbered = consumed ? renumberForLocality(std::move(*consumed), &renumbering)
+                              : renumberForLocality(input, &renumbering);
+    std::vector<Label>().swap(renumbering.oldPoint); // (bricks name cells, not points, by input id)
     const PolyMesh& mesh = options.renumber ? renumbered : input;
     rep.renumberSeconds = secondsSince(t0);
     for (const TsfslFieldSource& f : fields)
@@ -294,10 +301,10 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
                         part ? part->grid : tsfslPositionGrid(mesh)};
     BrickScratches scratch;
     const KdBricks kd = [&] {
-        const CellSizes cellSizes = measureCells(mesh, cellFaces, tri);
+        CellSizes cellSizes = measureCells(mesh, cellFaces, tri);
         reportProgress(options, "bricking", 0, 1);
         return part ? splitRegionIntoBricks(t, cellSizes, inRegion, part->region, options, scratch)
-                    : splitIntoBricks(t, cellSizes, options, scratch);
+                    : splitIntoBricks(t, std::move(cellSizes), options, scratch);
     }();
     rep.brickingSeconds = secondsSince(t0);
     rep.bricks = static_cast<std::int64_t>(kd.nBricks());
@@ -314,6 +321,18 @@ TsfslBuild buildTsfsl(const PolyMesh& input, const TsfslBuildOptions& options,
     rep.bricksSeconds = secondsSince(t0);
     rep.totalSeconds = secondsSince(tStart);
     return out;
+}
+
+} // namespace
+
+TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
+                      const TsfslBrickSink& sink) {
+    return build(mesh, nullptr, options, sink);
+}
+
+TsfslBuild buildTsfsl(PolyMesh&& mesh, const TsfslBuildOptions& options,
+                      const TsfslBrickSink& sink) {
+    return build(mesh, &mesh, options, sink);
 }
 
 PositionGrid tsfslPositionGrid(const PolyMesh& mesh) {

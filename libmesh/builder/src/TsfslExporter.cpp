@@ -61,8 +61,12 @@ std::string_view tsfslToolVersion() {
     return "tsfsl " TSFSL_VERSION;
 }
 
-TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& source,
-                              const std::filesystem::path& path, const TsfslBuildOptions& options) {
+namespace {
+
+// exportTsfsl; with `consumed` (the same mesh), the build consumes it (buildTsfsl).
+TsfslExportResult exportFrom(const PolyMesh& mesh, PolyMesh* consumed,
+                             const TsfslSourceInfo& source, const std::filesystem::path& path,
+                             const TsfslBuildOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     TsfslExportResult result;
     const std::vector<TsfslFieldSource> fields = selectTsfslFields(mesh, options);
@@ -78,15 +82,18 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& sourc
         writer.writeFields(infos);
     }
     std::mutex lock; // the builder's sink runs on one thread at a time; the lock documents that
-    TsfslBuild build = buildTsfsl(mesh, options, [&](std::uint32_t index, format::Brick&& brick) {
+    const TsfslBrickSink sink = [&](std::uint32_t index, format::Brick&& brick) {
         const std::lock_guard<std::mutex> guard(lock);
         writer.writeBrick(index, brick);
-    });
+    };
+    TsfslBuild build = consumed ? buildTsfsl(std::move(*consumed), options, sink)
+                                : buildTsfsl(mesh, options, sink);
     result.build = build.report;
     result.creationSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-    result.metadata = tsfslMetadata(result, source, mesh, options);
+    // (a consumed mesh keeps its fields' names and units: what the metadata needs)
+    result.metadata = tsfslMetadata(result, source, fields, mesh.fields, options);
     writer.finish(build.nodes, result.metadata);
     result.fileBytes = writer.bytesWritten();
     result.creationSeconds =
@@ -94,8 +101,21 @@ TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& sourc
     return result;
 }
 
+} // namespace
+
+TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& source,
+                              const std::filesystem::path& path, const TsfslBuildOptions& options) {
+    return exportFrom(mesh, nullptr, source, path, options);
+}
+
+TsfslExportResult exportTsfsl(PolyMesh&& mesh, const TsfslSourceInfo& source,
+                              const std::filesystem::path& path, const TsfslBuildOptions& options) {
+    return exportFrom(mesh, &mesh, source, path, options);
+}
+
 std::string tsfslMetadata(const TsfslExportResult& result, const TsfslSourceInfo& source,
-                          const PolyMesh& mesh, const TsfslBuildOptions& options) {
+                          std::span<const TsfslFieldSource> fields,
+                          std::span<const Field> meshFields, const TsfslBuildOptions& options) {
     Json meta{
         {"format", "tsfsl"},
         {"formatVersion",
@@ -106,8 +126,8 @@ std::string tsfslMetadata(const TsfslExportResult& result, const TsfslSourceInfo
         {"fields", Json::array()},
         {"indexBits", options.indexBits},
         {"maxBrickCells", options.maxBrickCells}};
-    for (const TsfslFieldSource& f : selectTsfslFields(mesh, options)) {
-        const Field& mf = mesh.fields[f.meshField];
+    for (const TsfslFieldSource& f : fields) {
+        const Field& mf = meshFields[f.meshField];
         Json entry{{"name", f.info.name},
                    {"centring", f.info.centring == format::Centring::Cell ? "cell" : "point"},
                    {"from", mf.name},

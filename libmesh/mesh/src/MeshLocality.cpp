@@ -72,9 +72,13 @@ std::vector<T> permuted(const std::vector<T>& v, const std::vector<Label>& oldOf
     return out;
 }
 
-} // namespace
+template <class T> void release(std::vector<T>& v) {
+    std::vector<T>().swap(v);
+}
 
-PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering) {
+// renumberForLocality; with `consumed` (the same mesh), each of its arrays is freed once the
+// renumbered copy no longer needs it.
+PolyMesh renumber(const PolyMesh& mesh, PolyMesh* consumed, MeshRenumbering* renumbering) {
     const auto nCells = static_cast<std::size_t>(mesh.nCells);
     const auto nFaces = static_cast<std::size_t>(mesh.nFaces());
     BoundingBox box;
@@ -145,8 +149,23 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
     out.nInternalFaces = mesh.nInternalFaces;
     out.patches = mesh.patches;
     out.points = permuted(mesh.points, oldPoint, 1);
+    if (consumed) release(consumed->points);
+    // owner and neighbour, and which faces are reversed (their cells swap)
     out.owner = hugeVector<Label>(nFaces);
     out.neighbour = hugeVector<Label>(nFaces);
+    auto flipped = hugeVector<std::uint8_t>(nFaces);
+    tbb::parallel_for(std::size_t{0}, nFaces, [&](std::size_t i) {
+        const auto f = static_cast<std::size_t>(order[i].second);
+        Label own = newCell[static_cast<std::size_t>(mesh.owner[f])];
+        Label nei = mesh.neighbour[f] == kNoCell
+                        ? kNoCell
+                        : newCell[static_cast<std::size_t>(mesh.neighbour[f])];
+        flipped[i] = nei != kNoCell && nei < own;
+        if (flipped[i]) std::swap(own, nei);
+        out.owner[i] = own;
+        out.neighbour[i] = nei;
+    });
+    if (consumed) release(consumed->owner), release(consumed->neighbour);
     out.faceOffsets = hugeVector<Offset>(nFaces + 1);
     out.faceOffsets[0] = 0;
     tbb::parallel_for(std::size_t{0}, nFaces, [&](std::size_t i) {
@@ -159,31 +178,35 @@ PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering)
         tbb::blocked_range<std::size_t>(0, nFaces, 4096),
         [&](const tbb::blocked_range<std::size_t>& r) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                const Label f = order[i].second;
-                const auto fu = static_cast<std::size_t>(f);
-                Label own = newCell[static_cast<std::size_t>(mesh.owner[fu])];
-                Label nei = mesh.neighbour[fu] == kNoCell
-                                ? kNoCell
-                                : newCell[static_cast<std::size_t>(mesh.neighbour[fu])];
-                const bool flip = nei != kNoCell && nei < own;
-                if (flip) std::swap(own, nei);
-                out.owner[i] = own;
-                out.neighbour[i] = nei;
-                const auto face = mesh.face(f);
+                const auto face = mesh.face(order[i].second);
                 Label* dst = out.faceVertices.data() + out.faceOffsets[i];
                 dst[0] = newPoint[static_cast<std::size_t>(face[0])];
                 for (std::size_t k = 1; k < face.size(); ++k)
-                    dst[k] = newPoint[static_cast<std::size_t>(face[flip ? face.size() - k : k])];
+                    dst[k] = newPoint[static_cast<std::size_t>(
+                        face[flipped[i] ? face.size() - k : k])];
             }
         });
-    for (const Field& f : mesh.fields) {
+    if (consumed) release(consumed->faceVertices), release(consumed->faceOffsets);
+    for (std::size_t i = 0; i < mesh.fields.size(); ++i) {
+        const Field& f = mesh.fields[i];
         Field g{f.name, f.centring, f.components, {}};
         g.values = permuted(f.values, f.centring == FieldCentring::Cell ? oldCell : oldPoint,
                             static_cast<std::size_t>(f.components));
         out.fields.push_back(std::move(g));
+        if (consumed) release(consumed->fields[i].values);
     }
     if (renumbering) *renumbering = {oldCell, oldPoint};
     return out;
+}
+
+} // namespace
+
+PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering) {
+    return renumber(mesh, nullptr, renumbering);
+}
+
+PolyMesh renumberForLocality(PolyMesh&& mesh, MeshRenumbering* renumbering) {
+    return renumber(mesh, &mesh, renumbering);
 }
 
 } // namespace tsfsl

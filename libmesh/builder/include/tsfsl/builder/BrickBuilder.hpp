@@ -28,15 +28,17 @@ namespace tsfsl {
 
 // Per-thread marks for gathering a brick's cells, faces and points without clearing arrays of
 // mesh size for every brick: an entry is valid when its stamp equals the current epoch. One per
-// thread serves both measureBrick and buildBrick.
+// thread serves both measureBrick and buildBrick. Sixteen-bit stamps, and marks packed into 6
+// bytes: these arrays are of mesh size on every thread (at 10 M cells, 0.6 GB a thread instead
+// of 0.9); the arrays are cleared once every 65,535 epochs.
 struct BrickScratch {
-    struct Mark {
-        std::uint32_t stamp = 0;
+    struct [[gnu::packed]] Mark {
         Label local = 0; // the brick-local index, valid when stamp == epoch
+        std::uint16_t stamp = 0;
     };
     std::vector<Mark> cells, points;
-    std::vector<std::uint32_t> faces; // stamps only
-    std::uint32_t epoch = 0;
+    std::vector<std::uint16_t> faces; // stamps only
+    std::uint16_t epoch = 0;
 
     // A new epoch (sized for `mesh` on first use): nothing is marked.
     void begin(const PolyMesh& mesh);

@@ -113,5 +113,10 @@ struct KdBricks {
 // depth-first order is reported.
 KdBricks buildKdBricks(std::span<const BoundingBox> cellBoxes, std::span<const double> vertexWeight,
                        const BrickingOptions& options, const BrickMeasure& measure);
+// The same, consuming the boxes and weights: they are freed once copied in the tree's own order,
+// which saves a copy of them (a box and a weight per cell) at the build's peak.
+KdBricks buildKdBricksConsuming(std::vector<BoundingBox>&& cellBoxes,
+                                std::vector<double>&& vertexWeight, const BrickingOptions& options,
+                                const BrickMeasure& measure);
 
 } // namespace tsfsl

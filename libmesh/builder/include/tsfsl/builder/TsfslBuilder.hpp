@@ -130,6 +130,11 @@ struct TsfslBuild {
 // 65,536 vertices and 16-bit indices), std::invalid_argument for bad options.
 TsfslBuild buildTsfsl(const PolyMesh& mesh, const TsfslBuildOptions& options,
                       const TsfslBrickSink& sink);
+// The same, consuming `mesh` (with TsfslBuildOptions::renumber): the renumbered copy replaces it
+// array by array instead of beside it, which saves most of a mesh's memory at the peak. What is
+// left of `mesh` afterwards: its sizes, patches and field names (MeshLocality.hpp).
+TsfslBuild buildTsfsl(PolyMesh&& mesh, const TsfslBuildOptions& options,
+                      const TsfslBrickSink& sink);
 
 // The whole file in memory (tests, small meshes). `metadata` becomes the file's metadata text.
 format::TsfslFile buildTsfslFile(const PolyMesh& mesh, const TsfslBuildOptions& options,

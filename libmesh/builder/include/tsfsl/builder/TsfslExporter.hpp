@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,11 +32,17 @@ struct TsfslExportResult {
 // when the mesh cannot be bricked or the file cannot be written (nothing is left behind).
 TsfslExportResult exportTsfsl(const PolyMesh& mesh, const TsfslSourceInfo& source,
                               const std::filesystem::path& path, const TsfslBuildOptions& options);
+// The same, consuming `mesh` (buildTsfsl's consuming overload): at the peak about one mesh less
+// in memory. What is left of `mesh`: its sizes, patches and field names.
+TsfslExportResult exportTsfsl(PolyMesh&& mesh, const TsfslSourceInfo& source,
+                              const std::filesystem::path& path, const TsfslBuildOptions& options);
 
-// The metadata text of a file made from `mesh` by `options` (formats/tsfsl-format.md,
-// "Metadata"), with `result`'s creation report in it.
+// The metadata text of a file made by `options` (formats/tsfsl-format.md, "Metadata"), with
+// `result`'s creation report in it: `fields` as selectTsfslFields chose them from the mesh's
+// `meshFields` (whose names and units are taken).
 std::string tsfslMetadata(const TsfslExportResult& result, const TsfslSourceInfo& source,
-                          const PolyMesh& mesh, const TsfslBuildOptions& options);
+                          std::span<const TsfslFieldSource> fields,
+                          std::span<const Field> meshFields, const TsfslBuildOptions& options);
 
 // The creation report as JSON (tsfsl-convert --report; the keys are in docs/tsfsl-report.md).
 std::string tsfslReportJson(const TsfslExportResult& result);

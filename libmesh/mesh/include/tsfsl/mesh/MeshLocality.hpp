@@ -26,5 +26,9 @@ struct MeshRenumbering {
 
 // The renumbered mesh. The mesh must be valid (labels in range, boundary faces grouped by patch).
 PolyMesh renumberForLocality(const PolyMesh& mesh, MeshRenumbering* renumbering = nullptr);
+// The same, consuming `mesh`: each of its arrays is freed as soon as the renumbered copy no
+// longer needs it, so that the peak is about one and a half meshes instead of two. What is left
+// of `mesh` is its sizes, patches and field names, without points, faces or values.
+PolyMesh renumberForLocality(PolyMesh&& mesh, MeshRenumbering* renumbering = nullptr);
 
 } // namespace tsfsl

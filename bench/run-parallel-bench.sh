@@ -50,7 +50,7 @@ def med(v):
     return f"{statistics.median(v):.2f} ({min(v):.2f}-{max(v):.2f})"
 serial = [r for r in rows if r["ranks"] == 0]
 print(f"{sys.argv[2]}, medians (min-max) of {sys.argv[3]} runs\n")
-print("| build | ranks | wall s | peak RSS GB (per rank: max) | bricks | cell overhead |")
+print("| build | ranks | wall s | peak RSS GiB (per rank: max) | bricks | cell overhead |")
 print("|---|---:|---:|---:|---:|---:|")
 print(f"| serial | 1 | {med([r['wall'] for r in serial])} | "
       f"{med([r['rss_kib'] / 1048576 for r in serial])} | | |")
@@ -59,7 +59,7 @@ for n in sorted({r["ranks"] for r in rows} - {0}):
     rss = [max(k["peakRssBytes"] for k in r["report"]["ranks"]) / 2**30 for r in rs]
     print(f"| --parallel | {n} | {med([r['wall'] for r in rs])} | {med(rss)} | "
           f"{rs[-1]['report']['bricks']} | {100 * rs[-1]['report']['cellOverhead']:.1f} % |")
-print("\nPer rank (medians over the runs, seconds; peak RSS in GB):\n")
+print("\nPer rank (medians over the runs, seconds; peak RSS in GiB):\n")
 print("| ranks | rank | subdomains | region cells | halo cells | read | regions | exchange | build | write | peak RSS |")
 print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for n in sorted({r["ranks"] for r in rows} - {0}):

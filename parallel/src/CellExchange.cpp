@@ -209,7 +209,8 @@ std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const Region
     for (const CaseLayout::FieldLayout& f : layout.fields)
         (f.centring == FieldCentring::Cell ? cellValues : pointValues) +=
             static_cast<std::size_t>(f.components);
-    // Per rank: the cell count, its cells, then the points they use (each once per subdomain).
+    // Per rank: the cell count and its cells, the face count and the faces they have, the point
+    // count and the points those use (faces and points once per subdomain).
     // Pass 1 finds each cell's ranks and the bytes each rank gets, so that pass 2 writes every
     // message into a buffer of its final size.
     struct Plan {
@@ -293,7 +294,8 @@ std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const Region
     for (std::size_t t = 0; t < nRanks; ++t) {
         out[t].reserve(3 * sizeof(std::uint64_t) + bytes[t] +
                        cellCount[t] * (sizeof(Label) + 1 + cellValues * sizeof(double)) +
-                       pointCount[t] * (sizeof(Label) + sizeof(Vec3) + pointValues * sizeof(double)));
+                       pointCount[t] *
+                           (sizeof(Label) + sizeof(Vec3) + pointValues * sizeof(double)));
         put<std::uint64_t>(out[t], cellCount[t]);
     }
 
@@ -442,9 +444,8 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
     AssembledPart out;
     PolyMesh& mesh = out.mesh;
     // cells in the whole mesh's order (so owner < neighbour stays true)
-    std::vector<std::size_t> cellOrder = orderBy(cells.size(), [&](std::size_t i) {
-        return cells[i].global;
-    });
+    std::vector<std::size_t> cellOrder =
+        orderBy(cells.size(), [&](std::size_t i) { return cells[i].global; });
     // The whole mesh's ids to this part's: dense tables up to the largest id that arrived (4
     // bytes per cell and per point of the whole mesh; a hash table would take less on many ranks)
     std::vector<Label> globalCells(cells.size());
@@ -465,9 +466,8 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
         return g == kNoCell ? kNoCell : cellHere[static_cast<std::size_t>(g)];
     };
     // points in the whole mesh's order
-    const std::vector<std::size_t> pointOrder = orderBy(points.size(), [&](std::size_t i) {
-        return points[i].first;
-    });
+    const std::vector<std::size_t> pointOrder =
+        orderBy(points.size(), [&](std::size_t i) { return points[i].first; });
     std::vector<Label> globalPoints;
     std::vector<std::size_t> pointSource;
     globalPoints.reserve(points.size()), pointSource.reserve(points.size());
@@ -492,9 +492,8 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
     };
 
     // faces once each, internal ones first (by owner, neighbour), then by patch (the halo's last)
-    std::vector<std::size_t> faceOrder = orderBy(faces.size(), [&](std::size_t i) {
-        return faces[i].h.face;
-    });
+    std::vector<std::size_t> faceOrder =
+        orderBy(faces.size(), [&](std::size_t i) { return faces[i].h.face; });
     faceOrder.erase(std::unique(faceOrder.begin(), faceOrder.end(),
                                 [&](std::size_t a, std::size_t b) {
                                     return faces[a].h.face == faces[b].h.face;

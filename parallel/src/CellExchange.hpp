@@ -51,7 +51,8 @@ void prepareSubdomain(Subdomain& s);
 // calls it). Throws std::runtime_error for a processor face without its partner.
 void joinProcessorFaces(std::vector<Subdomain>& subdomains);
 
-// Per rank, the bytes of the cells (and their points) that rank needs, from these subdomains.
+// Per rank, the bytes of the cells, faces and points that rank needs from these subdomains: the
+// cells with their values, then each face once (per subdomain), then each point once.
 std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subdomains, const RegionTree& tree,
                                 const CaseLayout& layout);
 

@@ -224,8 +224,8 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
     messages = exchange(std::move(messages));
     AssembledPart part;
     collectively([&] {
-        part = assemblePart(std::move(messages), layout,
-                            tree.regions[static_cast<std::size_t>(me)], grid);
+        part = assemblePart(std::move(messages), layout, tree.regions[static_cast<std::size_t>(me)],
+                            grid);
         if (part.regionCells == 0)
             throw std::runtime_error("region " + std::to_string(me) +
                                      " of the kD tree holds no cells: run on fewer ranks");
@@ -248,9 +248,9 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
         // (consumed: its renumbered copy replaces it; its field names stay for the metadata)
         built = buildTsfsl(std::move(part.mesh), options,
                            [&](std::uint32_t index, format::Brick&& brick) {
-            if (bricks.size() <= index) bricks.resize(index + 1);
-            putBrick(bricks[index], brick);
-        });
+                               if (bricks.size() <= index) bricks.resize(index + 1);
+                               putBrick(bricks[index], brick);
+                           });
     });
     rr.bricks = static_cast<std::int64_t>(bricks.size());
     rr.buildSeconds = secondsSince(t0);

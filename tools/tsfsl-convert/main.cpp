@@ -500,8 +500,7 @@ int main(int argc, char** argv) {
     if (kind == tools::OutputKind::Tsfsl) {
         if (!quiet) fmt::print("{}", tetSummary);
         return writeTsfslOutput(std::move(mesh), source, output, tsfsl, readOptions, withPoint,
-                                reportPath,
-                                std::move(report), quiet, readSeconds);
+                                reportPath, std::move(report), quiet, readSeconds);
     }
     // A new case made from an OpenFOAM case takes its settings, so that its solver runs on it.
     if (source.format == MeshFormat::OpenFoam) foam.settingsFrom = source.caseDir;

@@ -182,8 +182,8 @@ PolyMesh renumber(const PolyMesh& mesh, PolyMesh* consumed, MeshRenumbering* ren
                 Label* dst = out.faceVertices.data() + out.faceOffsets[i];
                 dst[0] = newPoint[static_cast<std::size_t>(face[0])];
                 for (std::size_t k = 1; k < face.size(); ++k)
-                    dst[k] = newPoint[static_cast<std::size_t>(
-                        face[flipped[i] ? face.size() - k : k])];
+                    dst[k] =
+                        newPoint[static_cast<std::size_t>(face[flipped[i] ? face.size() - k : k])];
             }
         });
     if (consumed) release(consumed->faceVertices), release(consumed->faceOffsets);

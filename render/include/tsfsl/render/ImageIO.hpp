@@ -14,7 +14,7 @@ namespace tsfsl::render {
 
 // Row 0 is the top row everywhere in memory, whatever the file format stores.
 struct FloatImage {
-    int width = 0, height = 0, channels = 0; // channels 1 or 3
+    int width = 0, height = 0, channels = 0; // 1 or 3 (4: a partial render, RenderOptions::partial)
     std::vector<float> pixels;               // width * height * channels, row-major
 };
 

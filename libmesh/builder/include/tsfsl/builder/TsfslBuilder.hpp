@@ -49,7 +49,7 @@ struct PositionGrid {
 [[nodiscard]] PositionGrid tsfslPositionGrid(const Vec3& lo, const Vec3& hi);
 
 // The mesh given to buildTsfsl is one part of a larger mesh: the cells one MPI rank bricks
-// (parallel/DistributedBuild.hpp). Its bricks fill `region`, a node of the whole mesh's kD tree,
+// (parallel/DistributedConvert.hpp). Its bricks fill `region`, a node of the whole mesh's kD tree,
 // and hold the cells marked in `inRegion`; the other cells of the part (the halo) are there only
 // as the neighbours of those, so that a face between a brick's cell and a cell of another rank
 // is a face to another brick, not a boundary face.

@@ -102,12 +102,6 @@ Bytes receive(int from) {
     return b;
 }
 
-double sumOf(double v) {
-    double s = 0;
-    MPI_Allreduce(&v, &s, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
-    return s;
-}
-
 std::int64_t sumOf(std::int64_t v) {
     std::int64_t s = 0;
     MPI_Allreduce(&v, &s, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);

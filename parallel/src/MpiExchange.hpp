@@ -26,7 +26,6 @@ void broadcast(Bytes& b);
 void send(const Bytes& b, int to);
 Bytes receive(int from);
 
-double sumOf(double v);
 std::int64_t sumOf(std::int64_t v);
 std::int64_t maxOf(std::int64_t v);
 double maxOf(double v);

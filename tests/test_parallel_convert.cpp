@@ -1,6 +1,6 @@
 // The distributed build's file against the serial one (issue 19; run by parallel-convert.sh):
 // the same cells (the whole mesh's ids, volumes and centres), faces, points and field values, a
-// file the reader validates, and a report that counts every rank.
+// file the reader validates, and a report that counts every rank and every face once.
 //
 // test_parallel_convert CASE PARALLEL.tsfsl SERIAL.tsfsl REPORT.json RANKS
 #include "support/MeshExpectations.hpp"
@@ -110,6 +110,14 @@ TEST(ParallelConvert, ReportCountsEveryRank) {
     EXPECT_GE(region, c.nCells);
     EXPECT_EQ(bricks, r.at("bricks").get<std::int64_t>());
     EXPECT_GE(r.at("brickCells").get<std::int64_t>(), region);
+
+    // the mesh's figures, as the serial build recorded them (each face counted on one rank)
+    const nlohmann::json meta = nlohmann::json::parse(format::readTsfsl(gSerial).metadata);
+    const nlohmann::json& serial = meta.at("creation");
+    for (const char* key : {"equivalentTetrahedra", "standardRepresentationBytes", "faceSplits",
+                            "cellShapes", "boundaryFaces"})
+        EXPECT_EQ(r.at(key), serial.at(key)) << key;
+    EXPECT_GT(r.at("equivalentTetrahedra").get<std::int64_t>(), 0);
 }
 
 } // namespace

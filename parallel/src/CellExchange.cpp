@@ -30,6 +30,10 @@ std::string getString(ByteReader& r) {
     return {v.begin(), v.end()};
 }
 
+// A cell's flags as it travels: in the receiving rank's region (else in its halo), and that
+// region is the first of the cell's (TsfslPart::home).
+constexpr std::uint8_t kInRegion = 1, kHome = 2;
+
 // One face as it travels: the whole mesh's face id, owner, neighbour (kNoCell: a boundary face)
 // and patch (-1: internal), its points in the whole mesh's orientation.
 struct FaceHeader {
@@ -306,12 +310,15 @@ std::vector<Bytes> cellMessages(const std::vector<Subdomain>& subs, const Region
         const Plan& plan = plans[si];
         for (Label c = 0; c < m.nCells; ++c) {
             const Label gCell = pm.cellAddressing[static_cast<std::size_t>(c)];
+            bool homeSent = false; // the targets ascend: the first region is the cell's home
             for (std::uint32_t k = plan.offsets[static_cast<std::size_t>(c)];
                  k < plan.offsets[static_cast<std::size_t>(c) + 1]; ++k) {
                 const std::int32_t t = plan.targets[k];
                 Bytes& b = out[static_cast<std::size_t>(t >= 0 ? t : -t - 1)];
                 put(b, gCell);
-                put<std::uint8_t>(b, t >= 0 ? 1 : 0);
+                const bool home = t >= 0 && !homeSent;
+                homeSent = homeSent || home;
+                put<std::uint8_t>(b, (t >= 0 ? kInRegion : 0) | (home ? kHome : 0));
                 for (const Field& fl : m.fields)
                     if (fl.centring == FieldCentring::Cell)
                         for (int k2 = 0; k2 < fl.components; ++k2)
@@ -388,7 +395,7 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
             static_cast<std::size_t>(f.components);
     struct CellIn {
         Label global;
-        std::uint8_t inRegion;
+        std::uint8_t flags; // kInRegion, kHome
         std::size_t values; // first of its cellComponents values
     };
     struct FaceIn {
@@ -415,7 +422,7 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
         for (std::uint64_t i = 0; i < nc; ++i) {
             CellIn c{};
             c.global = r.get<Label>();
-            c.inRegion = r.get<std::uint8_t>();
+            c.flags = r.get<std::uint8_t>();
             c.values = cellValues.size();
             for (std::size_t k = 0; k < cellComponents; ++k)
                 cellValues.push_back(r.get<double>());
@@ -584,8 +591,10 @@ AssembledPart assemblePart(std::vector<Bytes>&& messages, const CaseLayout& layo
     out.part.grid = grid;
     out.part.globalCell = std::move(globalCells);
     out.part.inRegion.resize(cells.size());
+    out.part.home.resize(cells.size());
     for (std::size_t i = 0; i < cellOrder.size(); ++i) {
-        out.part.inRegion[i] = cells[cellOrder[i]].inRegion;
+        out.part.inRegion[i] = (cells[cellOrder[i]].flags & kInRegion) != 0;
+        out.part.home[i] = (cells[cellOrder[i]].flags & kHome) != 0;
         (out.part.inRegion[i] ? out.regionCells : out.haloCells) += 1;
     }
     return out;

@@ -287,6 +287,11 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
             rep.bricks += b.bricks, rep.brickCells += b.brickCells, rep.brickFaces += b.brickFaces;
             rep.brickVertices += b.brickVertices, rep.brickWords += b.brickWords;
             rep.links += b.links, rep.repairedCells += b.repairedCells;
+            // (each rank counts the faces whose owner is in its region: TsfslBuildOptions::part)
+            rep.equivalentTetrahedra += b.equivalentTetrahedra;
+            rep.faceVertexRefs += b.faceVertexRefs;
+            for (std::size_t k = 0; k < rep.faceSplits.size(); ++k)
+                rep.faceSplits[k] += b.faceSplits[k];
             rep.longestChain = std::max(rep.longestChain, b.longestChain);
             for (std::size_t k = 0; k < rep.bricksByKind.size(); ++k)
                 rep.bricksByKind[k] += b.bricksByKind[k];
@@ -296,6 +301,10 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
             rep.brickingSeconds = std::max(rep.brickingSeconds, b.brickingSeconds);
             rep.bricksSeconds = std::max(rep.bricksSeconds, b.bricksSeconds);
         }
+        std::vector<format::FieldInfo> infos;
+        for (const TsfslFieldSource& f : fields)
+            infos.push_back(f.info);
+        rep.standardBytes = standardRepresentationBytes(rep, infos);
         rep.cellOverhead = totalCells > 0 ? static_cast<double>(rep.brickCells - totalCells) /
                                                 static_cast<double>(totalCells)
                                           : 0;
@@ -314,11 +323,8 @@ DistributedConvertResult convertDecomposedCase(const fs::path& caseDir, const fs
         };
         attempt([&] {
             writer = std::make_unique<format::TsfslWriter>(output.string(), !options.validate);
-            std::vector<format::FieldInfo> infos;
-            for (const TsfslFieldSource& f : fields) {
-                infos.push_back(f.info);
-                result.file.fieldNames.push_back(f.info.name);
-            }
+            for (const format::FieldInfo& f : infos)
+                result.file.fieldNames.push_back(f.name);
             writer->writeFields(infos);
         });
         for (int r = 0; r < nRanks; ++r) {

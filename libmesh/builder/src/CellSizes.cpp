@@ -12,7 +12,7 @@
 namespace tsfsl {
 
 FaceRecordSizes measureFaceRecords(const PolyMesh& mesh, const FaceTriangulation& tri,
-                                   int indexBits) {
+                                   int indexBits, const std::vector<std::uint8_t>* counted) {
     FaceRecordSizes out;
     out.words = hugeVector<std::uint32_t>(static_cast<std::size_t>(mesh.nFaces()));
     struct FaceSums {
@@ -36,6 +36,7 @@ FaceRecordSizes measureFaceRecords(const PolyMesh& mesh, const FaceTriangulation
                     split == FaceSplit::Triangulated ? tri.trianglesOf(f).size() : 0);
                 out.words[static_cast<std::size_t>(f)] =
                     detail::recordWords(n, split, nt, indexBits);
+                if (counted && !(*counted)[static_cast<std::size_t>(f)]) continue;
                 acc.tets += detail::subTriangles(n, split, nt) * (mesh.isInternal(f) ? 2 : 1);
                 acc.refs += n;
             }

@@ -41,17 +41,6 @@ void checkOptions(const PolyMesh& input, const TsfslBuildOptions& options) {
     if (input.nCells < 1) throw std::invalid_argument("the mesh has no cells");
 }
 
-// The bytes of the standard cell-face / face-cell representation (TsfslBuildReport).
-std::int64_t standardBytes(const TsfslBuildReport& rep, const std::vector<TsfslFieldSource>& fields,
-                           std::int64_t faceVertexRefs) {
-    const std::int64_t f = rep.internalFaces, b = rep.boundaryFaces, c = rep.cells;
-    std::int64_t fieldBytes = 0;
-    for (const TsfslFieldSource& s : fields)
-        fieldBytes += 4 * (s.info.centring == format::Centring::Cell ? c : rep.points);
-    return 4 * (2 * (f + b)) + 4 * ((b + 2 * f) + c + 1) + 4 * (faceVertexRefs + f + b + 1) +
-           12 * rep.points + fieldBytes;
-}
-
 // The kD split (§4.1) on the cell boxes and vertex weights. A node it would make a leaf is
 // measured exactly by measureBrick: the faces and points its cells share count once, so the
 // exact size is no sum of per-cell figures, and only it can say that a brick fits.
@@ -226,6 +215,16 @@ std::vector<TsfslFieldSource> selectTsfslFields(const PolyMesh& mesh,
     return out;
 }
 
+std::int64_t standardRepresentationBytes(const TsfslBuildReport& rep,
+                                         std::span<const format::FieldInfo> fields) {
+    const std::int64_t f = rep.internalFaces, b = rep.boundaryFaces, c = rep.cells;
+    std::int64_t fieldBytes = 0;
+    for (const format::FieldInfo& info : fields)
+        fieldBytes += 4 * (info.centring == format::Centring::Cell ? c : rep.points);
+    return 4 * (2 * (f + b)) + 4 * ((b + 2 * f) + c + 1) + 4 * (rep.faceVertexRefs + f + b + 1) +
+           12 * rep.points + fieldBytes;
+}
+
 namespace {
 
 // buildTsfsl; with `consumed` (the same mesh), renumbering frees the input as it goes.
@@ -235,6 +234,7 @@ TsfslBuild build(const PolyMesh& input, PolyMesh* consumed, const TsfslBuildOpti
     checkOptions(input, options);
     if (const TsfslPart* p = options.part;
         p && (p->inRegion.size() != static_cast<std::size_t>(input.nCells) ||
+              p->home.size() != static_cast<std::size_t>(input.nCells) ||
               p->globalCell.size() != static_cast<std::size_t>(input.nCells)))
         throw std::invalid_argument("the part's cell lists do not match its mesh's " +
                                     std::to_string(input.nCells) + " cells");
@@ -261,34 +261,56 @@ TsfslBuild build(const PolyMesh& input, PolyMesh* consumed, const TsfslBuildOpti
     rep.boundaryFaces = mesh.nBoundaryFaces();
     rep.points = mesh.nPoints();
 
+    // A part's cells are stored by their ids in the whole mesh, and bricked only in its region.
+    const TsfslPart* part = options.part;
+    std::vector<Label> globalCell;
+    std::vector<std::uint8_t> inRegion, home, ownedFaces;
+    if (part) {
+        globalCell.resize(static_cast<std::size_t>(mesh.nCells));
+        inRegion.resize(static_cast<std::size_t>(mesh.nCells));
+        home.resize(static_cast<std::size_t>(mesh.nCells));
+        for (std::size_t c = 0; c < globalCell.size(); ++c) {
+            const std::size_t old =
+                options.renumber ? static_cast<std::size_t>(renumbering.oldCell[c]) : c;
+            globalCell[c] = part->globalCell[old];
+            inRegion[c] = part->inRegion[old];
+            home[c] = part->home[old];
+        }
+        // The faces the part counts in its face figures: those whose cell of the lower whole-mesh
+        // id is at home here. Every cell is at home in one part, and the part's halo holds every
+        // cell next to its region, so each face of the whole mesh counts once, as internal or
+        // boundary as it is there. (Not the owner: renumbering may swap a face's cells.)
+        ownedFaces.resize(static_cast<std::size_t>(mesh.nFaces()));
+        for (std::size_t f = 0; f < ownedFaces.size(); ++f) {
+            auto first = static_cast<std::size_t>(mesh.owner[f]);
+            if (const Label n = mesh.neighbour[f];
+                n != kNoCell && globalCell[static_cast<std::size_t>(n)] < globalCell[first])
+                first = static_cast<std::size_t>(n);
+            ownedFaces[f] = home[first];
+        }
+    }
+
     // triangulate
     reportProgress(options, "triangulating faces", 0, 1);
     t0 = Clock::now();
     const FaceTriangulation tri = triangulateFaces(mesh);
     rep.faceSplits = tri.counts;
+    if (part) {
+        rep.faceSplits = {};
+        for (std::size_t f = 0; f < ownedFaces.size(); ++f)
+            rep.faceSplits[static_cast<std::size_t>(tri.split[f])] += ownedFaces[f];
+    }
     rep.triangulateSeconds = secondsSince(t0);
 
     // face records and cell sizes, then the kD tree (timed together as "bricking")
     t0 = Clock::now();
     const CellFaces cellFaces = buildCellFaces(mesh);
     rep.cellShapes = countCellShapes(mesh, cellFaces);
-    const FaceRecordSizes records = measureFaceRecords(mesh, tri, options.indexBits);
+    const FaceRecordSizes records =
+        measureFaceRecords(mesh, tri, options.indexBits, part ? &ownedFaces : nullptr);
     rep.equivalentTetrahedra = records.equivalentTetrahedra;
-    rep.standardBytes = standardBytes(rep, fields, records.faceVertexRefs);
-    // A part's cells are stored by their ids in the whole mesh, and bricked only in its region.
-    const TsfslPart* part = options.part;
-    std::vector<Label> globalCell;
-    std::vector<std::uint8_t> inRegion;
-    if (part) {
-        globalCell.resize(static_cast<std::size_t>(mesh.nCells));
-        inRegion.resize(static_cast<std::size_t>(mesh.nCells));
-        for (std::size_t c = 0; c < globalCell.size(); ++c) {
-            const std::size_t old =
-                options.renumber ? static_cast<std::size_t>(renumbering.oldCell[c]) : c;
-            globalCell[c] = part->globalCell[old];
-            inRegion[c] = part->inRegion[old];
-        }
-    }
+    rep.faceVertexRefs = records.faceVertexRefs;
+    if (!part) rep.standardBytes = standardRepresentationBytes(rep, out.fields); // (a part: 0)
     const BrickTables t{mesh,
                         cellFaces,
                         tri,

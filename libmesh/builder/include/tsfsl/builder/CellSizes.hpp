@@ -21,9 +21,11 @@ struct FaceRecordSizes {
     std::int64_t faceVertexRefs = 0;       // sum of face sizes (the standard representation's)
 };
 
-// Throws std::runtime_error for a face of fewer than 3 or more than 65,535 vertices (naming it).
+// `counted`: the faces the sums count, 1 per face (null: every face). Throws std::runtime_error
+// for a face of fewer than 3 or more than 65,535 vertices (naming it).
 FaceRecordSizes measureFaceRecords(const PolyMesh& mesh, const FaceTriangulation& tri,
-                                   int indexBits);
+                                   int indexBits,
+                                   const std::vector<std::uint8_t>* counted = nullptr);
 
 struct CellSizes {
     std::vector<BoundingBox> boxes; // per cell: the box of its vertices

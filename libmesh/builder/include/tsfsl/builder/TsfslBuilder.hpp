@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,11 @@ struct PositionGrid {
 struct TsfslPart {
     BoundingBox region;
     std::vector<std::uint8_t> inRegion; // per cell of the part: 1 if bricked here
-    std::vector<Label> globalCell;      // per cell of the part: its id in the whole mesh
-    PositionGrid grid;                  // the whole mesh's (tsfslPositionGrid of all its points)
+    // per cell of the part: 1 if this is the first of the regions the cell lies in (a cell on a
+    // region plane lies in two), so that every cell of the whole mesh is home to one part
+    std::vector<std::uint8_t> home;
+    std::vector<Label> globalCell; // per cell of the part: its id in the whole mesh
+    PositionGrid grid;             // the whole mesh's (tsfslPositionGrid of all its points)
 };
 
 struct TsfslBuildOptions {
@@ -74,7 +78,9 @@ struct TsfslBuildOptions {
     // Progress: stage name, work done, work total (called from one thread at a time).
     std::function<void(const char* stage, std::int64_t done, std::int64_t total)> progress;
     // Not null: the mesh is this part of a larger one (TsfslPart). The report's mesh figures
-    // are then the part's, halo included; its brick figures are the region's.
+    // are then the part's, halo included; its face figures (splits, equivalent tetrahedra,
+    // face-vertex references) count the faces whose owner's home is the part, so that the
+    // parts' figures add up to the whole mesh's; its brick figures are the region's.
     const TsfslPart* part = nullptr;
 };
 
@@ -99,6 +105,7 @@ struct TsfslBuildReport {
     std::int64_t equivalentTetrahedra = 0;
     // face triangulation, per FaceSplit value
     std::array<std::int64_t, kFaceSplitCount> faceSplits{};
+    std::int64_t faceVertexRefs = 0; // the sum of face sizes
     // bricking (paper Fig. 7: bricks / cell overhead)
     std::int64_t bricks = 0, brickCells = 0, brickFaces = 0, brickVertices = 0, brickWords = 0;
     int kdDepth = 0;
@@ -115,6 +122,11 @@ struct TsfslBuildReport {
     double renumberSeconds = 0, triangulateSeconds = 0, brickingSeconds = 0, bricksSeconds = 0,
            totalSeconds = 0;
 };
+
+// The bytes of the standard representation (TsfslBuildReport::standardBytes) of the mesh that
+// `report` counts, with `fields`.
+std::int64_t standardRepresentationBytes(const TsfslBuildReport& report,
+                                         std::span<const format::FieldInfo> fields);
 
 using TsfslBrickSink = std::function<void(std::uint32_t index, format::Brick&& brick)>;
 

@@ -56,6 +56,7 @@ tsfsl_add_test(test_mean_value test_mean_value.cpp LIBS tsfsl::render tsfsl::bui
 tsfsl_add_test(test_transfer_function test_transfer_function.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_image_io test_image_io.cpp LIBS tsfsl::render)
 tsfsl_add_test(test_color_legend test_color_legend.cpp LIBS tsfsl::render)
+tsfsl_add_test(test_huge_pages test_huge_pages.cpp LIBS tsfsl::math)
 tsfsl_add_test(test_render_sampling test_render_sampling.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
 tsfsl_add_test(test_render_effects test_render_effects.cpp LIBS tsfsl::render tsfsl::builder tsfsl_test_support)
 # the classic tetrahedral ray caster (the baseline): exact chords on Kuhn boxes, closed-form frames,

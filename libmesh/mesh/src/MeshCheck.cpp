@@ -1,5 +1,6 @@
 #include "tsfsl/mesh/MeshCheck.hpp"
 
+#include "tsfsl/math/HugePages.hpp"
 #include "tsfsl/mesh/Geometry.hpp"
 
 #include <algorithm>
@@ -243,7 +244,7 @@ void checkRepeatedVertices(const Context& ctx, CheckFinding& finding) {
 // the 8-byte hashes is read out of order.
 void checkDuplicateFaces(const Context& ctx, CheckFinding& finding) {
     const size_t nF = ctx.nFacesAll;
-    std::vector<std::uint64_t> hash(nF);
+    std::vector<std::uint64_t> hash = hugeVector<std::uint64_t>(nF);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nF, 4096), [&](const auto& r) {
         for (size_t f = r.begin(); f != r.end(); ++f) {
             if (!(ctx.state[f] & kLabelsValid)) {
@@ -280,7 +281,7 @@ void checkDuplicateFaces(const Context& ctx, CheckFinding& finding) {
         if (hash[f] != 0) ++end[(hash[f] & mask) + 1];
     for (size_t b = 0; b < nBuckets; ++b)
         end[b + 1] += end[b];
-    std::vector<std::uint32_t> bucketed(end[nBuckets]);
+    std::vector<std::uint32_t> bucketed = hugeVector<std::uint32_t>(end[nBuckets]);
     {
         std::vector<std::uint32_t> fill(end.begin(), end.end() - 1);
         for (size_t f = 0; f < nF; ++f)
@@ -393,7 +394,7 @@ void checkOrientation(const PolyMesh& mesh, const CellFaces& cellFaces, size_t m
     // orientation, added to its owner's total and subtracted from its neighbour's (reversing a
     // face reverses every edge). Gathering per cell instead would miss the cache on every face.
     const auto nFaces = static_cast<size_t>(mesh.nFaces());
-    std::vector<std::uint64_t> faceSum(nFaces);
+    std::vector<std::uint64_t> faceSum = hugeVector<std::uint64_t>(nFaces);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nFaces, 4096), [&](const auto& r) {
         for (size_t f = r.begin(); f != r.end(); ++f) {
             const std::span<const Label> fv = mesh.face(static_cast<Label>(f));

@@ -1,5 +1,7 @@
 #include "tsfsl/mesh/MeshQuality.hpp"
 
+#include "tsfsl/math/HugePages.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -467,7 +469,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
     }
 
     // --- per face: orthogonality, skewness, flatness (and -allGeometry's tets, weights) --------
-    std::vector<double> ortho(nInternal), skew(nFaces), flatness(nFaces);
+    std::vector<double> ortho = hugeVector<double>(nInternal), skew = hugeVector<double>(nFaces),
+                        flatness = hugeVector<double>(nFaces);
     std::vector<double> weight(all ? nInternal : 0), volRatio(all ? nInternal : 0);
     std::vector<std::uint8_t> tetErrors(all ? nFaces : 0);
     tbb::parallel_for(tbb::blocked_range<Label>(0, mesh.nFaces(), 2048), [&](const auto& r) {
@@ -582,7 +585,8 @@ MeshQualityReport computeMeshQuality(const PolyMesh& mesh, const MeshGeometry& g
     }
 
     // --- per cell: closedness, aspect ratio, determinant ---------------------------------------
-    std::vector<double> openness(nCells), aspect(nCells), determinant(nCells);
+    std::vector<double> openness = hugeVector<double>(nCells), aspect = hugeVector<double>(nCells),
+                        determinant = hugeVector<double>(nCells);
     {
         const std::array<bool, 3>& dims = fig.geometricDirections;
         const int nDims = fig.nGeometricDirections;

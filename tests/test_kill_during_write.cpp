@@ -102,10 +102,14 @@ protected:
         const auto before = contents(out_);
         ASSERT_FALSE(before.empty());
 
-        // A slow start (ASan, a busy machine) may let a write finish before it is seen: try again.
+        // A slow start (ASan, a busy machine) may let a write finish before it is seen, and a
+        // fast write may be renamed into place between the sight of its temporary and the kill
+        // (the tool still running, e.g. in ASan's exit): the kill then finds no temporary left,
+        // and the output is the new one, whole. Neither is a kill during the write: try again.
         bool killed = false;
-        for (int attempt = 0; attempt < 5 && !killed; ++attempt) {
-            killed = test::killWhen(tool, write(big_), [&] { return writing(out_, during); });
+        for (int attempt = 0; attempt < 10 && !killed; ++attempt) {
+            killed = test::killWhen(tool, write(big_), [&] { return writing(out_, during); }) &&
+                     !temporaries(out_).empty();
             if (!killed) { // it finished: put the previous output back
                 ASSERT_EQ(run(small_).exitCode, 0);
             }

@@ -99,7 +99,13 @@ protected:
         };
         const test::RunResult first = run(small_);
         ASSERT_EQ(first.exitCode, 0) << first.err;
-        const auto before = contents(out_);
+        // the outputs, without what a temporary holds
+        const auto outputs = [&] {
+            std::map<std::string, std::string> files = contents(out_);
+            std::erase_if(files, [](const auto& kv) { return inTemporary(kv.first); });
+            return files;
+        };
+        auto before = outputs();
         ASSERT_FALSE(before.empty());
 
         // A slow start (ASan, a busy machine) may let a write finish before it is seen, and a
@@ -112,12 +118,12 @@ protected:
                      !temporaries(out_).empty();
             if (!killed) { // it finished: put the previous output back
                 ASSERT_EQ(run(small_).exitCode, 0);
+                before = outputs(); // (a .tsfsl's metadata holds its timings: other bytes)
             }
         }
         ASSERT_TRUE(killed) << "no write was caught in progress";
 
-        std::map<std::string, std::string> after = contents(out_);
-        std::erase_if(after, [](const auto& kv) { return inTemporary(kv.first); });
+        std::map<std::string, std::string> after = outputs();
         EXPECT_EQ(after.size(), before.size());
         for (const auto& [file, bytes] : before) {
             ASSERT_TRUE(after.count(file)) << file << " is gone";

@@ -1,11 +1,11 @@
 // kD-tree bricking: the split rule and its reasons are in KdBricking.hpp.
 #include "tsfsl/builder/KdBricking.hpp"
 
+#include "RadixSort.hpp"
 #include "tsfsl/math/HugePages.hpp"
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -147,51 +147,31 @@ std::uint32_t mortonKey(const BoundingBox& b, const BoundingBox& root) {
     return key;
 }
 
-// Cell ids sorted by key, equal keys in id order: LSD radix sort of (key, id), 11 bits a pass.
+// Cell ids sorted by key, equal keys in id order.
 std::vector<Label> sortByKey(std::span<const std::uint32_t> key) {
     const std::size_t n = key.size();
-    std::vector<std::pair<std::uint32_t, Label>> a(n), b(n);
+    std::vector<std::pair<std::uint32_t, Label>> a(n);
     for (std::size_t i = 0; i < n; ++i)
         a[i] = {key[i], static_cast<Label>(i)};
-    for (int shift = 0; shift < 32 && n > 0; shift += 11) {
-        std::vector<std::size_t> count(2049, 0);
-        for (const auto& e : a)
-            ++count[((e.first >> shift) & 2047u) + 1];
-        if (count[((a[0].first >> shift) & 2047u) + 1] == n) continue; // all keys share these bits
-        for (std::size_t d = 1; d <= 2048; ++d)
-            count[d] += count[d - 1];
-        for (const auto& e : a)
-            b[count[(e.first >> shift) & 2047u]++] = e;
-        a.swap(b);
-    }
+    detail::radixSortBy(
+        a, [](const auto& e) { return e.first; }, 32);
     std::vector<Label> ids = hugeVector<Label>(n);
     for (std::size_t i = 0; i < n; ++i)
         ids[i] = a[i].second;
     return ids;
 }
 
-// The caller's ids of internally numbered cells, sorted (LSD radix, 11 bits a pass: ids are
-// non-negative 31-bit numbers).
+// The caller's ids of internally numbered cells, sorted (ids are non-negative 31-bit numbers).
 std::vector<Label> originalIds(const Context& ctx, std::span<const Label> cells) {
     const std::size_t n = cells.size();
-    std::vector<Label> a(n), b(n);
+    std::vector<Label> a(n);
     for (std::size_t i = 0; i < n; ++i)
         a[i] = ctx.original[static_cast<std::size_t>(cells[i])];
-    if (n < 256) {
+    if (n < 256)
         std::sort(a.begin(), a.end());
-        return a;
-    }
-    for (int shift = 0; shift < 31; shift += 11) {
-        std::array<std::uint32_t, 2049> count{};
-        for (const Label id : a)
-            ++count[((static_cast<std::uint32_t>(id) >> shift) & 2047u) + 1];
-        if (count[((static_cast<std::uint32_t>(a[0]) >> shift) & 2047u) + 1] == n) continue;
-        for (std::size_t d = 1; d <= 2048; ++d)
-            count[d] += count[d - 1];
-        for (const Label id : a)
-            b[count[(static_cast<std::uint32_t>(id) >> shift) & 2047u]++] = id;
-        a.swap(b);
-    }
+    else
+        detail::radixSortBy(
+            a, [](Label id) { return static_cast<std::uint32_t>(id); }, 31);
     return a;
 }
 
@@ -326,41 +306,6 @@ struct Sample {
     bool all = false;
 };
 
-// Sorts doubles (no NaN) ascending: LSD radix sort of their order-preserving bit patterns,
-// skipping the bytes all keys share (the high bytes of nearby coordinates); several times faster
-// than std::sort on the sample.
-void sortDoubles(std::vector<double>& v) {
-    const std::size_t m = v.size();
-    if (m < 256) {
-        std::sort(v.begin(), v.end());
-        return;
-    }
-    constexpr std::uint64_t kSign = std::uint64_t{1} << 63;
-    std::vector<std::uint64_t> a(m), b(m);
-    std::array<std::array<std::uint32_t, 256>, 8> count{};
-    for (std::size_t i = 0; i < m; ++i) {
-        const auto u = std::bit_cast<std::uint64_t>(v[i]);
-        a[i] = (u & kSign) ? ~u : (u | kSign);
-        for (int d = 0; d < 8; ++d)
-            ++count[ax(d)][(a[i] >> (8 * d)) & 255];
-    }
-    for (int d = 0; d < 8; ++d) {
-        auto& c = count[ax(d)];
-        if (c[(a[0] >> (8 * d)) & 255] == m) continue; // every key has this byte
-        std::uint32_t sum = 0;
-        for (std::uint32_t& x : c) {
-            const std::uint32_t t = x;
-            x = sum;
-            sum += t;
-        }
-        for (std::size_t i = 0; i < m; ++i)
-            b[c[(a[i] >> (8 * d)) & 255]++] = a[i];
-        a.swap(b);
-    }
-    for (std::size_t i = 0; i < m; ++i)
-        v[i] = std::bit_cast<double>((a[i] & kSign) ? (a[i] & ~kSign) : ~a[i]);
-}
-
 // The i-th of m equal strata of c sorted ids, at a hashed place inside it: spread over the node,
 // deterministic, and without the aliasing of a fixed stride with the rows of a structured grid.
 std::size_t stratum(std::size_t i, std::size_t c, std::size_t m) {
@@ -411,8 +356,8 @@ void axisCandidates(const Node& n, Sample& s, int a, bool window, std::vector<Ca
     std::vector<double>& hi = s.hi[ax(a)];
     std::vector<double>& flat = s.flat[ax(a)];
     if (!s.sorted[ax(a)]) {
-        sortDoubles(lo);
-        sortDoubles(hi);
+        detail::radixSortDoubles(lo);
+        detail::radixSortDoubles(hi);
         std::sort(flat.begin(), flat.end());
         s.sorted[ax(a)] = true;
     }

@@ -294,12 +294,9 @@ TsfslBuild build(const PolyMesh& input, PolyMesh* consumed, const TsfslBuildOpti
     reportProgress(options, "triangulating faces", 0, 1);
     t0 = Clock::now();
     const FaceTriangulation tri = triangulateFaces(mesh);
-    rep.faceSplits = tri.counts;
-    if (part) {
-        rep.faceSplits = {};
-        for (std::size_t f = 0; f < ownedFaces.size(); ++f)
-            rep.faceSplits[static_cast<std::size_t>(tri.split[f])] += ownedFaces[f];
-    }
+    if (!part) rep.faceSplits = tri.counts;
+    for (std::size_t f = 0; f < ownedFaces.size(); ++f) // (a part: its own faces only)
+        rep.faceSplits[static_cast<std::size_t>(tri.split[f])] += ownedFaces[f];
     rep.triangulateSeconds = secondsSince(t0);
 
     // face records and cell sizes, then the kD tree (timed together as "bricking")

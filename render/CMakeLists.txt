@@ -1,6 +1,7 @@
 # render: the reference ray caster over .tsfsl files (paper §4): camera, ray setup and traversal,
 # sampling, transfer functions, compositing, images; and the classic tetrahedral ray caster it is
-# compared with (TetScene, TetTraversal, TetRenderer: tets as plain data). Depends on formats (the
+# compared with (TetScene, TetTraversal, TetRenderer: tets as plain data); the VSBUFFER engine's
+# cells and integration (CellPolyhedra, VsBufferIntegration; its GL passes are viewer's). Depends on formats (the
 # file), math (Vec3), Embree (the BVH of the ray setup) and oneTBB (tiles).
 add_library(tsfsl_render
   src/Camera.cpp
@@ -23,6 +24,8 @@ add_library(tsfsl_render
   src/TetScene.cpp
   src/TetTraversal.cpp
   src/TetRenderer.cpp
+  src/CellPolyhedra.cpp
+  src/VsBufferIntegration.cpp
 )
 add_library(tsfsl::render ALIAS tsfsl_render)
 target_include_directories(tsfsl_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -400,6 +400,11 @@ tsfsl_add_gl_test(viewer.glsl-brick-walk test_glsl_brick_walk.cpp RENDER_INTERNA
 # thickness to 1e-4, colour at PSNR >= 40 dB, on the hard-case meshes, one brick and many
 tsfsl_add_gl_test(viewer.gpu-ray-caster test_gpu_ray_caster.cpp TIMEOUT 600
                   LIBS tsfsl_view_inputs tsfsl::builder tsfsl_test_support)
+# viewer: the VSBUFFER engine (tsfsl-view --engine vsbuffer) against tsfsl-render's frames:
+# thickness to 1e-3 and colour at PSNR >= 40 dB on convex cells, its parts, tree and rows, and
+# the non-convex cells counted
+tsfsl_add_gl_test(viewer.vsbuffer test_vsbuffer.cpp TIMEOUT 600
+                  LIBS tsfsl_view_inputs tsfsl::builder tsfsl_test_support)
 # tsfsl-view's command line beside tsfsl-render's: screenshots equal to its images, OUT.json's
 # keys, exit codes and messages (inputs written by the test)
 tsfsl_add_gl_test(viewer.view-cli test_view_cli.cpp TIMEOUT 600

@@ -210,6 +210,106 @@ TEST_F(ViewCli, SceneEffectsBeyondPlainDvrAreRefused) {
     EXPECT_EQ(json::parse(tsfsl::test::slurp(out("p.json")))["scene"], plain.string());
 }
 
+// --engine vsbuffer: the sweep-plane baseline through the same command (screenshot and window),
+// its images equal to tsfsl-render's on convex cells, its figures in OUT.json's "engine", the
+// non-convex cells counted and warned of; its options refused without it.
+TEST_F(ViewCli, VsBufferEngineRendersThroughTheViewerCommand) {
+    const std::vector<double> xs{0, 0.2, 0.3, 0.7, 1}, ys{0, 0.5, 1}, zs{0, 0.1, 0.6, 1};
+    const fs::path hexes =
+        writeMesh(dir.path(), "hexes", tsfsl::test::hard::rectilinearHex(xs, ys, zs), 5);
+    const std::string size = " --width 64 --height 48 ";
+    struct Render {
+        const char* what;
+        std::string options;
+        bool colour;
+    };
+    const Render renders[] = {
+        {"thickness", "--mode thickness --view 30 20 1", false},
+        {"cell sampling", "--field c --view 60 10 1", true},
+        {"linear sampling", "--field q --sampling linear --projection perspective", true},
+    };
+    for (const Render& r : renders) {
+        const RunResult cpu = tsfsl::test::runTool(
+            gRender, quoted(hexes) + " -o " + quoted(out("cpu.pfm")) + size + r.options + " -q");
+        const RunResult vs = tsfsl::test::runTool(
+            gView, quoted(hexes) + " --engine vsbuffer --vsbuffer-rows 4096 --screenshot " +
+                       quoted(out("vs.pfm")) + size + r.options + " -q");
+        ASSERT_EQ(cpu.exitCode, 0) << r.what << ": " << cpu.err;
+        ASSERT_EQ(vs.exitCode, 0) << r.what << ": " << vs.err;
+        const FloatImage c = tsfsl::render::readPfm(out("cpu.pfm"));
+        const FloatImage v = tsfsl::render::readPfm(out("vs.pfm"));
+        ASSERT_EQ(c.pixels.size(), v.pixels.size()) << r.what;
+        // thickness to 1e-3 relative, but where a ray crossed a cell for less than the rows'
+        // spacing (1/4096 of the depths: at the silhouette), which the VSBUFFER can miss
+        std::size_t short_ = 0;
+        if (r.colour) {
+            EXPECT_GE(psnr(v, c), 40.0) << r.what;
+        } else {
+            std::size_t bad = 0, covered = 0;
+            for (std::size_t i = 0; i < c.pixels.size(); ++i) {
+                covered += c.pixels[i] > 0;
+                const double d = std::fabs(v.pixels[i] - c.pixels[i]);
+                if (d <= 1e-3 * c.pixels[i]) continue;
+                if (d <= std::sqrt(3.0) / 4096) {
+                    ++short_;
+                } else if (++bad < 4) {
+                    ADD_FAILURE() << "pixel " << i << ": " << v.pixels[i] << " against "
+                                  << c.pixels[i];
+                }
+            }
+            EXPECT_EQ(bad, 0u) << r.what;
+            EXPECT_LE(short_, 2u) << r.what;
+            EXPECT_GT(covered, c.pixels.size() / 8) << r.what;
+        }
+        const json cj = json::parse(tsfsl::test::slurp(out("cpu.json")));
+        const json vj = json::parse(tsfsl::test::slurp(out("vs.json")));
+        for (const auto& [key, value] : cj.items())
+            EXPECT_TRUE(vj.contains(key)) << r.what << ": OUT.json has no '" << key << "'";
+        EXPECT_EQ(vj["camera"], cj["camera"]) << r.what;
+        EXPECT_LE(std::abs(vj["rays"]["entered"].get<int>() - cj["rays"]["entered"].get<int>()),
+                  int(short_))
+            << r.what;
+        const json& e = vj["engine"];
+        EXPECT_EQ(e["name"], "vsbuffer") << r.what;
+        EXPECT_EQ(e["rows"], 4096) << r.what;
+        EXPECT_EQ(e["parts"], 1) << r.what;
+        EXPECT_EQ(e["cells"], 24) << r.what;
+        EXPECT_EQ(e["non_convex_cells"], 0) << r.what;
+        EXPECT_GT(e["drawn_cells"].get<double>(), 0) << r.what;
+        EXPECT_GT(e["graphics_s"].get<double>(), 0) << r.what;
+        EXPECT_GE(e["integration_s"].get<double>(), 0) << r.what;
+        EXPECT_TRUE(e["renderer"].is_string()) << r.what;
+    }
+    // non-convex cells: rendered, counted, warned of
+    const fs::path ls = writeMesh(dir.path(), "l", tsfsl::test::hard::lCells(2, 0, 1), 1 << 20);
+    RunResult r = tsfsl::test::runTool(gView, quoted(ls) + " --engine vsbuffer --screenshot " +
+                                                  quoted(out("l.png")) + size);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(contains(r.err, "8 of the 16 cells are not convex")) << r.err;
+    const json lj = json::parse(tsfsl::test::slurp(out("l.json")));
+    EXPECT_EQ(lj["engine"]["non_convex_cells"], 8);
+    EXPECT_TRUE(contains(lj["warnings"].dump(), "not convex")) << lj["warnings"];
+    // the window: one full-quality frame, then closed
+    r = tsfsl::test::runTool(gView, quoted(hexes) + " --engine vsbuffer --quit-after 1 " +
+                                        "--window-report " + quoted(out("w.json")) + size + "-q");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out("w.json")));
+    // refused: its options without it, and what it cannot sample
+    r = tsfsl::test::runTool(gView, quoted(hexes) + " --vsbuffer-rows 100 --screenshot " +
+                                        quoted(out("x.png")));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "--vsbuffer-rows needs --engine vsbuffer")) << r.err;
+    r = tsfsl::test::runTool(gView, quoted(hexes) +
+                                        " --engine vsbuffer --field q --sampling "
+                                        "mean-value --screenshot " +
+                                        quoted(out("x.png")));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    r = tsfsl::test::runTool(gView,
+                             quoted(hexes) + " --engine nope --screenshot " + quoted(out("x.png")));
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
 } // namespace
 
 int main(int argc, char** argv) {

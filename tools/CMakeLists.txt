@@ -29,8 +29,9 @@ target_link_libraries(tsfsl_render_common PUBLIC tsfsl::render tsfsl_tools_commo
                                                  nlohmann_json::nlohmann_json
                                           PRIVATE fmt::fmt tsfsl_warnings)
 
-# The GL viewer's inputs from render's camera and options (tsfsl-view and the GPU tests).
-add_library(tsfsl_view_inputs STATIC tsfsl-view/GpuFrameInputs.cpp)
+# The GL viewer's inputs from render's camera and options, and its VSBUFFER engine (render's cells
+# and integration over viewer's polygon passes), for tsfsl-view and the GPU tests.
+add_library(tsfsl_view_inputs STATIC tsfsl-view/GpuFrameInputs.cpp tsfsl-view/VsBufferEngine.cpp)
 target_include_directories(tsfsl_view_inputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tsfsl-view)
 target_link_libraries(tsfsl_view_inputs PUBLIC tsfsl::render tsfsl::viewer
                                         PRIVATE TBB::tbb tsfsl_warnings)

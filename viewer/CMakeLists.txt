@@ -8,7 +8,9 @@
 # render/src/BrickTraversal.cpp on the same rays and entries (tests/test_glsl_brick_walk.cpp),
 # and the GPU ray caster built on them (GpuRayCaster: raster passes for the ray setup, compute
 # passes for the walk and the compositing), tested against tsfsl-render's images
-# (tests/test_gpu_ray_caster.cpp).
+# (tests/test_gpu_ray_caster.cpp); and the VSBUFFER engine's polygon passes (VsBufferRaster, the
+# sweep-plane baseline of the vsbuffer paper), tested through tsfsl-view's engine
+# (tests/test_vsbuffer.cpp).
 # Depends on formats (the codec) and math; GLFW and libepoxy
 # (the GL loader) are private.
 
@@ -53,7 +55,10 @@ set(shaders
   kRayCast=${CMAKE_CURRENT_SOURCE_DIR}/shaders/RayCast.comp
   kEntryRasterVert=${CMAKE_CURRENT_SOURCE_DIR}/shaders/EntryRaster.vert
   kEntryRasterFrag=${CMAKE_CURRENT_SOURCE_DIR}/shaders/EntryRaster.frag
-  kDisplay=${CMAKE_CURRENT_SOURCE_DIR}/shaders/Display.glsl)
+  kDisplay=${CMAKE_CURRENT_SOURCE_DIR}/shaders/Display.glsl
+  kVsBufferPassVert=${CMAKE_CURRENT_SOURCE_DIR}/shaders/VsBufferPass.vert
+  kVsBufferPassFrag=${CMAKE_CURRENT_SOURCE_DIR}/shaders/VsBufferPass.frag
+  kVsBufferCompare=${CMAKE_CURRENT_SOURCE_DIR}/shaders/VsBufferCompare.comp)
 set(shader_files "")
 foreach(shader IN LISTS shaders)
   string(REGEX REPLACE "^[^=]*=" "" file "${shader}")
@@ -74,6 +79,8 @@ add_library(tsfsl_viewer
   src/GpuRayCaster.cpp
   src/ShaderProgram.cpp
   src/StorageBuffer.cpp
+  src/CellCullingTree.cpp
+  src/VsBufferRaster.cpp
   ${generated}/Shaders.cpp
 )
 add_library(tsfsl::viewer ALIAS tsfsl_viewer)

@@ -428,7 +428,7 @@ template <OpticalModel Model, bool Doi, bool Shading>
 MakeTileTracer tracerFor(const EffectsFrame& f) {
     return [&f](const Ray& ray, Radiance& acc, RenderStats& stats) -> TileTracer {
         auto kernel = std::make_shared<Kernel<Model, Doi, Shading>>(f, ray, acc, stats);
-        return [kernel] { return kernel->trace(); };
+        return [kernel](int, int) { return kernel->trace(); };
     };
 }
 

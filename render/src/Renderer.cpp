@@ -216,7 +216,7 @@ RenderResult detail::renderTiles(const Camera& camera, const RenderOptions& opti
                         for (int px = x0; px < x1; ++px) {
                             ray = camera.primaryRay(px, py);
                             acc = {};
-                            const TracedRay rs = trace();
+                            const TracedRay rs = trace(px, py);
                             if (options.depth)
                                 result.depth[std::size_t(py) * img.width + px] = acc.depth;
                             ++stats.raysCast;
@@ -339,7 +339,7 @@ RenderResult renderFrame(const Scene& scene, const Camera& camera, const RenderO
                         integrateSegment(scene, ray, s, options, cellCache, stats, acc);
                         return acc.a < options.terminationOpacity;
                     };
-                return [&scene, &ray, viewSpace, &extras, visit = std::move(visit)] {
+                return [&scene, &ray, viewSpace, &extras, visit = std::move(visit)](int, int) {
                     const RayStats rs = traceRay(scene, ray, visit, viewSpace, extras);
                     return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
                 };

@@ -66,7 +66,7 @@ RenderResult renderTetFrame(const TetScene& scene, const Camera& camera,
                     integrateSegment(scene, s, options, acc);
                     return acc.a < options.terminationOpacity;
                 };
-            return [&scene, &ray, visit = std::move(visit)] {
+            return [&scene, &ray, visit = std::move(visit)](int, int) {
                 const TetRayStats rs = traceTetRay(scene, ray, visit);
                 return detail::TracedRay{rs.lost, rs.steps, rs.cells, rs.length};
             };

@@ -160,11 +160,11 @@ std::vector<float> displayRgb(const viewer::GpuFrame& f) {
 
 } // namespace
 
-ViewerWindow::ViewerWindow(viewer::GlContext& context, viewer::GpuRayCaster& caster,
+ViewerWindow::ViewerWindow(viewer::GlContext& context, FrameRenderer renderer,
                            const format::TsfslFile& file, const RenderCommandLine& commandLine,
                            RenderArgs& args, const Vec3& meshLo, const Vec3& meshHi)
-    : context_(context), caster_(caster), file_(file), commandLine_(commandLine), args_(args),
-      lo_(meshLo), hi_(meshHi) {}
+    : context_(context), renderer_(std::move(renderer)), file_(file), commandLine_(commandLine),
+      args_(args), lo_(meshLo), hi_(meshHi) {}
 
 int ViewerWindow::run(int quitAfter, bool quiet, const std::string& report) {
     auto* window = static_cast<GLFWwindow*>(context_.window());
@@ -338,7 +338,7 @@ int ViewerWindow::run(int quitAfter, bool quiet, const std::string& report) {
                         o.sampling = viewer::GpuSampling::Cell;
                     }
                 shownView = gpuView(setup.camera);
-                shown = caster_.render(shownView, gpuRays(setup.camera), o);
+                shown = renderer_(setup, o);
                 shownHigh = high;
                 exitCode = shown->stats.raysLost > 0 ? kExitRaysLost : kExitOk;
             } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 // frames are low quality (half the size, cell sampling where the field allows: the paper's LQ,
 // 512 x 384 for a 1024 x 768 window); once it rests for a moment one high-quality frame follows
 // (the window's size, the sampling asked for). The HUD line says frame time, rays/s and mode.
+// The frames come from either engine (--engine): the GPU ray caster or the VSBUFFER.
 #pragma once
 
 #include "RenderCommandLine.hpp"
@@ -13,17 +14,23 @@
 #include "tsfsl/viewer/GlContext.hpp"
 #include "tsfsl/viewer/GpuRayCaster.hpp"
 
+#include <functional>
 #include <string>
 
 namespace tsfsl::tools {
+
+// One frame of the engine shown, for the setup's camera and these options (the setup's, with
+// the low-quality frames' field and sampling).
+using FrameRenderer =
+    std::function<viewer::GpuFrame(const RenderSetup& setup, const viewer::GpuFrameOptions& o)>;
 
 class ViewerWindow {
 public:
     // The context's window is the one shown; args and commandLine as parsed (the keys change
     // args' field, colour map, sampling and mode, and the mouse its camera).
-    ViewerWindow(viewer::GlContext& context, viewer::GpuRayCaster& caster,
-                 const format::TsfslFile& file, const RenderCommandLine& commandLine,
-                 RenderArgs& args, const Vec3& meshLo, const Vec3& meshHi);
+    ViewerWindow(viewer::GlContext& context, FrameRenderer renderer, const format::TsfslFile& file,
+                 const RenderCommandLine& commandLine, RenderArgs& args, const Vec3& meshLo,
+                 const Vec3& meshHi);
     // Runs until the window is closed (or after quitAfter high-quality frames, when > 0), then
     // writes `report` (if not empty): the last frame's camera, options, overlays and counts.
     // Returns the exit code: 0, kExitRaysLost if the last frame lost rays, kExitWriteFailed if
@@ -32,7 +39,7 @@ public:
 
 private:
     viewer::GlContext& context_;
-    viewer::GpuRayCaster& caster_;
+    FrameRenderer renderer_;
     const format::TsfslFile& file_;
     const RenderCommandLine& commandLine_;
     RenderArgs& args_;

@@ -9,12 +9,17 @@
 // options, or no display or no OpenGL 4.3 core context (one line saying which; nothing written);
 // 3 the output could not be written (nothing is left behind); 4 rendered, but some rays were lost
 // (the image is written; the JSON says how many).
+//
+// --engine vsbuffer renders with the connectivity-free sweep-plane baseline instead
+// (VsBufferEngine.hpp, the vsbuffer paper): convex cells only, its buffer's rows and culling tree
+// set by the --vsbuffer-* options.
 #include "CommandLine.hpp"
 #include "GpuFrameInputs.hpp"
 #include "RenderCommandLine.hpp"
 #include "RenderOutputs.hpp"
 #include "Stopwatch.hpp"
 #include "ViewerWindow.hpp"
+#include "VsBufferEngine.hpp"
 #include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
@@ -46,6 +51,42 @@ render::FloatImage toImage(viewer::GpuFrame&& f) {
     return img;
 }
 
+// A VSBUFFER frame as the window shows the GPU ray caster's.
+viewer::GpuFrame toGpuFrame(render::RenderResult&& r) {
+    viewer::GpuFrame f;
+    f.width = r.image.width, f.height = r.image.height, f.channels = r.image.channels;
+    f.pixels = std::move(r.image.pixels);
+    const render::RenderStats& s = r.stats;
+    f.stats.raysCast = s.raysCast, f.stats.raysEntered = s.raysEntered;
+    f.stats.raysLost = s.raysLost, f.stats.steps = s.steps, f.stats.segments = s.segments;
+    f.stats.seconds = s.seconds;
+    return f;
+}
+
+json vsBufferJson(const tools::VsBufferFrame& f, const tools::VsBufferEngine& e,
+                  const viewer::VsBufferSettings& s) {
+    const viewer::VsBufferStats& r = f.raster;
+    return {{"name", "vsbuffer"},
+            {"rows", r.rows},
+            {"rows_adapted", s.rows == 0},
+            {"parts", r.parts},
+            {"tree_depth", r.treeDepth},
+            {"tree_leaves", r.treeLeaves},
+            {"neighbour_check", s.neighbourCheck},
+            {"cells", e.cells().size()},
+            {"non_convex_cells", e.cells().nonConvexCount()},
+            {"drawn_cells", r.drawnCells},
+            {"drawn_triangles", r.drawnTriangles},
+            {"list_entries", r.listEntries},
+            {"longest_list", r.longestList},
+            {"rereads", r.rereads},
+            {"candidates_not_crossed", f.clipping.notCrossed},
+            {"candidates_repeated", f.clipping.repeated},
+            {"non_convex_segments", f.clipping.nonConvexSegments},
+            {"graphics_s", r.seconds},
+            {"integration_s", f.integrationSeconds}};
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -74,6 +115,32 @@ int main(int argc, char** argv) {
                    "window: on closing, write the last frame's camera, options and counts to this "
                    "JSON file");
     app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+    std::string engine = "tsfsl", neighbours = "on";
+    viewer::VsBufferSettings vsSettings;
+    app.add_option("--engine", engine,
+                   "tsfsl: the GPU ray caster walking the TSFSL links (default); vsbuffer: the "
+                   "sweep-plane baseline without connectivity (convex cells only)")
+        ->check(CLI::IsMember({"tsfsl", "vsbuffer"}));
+    CLI::Option_group* vs = app.add_option_group("VSBUFFER", "with --engine vsbuffer");
+    vs->add_option("--vsbuffer-rows", vsSettings.rows,
+                   "rows of the VSBUFFER (depth samples along each ray); 0: adapted to the "
+                   "thinnest cell (default)")
+        ->check(CLI::Range(0, 1 << 20));
+    vs->add_option("--vsbuffer-max-rows", vsSettings.maxRows,
+                   "the adapted rows' bound (default 8192)")
+        ->check(CLI::Range(16, 1 << 20));
+    vs->add_option("--vsbuffer-buffer-rows", vsSettings.maxBufferRows,
+                   "rows of one off-screen buffer; a taller VSBUFFER is drawn in parts "
+                   "(default 4096)")
+        ->check(CLI::Range(1, 1 << 16));
+    vs->add_option("--vsbuffer-tree-depth", vsSettings.treeDepth,
+                   "depth of the kD tree culling the cells per scanline; -1: about 64 cells per "
+                   "leaf (default)")
+        ->check(CLI::Range(-1, 20));
+    vs->add_option("--vsbuffer-neighbours", neighbours,
+                   "on: each column also takes its neighbours' cells, for cells the raster "
+                   "missed (default); off")
+        ->check(CLI::IsMember({"on", "off"}));
     app.footer(
         "Sampling: cell and linear (mean-value and adaptive are tsfsl-render's). With "
         "--screenshot, writes OUT.json beside the image with tsfsl-render's keys, and the "
@@ -89,6 +156,10 @@ int main(int argc, char** argv) {
         args.input = input;
         commandLine.check();
         if (!screenshot && !args.pfmPath.empty()) throw tools::BadInput("--pfm needs --screenshot");
+        for (const CLI::Option* o : vs->get_options())
+            if (o->count() > 0 && engine != "vsbuffer")
+                throw tools::BadInput(o->get_name() + " needs --engine vsbuffer");
+        vsSettings.neighbourCheck = neighbours == "on";
     } catch (const tools::BadInput& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
         return tools::kExitBadInput;
@@ -138,6 +209,7 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<viewer::GlContext> context;
     std::unique_ptr<viewer::GpuRayCaster> caster;
+    std::unique_ptr<tools::VsBufferEngine> vsEngine;
     const auto t1 = std::chrono::steady_clock::now();
     try {
         viewer::GlContextOptions co;
@@ -145,29 +217,64 @@ int main(int argc, char** argv) {
         co.width = setup.camera.width, co.height = setup.camera.height;
         co.title = "tsfsl-view";
         context = std::make_unique<viewer::GlContext>(co);
-        caster = std::make_unique<viewer::GpuRayCaster>(file);
+        if (engine == "vsbuffer")
+            vsEngine = std::make_unique<tools::VsBufferEngine>(file);
+        else
+            caster = std::make_unique<viewer::GpuRayCaster>(file);
     } catch (const viewer::GlError& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
         return tools::kExitBadInput;
     }
     const double prepareSeconds = tools::secondsSince(t1);
 
+    if (vsEngine && vsEngine->cells().nonConvexCount() > 0)
+        setup.warnings.push_back(fmt::format(
+            "{} of the {} cells are not convex: the VSBUFFER engine renders them wrong (it clips "
+            "each ray against the planes of the cell's triangles)",
+            vsEngine->cells().nonConvexCount(), vsEngine->cells().size()));
+
     if (!screenshot) {
-        tools::ViewerWindow window(*context, *caster, file, commandLine, args, meshLo, meshHi);
+        tools::FrameRenderer renderer;
+        if (vsEngine)
+            renderer = [&](const tools::RenderSetup& s, const viewer::GpuFrameOptions& o) {
+                render::RenderOptions ro = s.options;
+                ro.field = o.field;
+                ro.sampling = o.sampling == viewer::GpuSampling::Cell ? render::Sampling::Cell
+                                                                      : render::Sampling::Linear;
+                return toGpuFrame(vsEngine->render(s.camera, ro, vsSettings).result);
+            };
+        else
+            renderer = [&](const tools::RenderSetup& s, const viewer::GpuFrameOptions& o) {
+                return caster->render(tools::gpuView(s.camera), tools::gpuRays(s.camera), o);
+            };
+        if (!quiet)
+            for (const std::string& w : setup.warnings)
+                fmt::print(stderr, "tsfsl-view: warning: {}\n", w);
+        tools::ViewerWindow window(*context, renderer, file, commandLine, args, meshLo, meshHi);
         return window.run(quitAfter, quiet, windowReport);
     }
 
     // ---- the screenshot
     // ---------------------------------------------------------------------------
     const render::Camera& camera = setup.camera;
-    const std::vector<double> rays = tools::gpuRays(camera);
-    const viewer::GpuView view = tools::gpuView(camera);
     viewer::GpuFrame frame;
     std::vector<double> frameSeconds;
+    json engineReport;
     try {
-        for (int f = 0; f < args.frames; ++f) {
-            frame = caster->render(view, rays, gpuOptions);
-            frameSeconds.push_back(frame.stats.seconds);
+        if (vsEngine) {
+            for (int f = 0; f < args.frames; ++f) {
+                tools::VsBufferFrame vf = vsEngine->render(camera, setup.options, vsSettings);
+                engineReport = vsBufferJson(vf, *vsEngine, vsSettings);
+                frame = toGpuFrame(std::move(vf.result));
+                frameSeconds.push_back(frame.stats.seconds);
+            }
+        } else {
+            const std::vector<double> rays = tools::gpuRays(camera);
+            const viewer::GpuView view = tools::gpuView(camera);
+            for (int f = 0; f < args.frames; ++f) {
+                frame = caster->render(view, rays, gpuOptions);
+                frameSeconds.push_back(frame.stats.seconds);
+            }
         }
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
@@ -184,14 +291,19 @@ int main(int argc, char** argv) {
     json report = tools::reportRun(run, input, setup);
     report["options"] = tools::optionsJson(setup.options, 0, args.frames);
     report["options"]["threads"] = nullptr; // (the GPU's, not the CPU's)
-    report["engine"] = {{"renderer", context->renderer()},
-                        {"version", context->version()},
-                        {"bands", st.bands},
-                        {"raster_rounds", st.rasterRounds},
-                        {"walk_passes", st.walkPasses},
-                        {"setup_s", st.setupSeconds},
-                        {"walk_s", st.walkSeconds}};
-    report["memory"]["gpu_bytes"] = caster->uploadedBytes();
+    if (vsEngine) {
+        report["engine"] = engineReport;
+    } else {
+        report["engine"] = {{"name", "tsfsl"},
+                            {"bands", st.bands},
+                            {"raster_rounds", st.rasterRounds},
+                            {"walk_passes", st.walkPasses},
+                            {"setup_s", st.setupSeconds},
+                            {"walk_s", st.walkSeconds}};
+    }
+    report["engine"]["renderer"] = context->renderer();
+    report["engine"]["version"] = context->version();
+    report["memory"]["gpu_bytes"] = vsEngine ? vsEngine->uploadedBytes() : caster->uploadedBytes();
     const render::FloatImage image = toImage(std::move(frame));
     std::optional<render::ImageDifference> difference;
     if (reference) try {
@@ -224,6 +336,15 @@ int main(int argc, char** argv) {
                    frameMedian > 0 ? st.raysCast / frameMedian / 1e6 : 0.0, context->renderer(),
                    loadSeconds, prepareSeconds, st.raysEntered, st.raysLost, args.output,
                    fs::path(outPath).replace_extension(".json").string());
+        if (vsEngine)
+            fmt::print(stderr,
+                       "tsfsl-view: VSBUFFER of {} rows in {} part(s), {} cells drawn: graphics "
+                       "{:.3f} s, integration {:.3f} s; {} of {} cells not convex\n",
+                       engineReport["rows"].get<int>(), engineReport["parts"].get<int>(),
+                       engineReport["drawn_cells"].get<std::uint64_t>(),
+                       engineReport["graphics_s"].get<double>(),
+                       engineReport["integration_s"].get<double>(),
+                       vsEngine->cells().nonConvexCount(), vsEngine->cells().size());
         if (difference)
             fmt::print(stderr,
                        "tsfsl-view: against {}: PSNR {:.1f} dB, RMSE {:.3g}, max {:.3g}, {} "

@@ -116,8 +116,8 @@ struct TracedRay {
     std::uint32_t cells = 0;
     double length = 0;
 };
-// Traces the tile's current ray.
-using TileTracer = std::function<TracedRay()>;
+// Traces the tile's current ray, that of pixel (px, py) (rows from the top).
+using TileTracer = std::function<TracedRay(int px, int py)>;
 // Called once per tile, on the thread that renders it, with the tile's ray (set per pixel), its
 // radiance (cleared per pixel; a Color mode tracer composites into it) and the thread's stats (for
 // segments and mean value samples). One tracer per tile: a std::function per pixel would allocate.

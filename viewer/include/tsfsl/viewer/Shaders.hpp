@@ -63,6 +63,11 @@ extern const ShaderSource kEntryRasterVert;
 extern const ShaderSource kEntryRasterFrag;
 // shaders/Display.glsl: tsfsl-view's window (FrameDisplay), each stage after its #define.
 extern const ShaderSource kDisplay;
+// The VSBUFFER engine (VsBufferRaster.hpp): shaders/VsBufferPass.vert and .frag, its polygon
+// passes; shaders/VsBufferCompare.comp, the comparison of their buffers into the cell lists.
+extern const ShaderSource kVsBufferPassVert;
+extern const ShaderSource kVsBufferPassFrag;
+extern const ShaderSource kVsBufferCompare;
 } // namespace shaders
 
 } // namespace tsfsl::viewer

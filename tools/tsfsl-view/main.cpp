@@ -124,17 +124,18 @@ int main(int argc, char** argv) {
     CLI::Option_group* vs = app.add_option_group("VSBUFFER", "with --engine vsbuffer");
     vs->add_option("--vsbuffer-rows", vsSettings.rows,
                    "rows of the VSBUFFER (depth samples along each ray); 0: adapted to the "
-                   "thinnest cell (default)")
+                   "thinnest cell: four rows across its box's shortest side (default)")
         ->check(CLI::Range(0, 1 << 20));
-    vs->add_option("--vsbuffer-max-rows", vsSettings.maxRows,
-                   "the adapted rows' bound (default 8192)")
-        ->check(CLI::Range(16, 1 << 20));
+    vs->add_option("--vsbuffer-max-rows", vsSettings.maxRows, "the adapted rows' bound")
+        ->check(CLI::Range(16, 1 << 20))
+        ->capture_default_str();
     vs->add_option("--vsbuffer-buffer-rows", vsSettings.maxBufferRows,
-                   "rows of one off-screen buffer; a taller VSBUFFER is drawn in parts "
-                   "(default 4096)")
-        ->check(CLI::Range(1, 1 << 16));
+                   "rows of one off-screen buffer (at most the GL's framebuffer height); a "
+                   "taller VSBUFFER is drawn in parts")
+        ->check(CLI::Range(1, 1 << 16))
+        ->capture_default_str();
     vs->add_option("--vsbuffer-tree-depth", vsSettings.treeDepth,
-                   "depth of the kD tree culling the cells per scanline; -1: about 64 cells per "
+                   "depth of the kD tree culling the cells per scanline; -1: about one cell per "
                    "leaf (default)")
         ->check(CLI::Range(-1, 20));
     vs->add_option("--vsbuffer-neighbours", neighbours,
@@ -146,7 +147,9 @@ int main(int argc, char** argv) {
         "--screenshot, writes OUT.json beside the image with tsfsl-render's keys, and the "
         "GL renderer in \"engine\".\nWindow: drag to orbit, right-drag or shift-drag to pan, "
         "scroll to zoom; keys: f field, c colour map, s sampling, m mode, b brick boxes, w "
-        "boundary wireframe, r reset, h HUD, q or Esc quit.\nExit codes: 0 rendered; 2 bad "
+        "boundary wireframe, r reset, h HUD, q or Esc quit.\n--engine vsbuffer: the "
+        "sweep-plane baseline of the VSBUFFER paper (convex cells only; OUT.json \"engine\" "
+        "splits its time into graphics_s and integration_s).\nExit codes: 0 rendered; 2 bad "
         "input or options, no display or no OpenGL 4.3 (nothing written); 3 the output "
         "could not be written (nothing left behind); 4 rendered, but rays were lost. "
         "Details: docs/viewer.md");

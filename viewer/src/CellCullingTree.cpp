@@ -24,7 +24,7 @@ CellCullingTree::CellCullingTree(std::span<const double> cellBoxes, int wantDept
     const std::size_t n = cellBoxes.size() / 6;
     if (wantDepth < 0) {
         wantDepth = 0;
-        while (wantDepth < 20 && (n >> wantDepth) > 64)
+        while (wantDepth < 20 && (n >> wantDepth) > 1)
             ++wantDepth;
     }
     depth = wantDepth;

@@ -4,7 +4,8 @@
 // plane, a deep one walks more nodes. Median splits of the box centres along the widest axis,
 // to a fixed depth, so the tree is complete: node i has children 2i + 1 and 2i + 2, and leaf l
 // (node 2^depth - 1 + l) holds cells order[leafBegin[l], leafBegin[l + 1]). A node's box is the
-// union of its cells' boxes.
+// union of its cells' boxes. By default the leaves hold about one cell each: deeper trees drew
+// fewer cells and were faster in every measurement (docs/benchmarks.md, "The VSBUFFER baseline").
 #pragma once
 
 #include <array>
@@ -20,7 +21,7 @@ struct CellCullingTree {
     std::vector<std::uint32_t> leafBegin;     // 2^depth + 1
     std::vector<std::array<double, 6>> boxes; // per node: lo, hi (empty: lo > hi)
 
-    // boxes: 6 per cell (lo, hi). depth < 0: about 64 cells per leaf.
+    // boxes: 6 per cell (lo, hi). depth < 0: about one cell per leaf (at most depth 20).
     CellCullingTree(std::span<const double> cellBoxes, int depth);
 
     [[nodiscard]] std::size_t leafCount() const { return leafBegin.size() - 1; }

@@ -17,7 +17,7 @@
 //
 // The buffer's columns are the image's; its rows sample depth along the rays (uniformly in depth
 // for an orthographic view, in 1/depth for a perspective one). Their number is adapted to the
-// smallest cells (§4 "Buffer resolution": two rows across the thinnest cell's depth, up to a
+// smallest cells (§4 "Buffer resolution": four rows across the thinnest cell's depth, up to a
 // bound), and a buffer taller than maxBufferRows is drawn in several parts. The cells that touch
 // a scanline are found by a kD tree over the cells' boxes (§4: at each leaf whose box the sweep
 // plane cuts, the leaf's cells are drawn). The neighbour check (§4, Fig. 9) adds to a column the
@@ -46,9 +46,9 @@ struct VsBufferGeometry {
 struct VsBufferSettings {
     int rows = 0;             // rows of the whole buffer; 0: adapted to the smallest cells
     int maxRows = 8192;       // the adapted rows' bound
-    int rowsPerCell = 2;      // the adapted rows: this many across the thinnest cell's depth
+    int rowsPerCell = 4;      // the adapted rows: this many across the thinnest cell's depth
     int maxBufferRows = 4096; // rows of one part (and at most the GL's framebuffer height)
-    int treeDepth = -1;       // the culling tree's depth; -1: about 64 cells per leaf
+    int treeDepth = -1;       // the culling tree's depth; -1: about one cell per leaf
     bool neighbourCheck = true;
     int batchScanlines = 32; // scanlines between two reads of the lists
 };

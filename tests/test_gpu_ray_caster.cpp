@@ -11,6 +11,7 @@
 #include "support/GlslTestSupport.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
+#include "support/RenderComparison.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
@@ -28,19 +29,6 @@
 using namespace tsfsl;
 
 namespace {
-
-PolyMesh withFields(PolyMesh mesh) {
-    mesh.fields.clear();
-    Field c{"c", FieldCentring::Cell, 1, {}};
-    for (Label i = 0; i < mesh.nCells; ++i)
-        c.values.push_back(double((i * 7919) % 101) / 100.0);
-    Field q{"q", FieldCentring::Point, 1, {}};
-    for (const Vec3& p : mesh.points)
-        q.values.push_back(std::sin(3 * p.x) + p.y * p.z);
-    mesh.fields.push_back(std::move(c));
-    mesh.fields.push_back(std::move(q));
-    return mesh;
-}
 
 struct Case {
     std::string name;
@@ -76,7 +64,7 @@ std::vector<Case> makeCases() {
              {1e6, -1e6, 1e6})});
     std::vector<Case> cases;
     for (Source& s : sources) {
-        const PolyMesh mesh = withFields(std::move(s.mesh));
+        const PolyMesh mesh = test::withRenderTestFields(std::move(s.mesh));
         for (const std::int64_t maxBrickCells : {std::int64_t(1) << 20, std::int64_t(24)}) {
             TsfslBuildOptions o;
             o.maxBrickCells = maxBrickCells;
@@ -165,14 +153,6 @@ TEST(GpuRayCaster, ThicknessEqualsTheCpuOnEveryPixel) {
     EXPECT_GT(covered, pixels / 4);
 }
 
-double psnr(const std::vector<float>& a, const std::vector<float>& b) {
-    double se = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-    const double mse = se / double(a.size());
-    return mse > 0 ? 10 * std::log10(1 / mse) : INFINITY;
-}
-
 TEST(GpuRayCaster, ColourMatchesTheCpuAtPsnr40) {
     double worst = INFINITY;
     std::size_t terminated = 0;
@@ -201,7 +181,7 @@ TEST(GpuRayCaster, ColourMatchesTheCpuAtPsnr40) {
                                               std::string(render::samplingName(sampling)) +
                                               ", opacity " + std::to_string(opacity);
                     ASSERT_EQ(gpu.pixels.size(), cpu.image.pixels.size()) << where;
-                    const double db = psnr(gpu.pixels, cpu.image.pixels);
+                    const double db = test::psnr(gpu.pixels, cpu.image.pixels);
                     EXPECT_GE(db, 40.0) << where;
                     worst = std::min(worst, db);
                     EXPECT_EQ(gpu.stats.raysEntered, cpu.stats.raysEntered) << where;

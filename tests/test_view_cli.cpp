@@ -10,6 +10,7 @@
 // tests/CMakeLists.txt)
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
+#include "support/RenderComparison.hpp"
 #include "support/ScratchDir.hpp"
 #include "support/ToolRun.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
@@ -61,14 +62,6 @@ protected:
     fs::path out(const std::string& name) const { return dir.path() / name; }
 };
 
-double psnr(const FloatImage& a, const FloatImage& b) {
-    double se = 0;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i)
-        se += (double(a.pixels[i]) - b.pixels[i]) * (double(a.pixels[i]) - b.pixels[i]);
-    const double mse = se / double(a.pixels.size());
-    return mse > 0 ? 10 * std::log10(1 / mse) : INFINITY;
-}
-
 TEST_F(ViewCli, ScreenshotsEqualTsfslRenderImages) {
     const fs::path files[] = {
         writeMesh(dir.path(), "box", tsfsl::test::hard::hexBox(6, 5, 4, 0.2, 3), 1 << 20),
@@ -106,7 +99,7 @@ TEST_F(ViewCli, ScreenshotsEqualTsfslRenderImages) {
             const FloatImage g = tsfsl::render::readPfm(gpuImage);
             ASSERT_EQ(c.pixels.size(), g.pixels.size()) << where;
             if (r.colour) {
-                EXPECT_GE(psnr(g, c), 40.0) << where;
+                EXPECT_GE(tsfsl::test::psnr(g.pixels, c.pixels), 40.0) << where;
             } else {
                 std::size_t bad = 0, covered = 0;
                 for (std::size_t i = 0; i < c.pixels.size(); ++i) {
@@ -243,7 +236,7 @@ TEST_F(ViewCli, VsBufferEngineRendersThroughTheViewerCommand) {
         // spacing (1/4096 of the depths: at the silhouette), which the VSBUFFER can miss
         std::size_t short_ = 0;
         if (r.colour) {
-            EXPECT_GE(psnr(v, c), 40.0) << r.what;
+            EXPECT_GE(tsfsl::test::psnr(v.pixels, c.pixels), 40.0) << r.what;
         } else {
             std::size_t bad = 0, covered = 0;
             for (std::size_t i = 0; i < c.pixels.size(); ++i) {

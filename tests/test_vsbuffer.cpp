@@ -12,6 +12,7 @@
 #include "support/GlslTestSupport.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
+#include "support/RenderComparison.hpp"
 #include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
@@ -28,19 +29,6 @@
 using namespace tsfsl;
 
 namespace {
-
-PolyMesh withFields(PolyMesh mesh) {
-    mesh.fields.clear();
-    Field c{"c", FieldCentring::Cell, 1, {}};
-    for (Label i = 0; i < mesh.nCells; ++i)
-        c.values.push_back(double((i * 7919) % 101) / 100.0);
-    Field q{"q", FieldCentring::Point, 1, {}};
-    for (const Vec3& p : mesh.points)
-        q.values.push_back(std::sin(3 * p.x) + p.y * p.z);
-    mesh.fields.push_back(std::move(c));
-    mesh.fields.push_back(std::move(q));
-    return mesh;
-}
 
 struct Case {
     std::string name;
@@ -66,7 +54,7 @@ std::vector<Case> makeCases() {
     sources.push_back({"l-cells", test::hard::lCells(3, 0, 6), false});
     std::vector<Case> cases;
     for (Source& s : sources) {
-        const PolyMesh mesh = withFields(std::move(s.mesh));
+        const PolyMesh mesh = test::withRenderTestFields(std::move(s.mesh));
         for (const std::int64_t maxBrickCells : {std::int64_t(1) << 20, std::int64_t(24)}) {
             TsfslBuildOptions o;
             o.maxBrickCells = maxBrickCells;
@@ -147,14 +135,6 @@ std::size_t differing(const std::vector<float>& a, const std::vector<float>& b, 
     return bad;
 }
 
-double psnr(const std::vector<float>& a, const std::vector<float>& b) {
-    double se = 0;
-    for (std::size_t i = 0; i < a.size(); ++i)
-        se += (double(a[i]) - b[i]) * (double(a[i]) - b[i]);
-    const double mse = se / double(a.size());
-    return mse > 0 ? 10 * std::log10(1 / mse) : INFINITY;
-}
-
 // The largest spacing of the rows along a ray: a chord shorter than it can be missed. In a
 // perspective view the rows are uniform in 1/depth over the mesh's depths, the far ones widest.
 double rowSpacing(const render::Camera& camera, const render::Scene& scene, int rows) {
@@ -231,7 +211,7 @@ TEST(VsBuffer, ColourMatchesTsfslAtPsnr40OnConvexCells) {
                 const std::string where =
                     c.name + ", " + v.name + ", " + std::string(render::samplingName(sampling));
                 ASSERT_EQ(vs.result.image.pixels.size(), ref.image.pixels.size()) << where;
-                const double db = psnr(vs.result.image.pixels, ref.image.pixels);
+                const double db = test::psnr(vs.result.image.pixels, ref.image.pixels);
                 EXPECT_GE(db, 40.0) << where;
                 worst = std::min(worst, db);
             }

@@ -7,12 +7,12 @@
 // entered, none lost; colour with cell and linear sampling at PSNR >= 40 dB, with early ray
 // termination seen. A test that cannot get a GL context fails (runWithGlContext).
 #include "GpuFrameInputs.hpp"
+#include "support/BrickedFile.hpp"
 #include "support/FieldIndex.hpp"
 #include "support/GlslTestSupport.hpp"
 #include "support/HardCaseMeshes.hpp"
 #include "support/MeshGenerators.hpp"
 #include "support/RenderComparison.hpp"
-#include "tsfsl/builder/TsfslBuilder.hpp"
 #include "tsfsl/render/Renderer.hpp"
 #include "tsfsl/render/Scene.hpp"
 #include "tsfsl/render/TransferFunction.hpp"
@@ -65,14 +65,10 @@ std::vector<Case> makeCases() {
     std::vector<Case> cases;
     for (Source& s : sources) {
         const PolyMesh mesh = test::withRenderTestFields(std::move(s.mesh));
-        for (const std::int64_t maxBrickCells : {std::int64_t(1) << 20, std::int64_t(24)}) {
-            TsfslBuildOptions o;
-            o.maxBrickCells = maxBrickCells;
+        for (const std::int64_t maxBrickCells : test::kOneBrickAndMany) {
             Case c;
-            c.file = std::make_unique<format::TsfslFile>(buildTsfslFile(mesh, o));
-            c.name = s.name + (c.file->bricks.size() == 1
-                                   ? std::string(", one brick")
-                                   : ", " + std::to_string(c.file->bricks.size()) + " bricks");
+            c.file = std::make_unique<format::TsfslFile>(test::brickedFile(mesh, maxBrickCells));
+            c.name = test::brickedName(s.name, *c.file);
             c.scene = std::make_unique<render::Scene>(*c.file);
             c.gpu = std::make_unique<viewer::GpuRayCaster>(*c.file);
             cases.push_back(std::move(c));

@@ -4,7 +4,9 @@
 
 #include "tsfsl/builder/TsfslBuilder.hpp"
 
+#include <array>
 #include <cstdint>
+#include <string>
 
 namespace tsfsl::test {
 
@@ -14,6 +16,15 @@ inline format::TsfslFile brickedFile(const PolyMesh& mesh, std::int64_t maxBrick
     o.maxBrickCells = maxBrickCells;
     o.indexBits = indexBits;
     return buildTsfslFile(mesh, o);
+}
+
+// The brick sizes the GPU tests build each mesh with: all in one brick, and 24 cells per brick.
+inline constexpr std::array<std::int64_t, 2> kOneBrickAndMany{std::int64_t(1) << 20, 24};
+
+// "NAME, one brick" or "NAME, N bricks", for the tests' messages.
+inline std::string brickedName(const std::string& name, const format::TsfslFile& file) {
+    return name + (file.bricks.size() == 1 ? std::string(", one brick")
+                                           : ", " + std::to_string(file.bricks.size()) + " bricks");
 }
 
 } // namespace tsfsl::test

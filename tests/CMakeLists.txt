@@ -408,7 +408,8 @@ tsfsl_add_gl_test(viewer.vsbuffer test_vsbuffer.cpp TIMEOUT 600
 # tsfsl-view's command line beside tsfsl-render's: screenshots equal to its images, OUT.json's
 # keys, exit codes and messages (inputs written by the test)
 tsfsl_add_gl_test(viewer.view-cli test_view_cli.cpp TIMEOUT 600
-                  LIBS tsfsl::render tsfsl::builder tsfsl_test_support nlohmann_json::nlohmann_json
+                  LIBS tsfsl::render tsfsl::builder tsfsl::converters tsfsl_test_support
+                       nlohmann_json::nlohmann_json
                   ARGS $<TARGET_FILE:tsfsl-view> $<TARGET_FILE:tsfsl-render>)
 
 # tetra: the three tetrahedralisations proved by exact predicates on the hard-case meshes, their

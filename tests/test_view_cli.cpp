@@ -14,6 +14,7 @@
 #include "support/ScratchDir.hpp"
 #include "support/ToolRun.hpp"
 #include "tsfsl/builder/TsfslExporter.hpp"
+#include "tsfsl/converters/VtuWriter.hpp"
 #include "tsfsl/render/ImageIO.hpp"
 
 #include <algorithm>
@@ -272,6 +273,28 @@ TEST_F(ViewCli, VsBufferEngineRendersThroughTheViewerCommand) {
         EXPECT_GT(e["graphics_s"].get<double>(), 0) << r.what;
         EXPECT_GE(e["integration_s"].get<double>(), 0) << r.what;
         EXPECT_TRUE(e["renderer"].is_string()) << r.what;
+    }
+    // any mesh tsfsl reads, built in memory: the same mesh as a .vtu renders as its .tsfsl
+    const tsfsl::PolyMesh mesh = tsfsl::test::hard::rectilinearHex(xs, ys, zs);
+    tsfsl::writeVtu(mesh, out("hexes.vtu"));
+    for (const std::string engine : {"tsfsl", "vsbuffer"}) {
+        const std::string opts = size + "--mode thickness --engine " + engine + " -q ";
+        const RunResult a = tsfsl::test::runTool(
+            gView, quoted(out("hexes.vtu")) + " --screenshot " + quoted(out("vtu.pfm")) + opts);
+        const RunResult b = tsfsl::test::runTool(gView, quoted(hexes) + " --screenshot " +
+                                                            quoted(out("file.pfm")) + opts);
+        ASSERT_EQ(a.exitCode, 0) << engine << ": " << a.err;
+        ASSERT_EQ(b.exitCode, 0) << engine << ": " << b.err;
+        const FloatImage fromVtu = tsfsl::render::readPfm(out("vtu.pfm"));
+        const FloatImage fromFile = tsfsl::render::readPfm(out("file.pfm"));
+        ASSERT_EQ(fromVtu.pixels.size(), fromFile.pixels.size()) << engine;
+        std::size_t bad = 0, covered = 0;
+        for (std::size_t i = 0; i < fromVtu.pixels.size(); ++i) {
+            covered += fromFile.pixels[i] > 0;
+            bad += !(std::fabs(fromVtu.pixels[i] - fromFile.pixels[i]) <= 1e-5);
+        }
+        EXPECT_EQ(bad, 0u) << engine;
+        EXPECT_GT(covered, fromFile.pixels.size() / 8) << engine;
     }
     // non-convex cells: rendered, counted, warned of
     const fs::path ls = writeMesh(dir.path(), "l", tsfsl::test::hard::lCells(2, 0, 1), 1 << 20);

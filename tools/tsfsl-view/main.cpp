@@ -1,4 +1,4 @@
-// tsfsl-view FILE.tsfsl [--screenshot OUT.png|OUT.pfm] [render options]: the GL viewer, which ray
+// tsfsl-view FILE [--screenshot OUT.png|OUT.pfm] [render options]: the GL viewer, which ray
 // casts a .tsfsl file on the GPU the way the paper does (§4; viewer's GpuRayCaster) and proves
 // itself against tsfsl-render: the same options (tools/render-common), the same rays, the same
 // OUT.json keys. Without --screenshot it opens a window (ViewerWindow.hpp: orbit, pan, zoom, keys,
@@ -20,6 +20,8 @@
 #include "Stopwatch.hpp"
 #include "ViewerWindow.hpp"
 #include "VsBufferEngine.hpp"
+#include "tsfsl/builder/TsfslBuilder.hpp"
+#include "tsfsl/converters/MeshReader.hpp"
 #include "tsfsl/formats/MeshBounds.hpp"
 #include "tsfsl/formats/TsfslReader.hpp"
 #include "tsfsl/render/AtomicFileSet.hpp"
@@ -101,7 +103,11 @@ int main(int argc, char** argv) {
     args.pointSampling = "linear";
     args.outputFlag = "--screenshot";
     args.outputOptional = true;
-    app.add_option("FILE", input, ".tsfsl file to view")->required();
+    app.add_option("FILE", input,
+                   ".tsfsl file to view, or any mesh tsfsl-convert reads (an OpenFOAM case, "
+                   ".vtu/.vtk/.vtm, Fluent .msh/.cas, with all its fields), built into TSFSL in "
+                   "memory with tsfsl-convert's defaults")
+        ->required();
     app.add_option("--screenshot", args.output,
                    "render offscreen to this image (.png, or .pfm for float values) and exit");
     const tools::RenderCommandLine commandLine(app, args);
@@ -181,7 +187,12 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     format::TsfslFile file;
     try {
-        file = format::readTsfsl(input);
+        // (a .tsfsl as stored; another mesh through the model and the build, as tsfsl-convert
+        // would write it)
+        if (detectFormat(input) == MeshFormat::Tsfsl)
+            file = format::readTsfsl(input);
+        else
+            file = buildTsfslFile(readMesh(input), TsfslBuildOptions{});
     } catch (const std::exception& e) {
         fmt::print(stderr, "tsfsl-view: {}\n", e.what());
         return tools::kExitBadInput;

@@ -307,6 +307,35 @@ TEST(VsBuffer, NonConvexCellsAreCountedAndTheirErrorShows) {
     }
 }
 
+// A ray lying in the face two cells share (a pixel centre on it, the view along it) is in one of
+// them, not both, whichever of them the polygon passes listed: here the lists name both cells for
+// every pixel, and the middle pixel's ray runs in the face x = 1 between two unit cubes.
+TEST(VsBuffer, ARayInASharedFaceCrossesOneCell) {
+    const PolyMesh mesh = test::hard::hexBox(2, 1, 1, 0, 1, {0, 0, 0}, {2, 1, 1});
+    const format::TsfslFile file = test::brickedFile(mesh, 1 << 20);
+    const render::Scene scene(file);
+    const render::CellPolyhedra cells(scene);
+    ASSERT_EQ(cells.size(), 2u);
+    render::ViewSpec spec;
+    spec.azimuth = 0, spec.elevation = 0; // along -z
+    spec.width = 3, spec.height = 3;
+    const render::Camera camera = render::makeCamera(spec, scene.lo(), scene.hi());
+    ASSERT_EQ(camera.primaryRay(1, 1).origin.x, 1.0);
+    render::RayCellLists lists;
+    lists.width = lists.height = 3;
+    for (int p = 0; p < 9; ++p) {
+        lists.offsets.push_back(lists.cells.size());
+        lists.cells.insert(lists.cells.end(), {0u, 1u});
+    }
+    lists.offsets.push_back(lists.cells.size());
+    const render::RenderResult vs = render::integrateRayCells(cells, camera, thickness(), lists);
+    const render::RenderResult ref = render::renderFrame(scene, camera, thickness());
+    EXPECT_DOUBLE_EQ(ref.image.pixels[4], 1.0);
+    EXPECT_DOUBLE_EQ(vs.image.pixels[4], 1.0);
+    for (int p = 0; p < 9; ++p)
+        EXPECT_FLOAT_EQ(vs.image.pixels[std::size_t(p)], ref.image.pixels[std::size_t(p)]) << p;
+}
+
 TEST(VsBuffer, RefusesWhatItCannotSample) {
     Case& c = cases()[0];
     const render::Camera camera = render::makeCamera(views()[0].spec, c.scene->lo(), c.scene->hi());

@@ -34,6 +34,12 @@ std::array<double, 3> barycentric(const Vec3& a, const Vec3& b, const Vec3& c, c
     return {w[0] / sum, w[1] / sum, w[2] / sum};
 }
 
+bool firstNonZeroPositive(const Vec3& n) {
+    if (n.x != 0) return n.x > 0;
+    if (n.y != 0) return n.y > 0;
+    return n.z > 0;
+}
+
 // Clips the ray (brick-local origin o, direction d) against the cell's triangle planes. False
 // where the clip is empty or of zero length.
 bool clipCell(const CellPolyhedra& cells, std::uint32_t index, const Ray& ray, ClippedCell& out) {
@@ -59,7 +65,10 @@ bool clipCell(const CellPolyhedra& cells, std::uint32_t index, const Ray& ray, C
         const Vec3 n = cross(b - a, e - a); // outward
         const double facing = dot(n, d), offset = dot(n, a - o);
         if (facing == 0) {
-            if (offset < 0) return false; // parallel, and the ray outside its plane
+            // parallel: the ray outside the plane misses the cell; a ray in the plane of a face
+            // two cells share goes to one of them only, the one whose normal is positive in the
+            // first axis where it is not zero (the other cell's is its negative)
+            if (offset < 0 || (offset == 0 && !firstNonZeroPositive(n))) return false;
             continue;
         }
         const double tp = offset / facing;

@@ -19,14 +19,20 @@ struct ClippedCell {
     FaceHit entry, exit; // t, the triangle's vertices (brick ids) and barycentric weights
 };
 
+// The signed areas of the sub-triangles p makes with the edges of triangle abc (normal n), along
+// n: all positive for p inside the triangle, their sum |n|^2.
+std::array<double, 3> subAreas(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
+                               const Vec3& p) {
+    return {dot(cross(b - p, c - p), n), dot(cross(c - p, a - p), n), dot(cross(a - p, b - p), n)};
+}
+
 // The barycentric weights of p (on or near the triangle's plane) in triangle abc with normal n:
-// the signed areas of the sub-triangles; a point outside the triangle (the clip's rounding, or a
-// plane crossed outside its triangle) is moved onto it by clamping the negative weights (§3:
-// "we slightly shift the point inside the triangle").
+// a point outside the triangle (the clip's rounding, or a plane crossed outside its triangle) is
+// moved onto it by clamping the negative weights (§3: "we slightly shift the point inside the
+// triangle").
 std::array<double, 3> barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n,
                                   const Vec3& p) {
-    std::array<double, 3> w{dot(cross(b - p, c - p), n), dot(cross(c - p, a - p), n),
-                            dot(cross(a - p, b - p), n)};
+    std::array<double, 3> w = subAreas(a, b, c, n, p);
     for (double& x : w)
         x = std::max(x, 0.0);
     const double sum = w[0] + w[1] + w[2];
@@ -53,12 +59,11 @@ bool clipCell(const CellPolyhedra& cells, std::uint32_t index, const Ray& ray, C
     // Planes crossed at the same t (a planar face's triangles, or faces through one edge): the
     // triangle the crossing lies in, so that its face value is that triangle's.
     const double tie = 1e-9 * norm(c.hi - c.lo);
+    // (how far inside the triangle the crossing lies: its smallest barycentric weight)
     auto inside = [&](const std::array<std::uint32_t, 3>& t, const Vec3& n, double tp) {
-        const Vec3 p = o + d * tp, a = pb.position(t[0]), b = pb.position(t[1]),
-                   e = pb.position(t[2]);
-        return std::min({dot(cross(b - p, e - p), n), dot(cross(e - p, a - p), n),
-                         dot(cross(a - p, b - p), n)}) /
-               dot(n, n);
+        const auto w =
+            subAreas(pb.position(t[0]), pb.position(t[1]), pb.position(t[2]), n, o + d * tp);
+        return std::min({w[0], w[1], w[2]}) / dot(n, n);
     };
     for (const auto& t : cells.triangles(c)) {
         const Vec3 a = pb.position(t[0]), b = pb.position(t[1]), e = pb.position(t[2]);

@@ -290,20 +290,27 @@ VsBufferLists VsBufferRaster::build(const GpuView& view, const VsBufferSettings&
         return std::array<float, 2>{float(a * R + shift), float(b * R)};
     };
 
+    // The lists of one batch of scanlines: a count and `capacity` entries per column, the buffers
+    // kept from batch to batch and made anew only when a list outgrew them.
     int capacity = 64;
-    const int batch = std::max(1, s.batchScanlines);
+    const int batch = std::max(1, std::min(s.batchScanlines, H));
+    const std::vector<std::uint32_t> zeros(std::size_t(batch) * W, 0);
+    StorageBuffer countBuffer(zeros.size());
+    std::optional<StorageBuffer> listBuffer;
+    countBuffer.bind(kCountsBinding);
+    auto makeListBuffer = [&] {
+        listBuffer.emplace(zeros.size() * capacity);
+        listBuffer->bind(kListsBinding);
+        glProgramUniform1i(cmp.id(), cmp.uniform("uCapacity"), capacity);
+    };
+    makeListBuffer();
     std::vector<GLsizei> counts[2];
     std::vector<const void*> firsts[2];
     for (int y0 = 0; y0 < H; y0 += batch) {
         const int n = std::min(batch, H - y0);
-        std::optional<StorageBuffer> countBuffer, listBuffer;
         std::uint64_t drawnCells = 0, drawnTriangles = 0;
         for (;;) { // (again with more room when a list overflowed)
-            countBuffer.emplace(std::size_t(n) * W);
-            listBuffer.emplace(std::size_t(n) * W * capacity);
-            countBuffer->bind(kCountsBinding);
-            listBuffer->bind(kListsBinding);
-            glProgramUniform1i(cmp.id(), cmp.uniform("uCapacity"), capacity);
+            countBuffer.write(0, std::span(zeros).first(std::size_t(n) * W));
             drawnCells = drawnTriangles = 0;
             for (int py = y0; py < y0 + n; ++py) {
                 // the sweep plane, and the leaves whose boxes it cuts
@@ -384,15 +391,17 @@ VsBufferLists VsBufferRaster::build(const GpuView& view, const VsBufferSettings&
                                  std::uint32_t((end - begin + 8 * 32 - 1) / (8 * 32)));
                 }
             }
-            const std::vector<std::uint32_t> listCounts = countBuffer->read();
+            const std::vector<std::uint32_t> listCounts = countBuffer.read(0, std::size_t(n) * W);
             const std::uint32_t longest = *std::max_element(listCounts.begin(), listCounts.end());
             st.longestList = std::max(st.longestList, longest);
             if (longest > std::uint32_t(capacity)) {
                 capacity = int(std::bit_ceil(longest));
                 ++st.rereads;
+                makeListBuffer();
                 continue;
             }
-            const std::vector<std::uint32_t> lists = listBuffer->read();
+            const std::vector<std::uint32_t> lists =
+                listBuffer->read(0, std::size_t(n) * W * capacity);
             for (int r = 0; r < n; ++r)
                 for (int x = 0; x < W; ++x) {
                     const std::size_t slot = std::size_t(r) * W + x;

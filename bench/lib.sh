@@ -17,3 +17,8 @@ timed() {
         { echo "failed: $*" >&2; cat "$tmp/err" >&2; return 1; }
     cat "$tmp/time" >> "$tmp/$tname"
 }
+# gl_runner: the prefix the GL tools (tsfsl-view) run under: $GL_RUN if set, else "xvfb-run -a"
+# where there is no display, else nothing (the caller word-splits it: $gl "$view" ...)
+gl_runner() {
+    if [ -n "${GL_RUN-}" ]; then echo "$GL_RUN"; elif [ -z "${DISPLAY:-}" ]; then echo "xvfb-run -a"; fi
+}

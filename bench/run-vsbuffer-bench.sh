@@ -35,8 +35,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source "$here/lib.sh"
 build=${BUILD:-build/release}
 render=$build/tools/tsfsl-render/tsfsl-render view=$build/tools/tsfsl-view/tsfsl-view
-gl=${GL_RUN-}
-[ -n "$gl" ] || [ -n "${DISPLAY:-}" ] || gl="xvfb-run -a"
+gl=$(gl_runner)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 

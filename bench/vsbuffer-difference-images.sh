@@ -24,8 +24,7 @@ source "$here/lib.sh"
 build=${BUILD:-build/release}
 render=$build/tools/tsfsl-render/tsfsl-render view=$build/tools/tsfsl-view/tsfsl-view
 diff=$build/bench/image-diff
-gl=${GL_RUN-}
-[ -n "$gl" ] || [ -n "${DISPLAY:-}" ] || gl="xvfb-run -a"
+gl=$(gl_runner)
 out=$1; shift
 mkdir -p "$out"
 tmp=$(mktemp -d)

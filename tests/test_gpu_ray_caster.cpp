@@ -84,26 +84,10 @@ std::vector<Case>& cases() {
     return *all;
 }
 
-struct View {
-    const char* name;
-    render::ViewSpec spec;
-};
-std::vector<View> views() {
-    std::vector<View> v;
-    for (const auto projection :
-         {render::Projection::Orthographic, render::Projection::Perspective}) {
-        const bool ortho = projection == render::Projection::Orthographic;
-        render::ViewSpec s;
-        s.projection = projection;
-        s.width = 48, s.height = 36;
-        s.azimuth = 30, s.elevation = 20;
-        v.push_back({ortho ? "orthographic oblique" : "perspective oblique", s});
-        s.azimuth = 0, s.elevation = 0; // along -z: faces edge-on, rays through edges
-        v.push_back({ortho ? "orthographic along z" : "perspective along z", s});
-        s.azimuth = 90, s.elevation = 0, s.zoom = 1.7;
-        v.push_back({ortho ? "orthographic along x, zoomed" : "perspective along x, zoomed", s});
-    }
-    return v;
+// oblique; along -z (faces edge-on, rays through edges); along x, zoomed
+std::vector<test::TestView> views() {
+    return test::testViews(
+        {{"oblique", 30, 20}, {"along z", 0, 0}, {"along x, zoomed", 90, 0, 1.7}});
 }
 
 using tsfsl::test::fieldIndex;
@@ -115,7 +99,7 @@ viewer::GpuFrame renderGpu(Case& c, const render::Camera& camera, const render::
 TEST(GpuRayCaster, ThicknessEqualsTheCpuOnEveryPixel) {
     std::size_t pixels = 0, covered = 0, identical = 0;
     for (Case& c : cases())
-        for (const View& v : views()) {
+        for (const test::TestView& v : views()) {
             const render::Camera camera = render::makeCamera(v.spec, c.scene->lo(), c.scene->hi());
             render::RenderOptions o;
             o.mode = render::RenderMode::Thickness;
@@ -153,7 +137,7 @@ TEST(GpuRayCaster, ColourMatchesTheCpuAtPsnr40) {
     double worst = INFINITY;
     std::size_t terminated = 0;
     for (Case& c : cases())
-        for (const View& v : views())
+        for (const test::TestView& v : views())
             for (const auto sampling : {render::Sampling::Cell, render::Sampling::Linear})
                 for (const double opacity : {2.0, 40.0}) {
                     const render::Camera camera =

@@ -57,6 +57,13 @@ fs::path writeMesh(const fs::path& dir, const std::string& name, tsfsl::PolyMesh
     return path;
 }
 
+// One render both tools make of a file: what it shows, its options, colour or thickness.
+struct Render {
+    const char* what;
+    std::string options;
+    bool colour;
+};
+
 class ViewCli : public ::testing::Test {
 protected:
     tsfsl::test::ScratchDir dir{"tmp-view-cli"};
@@ -67,11 +74,6 @@ TEST_F(ViewCli, ScreenshotsEqualTsfslRenderImages) {
     const fs::path files[] = {
         writeMesh(dir.path(), "box", tsfsl::test::hard::hexBox(6, 5, 4, 0.2, 3), 1 << 20),
         writeMesh(dir.path(), "comb", tsfsl::test::hard::comb(6, 0.1, 4), 30)};
-    struct Render {
-        const char* what;
-        std::string options;
-        bool colour;
-    };
     const Render renders[] = {
         {"thickness, orthographic", "--mode thickness --view 30 20 1", false},
         {"thickness, perspective", "--mode thickness --projection perspective --view 100 -30 1.3",
@@ -212,11 +214,6 @@ TEST_F(ViewCli, VsBufferEngineRendersThroughTheViewerCommand) {
     const fs::path hexes =
         writeMesh(dir.path(), "hexes", tsfsl::test::hard::rectilinearHex(xs, ys, zs), 5);
     const std::string size = " --width 64 --height 48 ";
-    struct Render {
-        const char* what;
-        std::string options;
-        bool colour;
-    };
     const Render renders[] = {
         {"thickness", "--mode thickness --view 30 20 1", false},
         {"cell sampling", "--field c --view 60 10 1", true},

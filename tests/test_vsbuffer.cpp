@@ -75,25 +75,8 @@ std::vector<Case>& cases() {
     return *all;
 }
 
-struct View {
-    const char* name;
-    render::ViewSpec spec;
-};
-std::vector<View> views() {
-    std::vector<View> v;
-    for (const auto projection :
-         {render::Projection::Orthographic, render::Projection::Perspective}) {
-        const bool ortho = projection == render::Projection::Orthographic;
-        render::ViewSpec s;
-        s.projection = projection;
-        s.width = 48, s.height = 36;
-        s.azimuth = 30, s.elevation = 20;
-        v.push_back({ortho ? "orthographic oblique" : "perspective oblique", s});
-        s.azimuth = -65, s.elevation = -35, s.zoom = 1.6;
-        v.push_back(
-            {ortho ? "orthographic from below, zoomed" : "perspective from below, zoomed", s});
-    }
-    return v;
+std::vector<test::TestView> views() {
+    return test::testViews({{"oblique", 30, 20}, {"from below, zoomed", -65, -35, 1.6}});
 }
 
 // Enough rows for 1e-3 (a chord shorter than the rows' spacing can be missed), in two parts;
@@ -151,7 +134,7 @@ TEST(VsBuffer, ThicknessEqualsTsfslOnConvexCells) {
     for (Case& c : cases()) {
         if (!c.convex) continue;
         EXPECT_EQ(c.engine->cells().nonConvexCount(), 0u) << c.name;
-        for (const View& v : views()) {
+        for (const test::TestView& v : views()) {
             const render::Camera camera = render::makeCamera(v.spec, c.scene->lo(), c.scene->hi());
             const render::RenderResult ref = render::renderFrame(*c.scene, camera, thickness());
             const tools::VsBufferFrame vs = c.engine->render(camera, thickness(), fine());
@@ -185,7 +168,7 @@ TEST(VsBuffer, ColourMatchesTsfslAtPsnr40OnConvexCells) {
     double worst = INFINITY;
     for (Case& c : cases()) {
         if (!c.convex) continue;
-        for (const View& v : views())
+        for (const test::TestView& v : views())
             for (const auto sampling : {render::Sampling::Cell, render::Sampling::Linear}) {
                 const render::Camera camera =
                     render::makeCamera(v.spec, c.scene->lo(), c.scene->hi());

@@ -1,12 +1,16 @@
 // What the tests comparing a renderer with tsfsl-render's reference share: the two fields their
-// generated meshes carry (a cell field "c" of scattered values, a smooth point field "q"), and the
-// PSNR of two float images (peak 1).
+// generated meshes carry (a cell field "c" of scattered values, a smooth point field "q"), their
+// small frames in both projections, and the PSNR of two float images (peak 1).
 #pragma once
 
 #include "tsfsl/mesh/PolyMesh.hpp"
+#include "tsfsl/render/Camera.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <span>
+#include <string>
+#include <vector>
 
 namespace tsfsl::test {
 
@@ -22,6 +26,32 @@ inline PolyMesh withRenderTestFields(PolyMesh mesh) {
     mesh.fields.push_back(std::move(c));
     mesh.fields.push_back(std::move(q));
     return mesh;
+}
+
+struct TestView {
+    std::string name; // e.g. "perspective oblique"
+    render::ViewSpec spec;
+};
+// A camera pose of the test frames: VTK's azimuth and elevation (degrees) and zoom.
+struct TestPose {
+    const char* name;
+    double azimuth, elevation, zoom = 1;
+};
+// 48 x 36 frames: every pose orthographic, then every pose in perspective.
+inline std::vector<TestView> testViews(std::initializer_list<TestPose> poses) {
+    std::vector<TestView> v;
+    for (const auto projection :
+         {render::Projection::Orthographic, render::Projection::Perspective}) {
+        const bool ortho = projection == render::Projection::Orthographic;
+        for (const TestPose& p : poses) {
+            render::ViewSpec s;
+            s.projection = projection;
+            s.width = 48, s.height = 36;
+            s.azimuth = p.azimuth, s.elevation = p.elevation, s.zoom = p.zoom;
+            v.push_back({std::string(ortho ? "orthographic " : "perspective ") + p.name, s});
+        }
+    }
+    return v;
 }
 
 // 10 log10(1 / MSE) over all values; +inf for equal images.

@@ -6,6 +6,7 @@ add_library(tsfsl_builder
   src/FaceSequences.cpp
   src/CellSizes.cpp
   src/KdBricking.cpp
+  src/KdSplitPlane.cpp
   src/BrickSubmesh.cpp
   src/BrickBuilder.cpp
   src/TsfslBuilder.cpp
